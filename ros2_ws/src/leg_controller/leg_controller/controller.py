@@ -1,0 +1,108 @@
+"""One leg controller: oscillator + trajectories + IK + transitions + gains (thesis Sec 4.4).
+
+Pure Python; the ROS node (leg_controller_node) only feeds it sensor values and
+publishes what it returns. Start-up follows App. D.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from quadruped_description.kinematics import forward, inverse
+from quadruped_description.model import LEG_LENGTHS
+
+from . import transitions
+from .gains import stance_gains
+from .oscillator import Oscillator
+from .params import validate
+from .stance import StanceTrajectory
+from .swing import SwingTrajectory
+
+_REACH = (LEG_LENGTHS[0] + LEG_LENGTHS[2] - LEG_LENGTHS[1] + 1e-4, sum(LEG_LENGTHS) - 1e-4)
+
+
+@dataclass
+class Output:
+    q_hat: tuple
+    qd_hat: tuple
+    kp: tuple
+    kd: tuple
+    stance: bool
+    phi: float
+    omega: float
+    chi: float
+    touchdown: bool
+    liftoff: bool
+    f_n_lo: float
+
+
+def _reachable(r):
+    """Project a foot target onto the leg's workspace (the IK is undefined outside it)."""
+    L = math.hypot(r[0], r[1])
+    if _REACH[0] <= L <= _REACH[1]:
+        return r
+    s = min(max(L, _REACH[0]), _REACH[1]) / max(L, 1e-9)
+    return (r[0] * s, r[1] * s)
+
+
+class LegController:
+    def __init__(self, params: dict):
+        p = validate(params)
+        self.p = p
+        self.leg = p["leg"]
+        self.r_aep = (p["L_str"] / 2.0, p["H"] - p["dy_aep"])                  # Eq 4.5, 4.6
+        self.kp_st, self.kd_st = stance_gains(p["kp_stance"], p["kd_stance"], p["c"])
+        self.kp_sw, self.kd_sw = tuple(p["kp_swing"]), tuple(p["kd_swing"])
+        self.exit_rule = p["stance_exit"]
+        # App. D: every foot at r = (0, H^), at rest; right legs swing with phi = 0 and a
+        # first-swing omega_mod = omega^, left legs stand with phi = pi.
+        right = self.leg[1] == "R"
+        self.osc = Oscillator(p["T_sw"], p["beta"], stance=not right, phi=0.0 if right else math.pi)
+        self.r_cmd, self.v_cmd = (0.0, p["H"]), (0.0, 0.0)
+        self.startup_omega_mod = self.osc.omega_hat if right else 0.0
+        self.f_n_lo = 0.0
+        self.traj = self._swing() if right else self._stance(self.r_cmd)
+
+    def _swing(self):
+        p = self.p
+        return SwingTrajectory(self.r_cmd, self.v_cmd, self.r_aep, self.osc.phi_aep, p["a1"], p["h_tc"])
+
+    def _stance(self, r_td):
+        p = self.p
+        return StanceTrajectory(r_td, self.osc.phi_aep, p["L_str"], p["H"], p["a_td"], p["a_m"], p["a_d"], p["kappa"])
+
+    def _stance_exit(self, f_n: float, chi: float) -> bool:
+        if self.exit_rule == "phase":
+            return transitions.phase_exit(self.osc.phi, self.p["phi_cnd"])
+        return transitions.load_exit(f_n, self.osc.phi, self.osc.phi_aep, chi)
+
+    def step(self, dt: float, theta, f_n: float, omega_mod: float = 0.0, chi_mod: float = 0.0) -> Output:
+        """One control period: transitions from the sensors, then the next setpoint.
+
+        theta: this leg's measured joint angles (hip, knee, ankle); f_n: its foot force.
+        """
+        osc = self.osc
+        chi = self.p["chi"] + chi_mod
+        td = lo = False
+        if not osc.stance and transitions.touchdown(f_n, osc.phi, osc.phi_aep):
+            r_td = forward(theta)              # r_TD measured from the joint angles (design.md)
+            osc.start_stance()
+            self.traj = self._stance(r_td)
+            self.startup_omega_mod = 0.0
+            td = True
+        elif osc.stance and self._stance_exit(f_n, chi):
+            osc.start_swing()                  # r_LO, v_LO: the command at lift-off (design.md)
+            self.traj = self._swing()
+            self.f_n_lo = f_n
+            lo = True
+        if osc.stance:
+            osc.advance(dt)
+            r, v = self.traj.sample(osc.phi, osc.omega, dt)
+            kp, kd = self.kp_st, self.kd_st
+        else:
+            phi_dot = osc.advance(dt, omega_mod + self.startup_omega_mod)
+            r, v = self.traj.sample(osc.phi, phi_dot, dt)
+            kp, kd = self.kp_sw, self.kd_sw
+        self.r_cmd, self.v_cmd = r, v
+        q, qd = inverse(_reachable(r), v)
+        return Output(q, qd, kp, kd, osc.stance, osc.phi, osc.omega, chi, td, lo, self.f_n_lo)

@@ -1,0 +1,134 @@
+"""Gait metrics from time series (thesis Sec 4.5.1, Eq 4.13-4.16; no rclpy).
+
+Inputs are sampled at the control period: ``t`` (s), ``stance`` (N x 4 booleans in
+the order HL, FL, HR, FR), ``roll`` (rad), trunk ``x`` and ``z`` (m). Everything is
+computed over ``t >= t_start`` (steady state).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+LEGS = ("HL", "FL", "HR", "FR")
+
+
+def events(t, flag):
+    """Times where a boolean series rises (touchdowns for stance) and falls (lift-offs)."""
+    f = np.asarray(flag, dtype=bool)
+    d = np.diff(f.astype(np.int8))
+    t = np.asarray(t)
+    return t[1:][d == 1], t[1:][d == -1]
+
+
+def cycles(t, stance):
+    """Per-cycle (touchdown to next touchdown) T_tot, T_st, T_sw and duty ratio for one leg."""
+    td, lo = events(t, stance)
+    rows = []
+    for a, b in zip(td[:-1], td[1:]):
+        l = lo[(lo > a) & (lo < b)]
+        if len(l) != 1:
+            continue
+        T = b - a
+        rows.append((a, T, l[0] - a, b - l[0]))
+    return np.array(rows).reshape(-1, 4)  # start, T_tot, T_st, T_sw
+
+
+def phase_difference(t, stance_ref, stance_other):
+    """gamma per cycle of the reference leg: touchdown delay of the other leg / T_tot, in (-0.5, 0.5]."""
+    td_ref, _ = events(t, stance_ref)
+    td_o, _ = events(t, stance_other)
+    out = []
+    for a, b in zip(td_ref[:-1], td_ref[1:]):
+        inside = td_o[(td_o >= a) & (td_o < b)]
+        if len(inside) != 1:
+            continue
+        g = (inside[0] - a) / (b - a)
+        out.append(g - 1.0 if g > 0.5 else g)
+    return np.array(out)
+
+
+def roll_extrema(t, roll):
+    """Theta_n of Eq 4.13: max of each positive lobe, minus the min of each negative lobe.
+
+    Lobes are separated by crossings of the mean roll, so small ripples inside one
+    half-cycle do not count as extrema.
+    """
+    roll = np.asarray(roll)
+    if len(roll) < 3:
+        return np.array([]), np.array([])
+    s = roll - roll.mean()
+    sign = s > 0
+    cuts = np.flatnonzero(np.diff(sign.astype(np.int8))) + 1
+    lobes = np.split(np.arange(len(roll)), cuts)[1:-1]  # drop the partial first and last lobes
+    times, values = [], []
+    for idx in lobes:
+        if sign[idx[0]]:
+            k = idx[np.argmax(roll[idx])]
+            values.append(roll[k])
+        else:
+            k = idx[np.argmin(roll[idx])]
+            values.append(-roll[k])
+        times.append(t[k])
+    return np.array(times), np.array(values)
+
+
+def regularity(theta_n):
+    """Theta (Eq 4.14), sigma_Theta (Eq 4.15), I_r = -ln sigma_Theta (Eq 4.16)."""
+    theta_n = np.asarray(theta_n)
+    if len(theta_n) < 2:
+        return math.nan, math.nan, math.nan
+    Theta = float(theta_n.mean())
+    sigma = float(np.sqrt(np.mean((theta_n - Theta) ** 2)) / Theta) if Theta != 0 else math.inf
+    I_r = -math.log(sigma) if sigma > 0 else math.inf
+    return Theta, sigma, I_r
+
+
+def fell(z, roll, pitch, min_height=0.08, max_tilt=0.8):
+    """Fall detector: trunk centre of mass below min_height (m) or |roll| / |pitch| above max_tilt (rad)."""
+    z, roll, pitch = map(np.asarray, (z, roll, pitch))
+    bad = (z < min_height) | (np.abs(roll) > max_tilt) | (np.abs(pitch) > max_tilt)
+    idx = np.flatnonzero(bad)
+    return (True, int(idx[0])) if len(idx) else (False, -1)
+
+
+def summarize(t, stance, roll, x, z, pitch=None, t_start=3.0, ground_z=None):
+    """The gait summary used everywhere (trials, reports, experiments). NaN where undefined."""
+    t = np.asarray(t)
+    stance = np.asarray(stance, dtype=bool)
+    roll, x, z = map(np.asarray, (roll, x, z))
+    pitch = np.zeros_like(roll) if pitch is None else np.asarray(pitch)
+    down, k_fall = fell(z if ground_z is None else z - ground_z, roll, pitch)
+    end = k_fall if down else len(t)
+    m = (t >= t_start) & (np.arange(len(t)) < end)
+    ts = t[m]
+    out = {"fell": bool(down), "fall_time_s": float(t[k_fall]) if down else None,
+           "steady_start_s": t_start, "sim_duration_s": float(t[-1] - t[0]) if len(t) else 0.0}
+    per_leg = {}
+    for i, leg in enumerate(LEGS):
+        c = cycles(ts, stance[m, i])
+        per_leg[leg] = c
+    all_T = np.concatenate([c[:, 1] for c in per_leg.values()]) if per_leg else np.array([])
+    out["cycles"] = {leg: int(len(c)) for leg, c in per_leg.items()}
+    out["T_tot_s"] = float(np.mean(all_T)) if len(all_T) else math.nan
+    out["beta"] = {leg: (float(np.mean(c[:, 2] / c[:, 1])) if len(c) else math.nan) for leg, c in per_leg.items()}
+    out["T_sw_s"] = {leg: (float(np.mean(c[:, 3])) if len(c) else math.nan) for leg, c in per_leg.items()}
+    out["T_st_s"] = {leg: (float(np.mean(c[:, 2])) if len(c) else math.nan) for leg, c in per_leg.items()}
+    g = phase_difference(ts, stance[m, 0], stance[m, 1])
+    out["gamma"] = float(np.mean(g)) if len(g) else math.nan
+    out["gamma_std"] = float(np.std(g)) if len(g) else math.nan
+    g_r = phase_difference(ts, stance[m, 2], stance[m, 3])
+    out["gamma_right"] = float(np.mean(g_r)) if len(g_r) else math.nan
+    _, theta_n = roll_extrema(ts, roll[m])
+    Theta, sigma, I_r = regularity(theta_n)
+    out["roll_amplitude_rad"] = Theta
+    out["roll_sigma"] = sigma
+    out["regularity_index"] = I_r
+    out["roll_mean_rad"] = float(np.mean(roll[m])) if m.any() else math.nan
+    if m.sum() > 1:
+        out["speed_mps"] = float((x[m][-1] - x[m][0]) / (ts[-1] - ts[0]))
+    else:
+        out["speed_mps"] = math.nan
+    out["stride_length_m"] = out["speed_mps"] * out["T_tot_s"]
+    out["walk"] = bool(not down and 0.125 <= out["gamma"] <= 0.375) if not math.isnan(out["gamma"]) else False
+    return out

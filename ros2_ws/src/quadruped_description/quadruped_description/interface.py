@@ -1,0 +1,108 @@
+"""Topic names and the layout of the project's labelled messages (no rclpy).
+
+Only standard message types are used (design.md). Where a message must carry named
+values that no standard type has fields for, it is a ``sensor_msgs/JointState`` used
+as a *labelled record*: ``header.stamp`` is the time the record refers to, ``name[i]``
+labels ``position[i]``, and ``velocity`` / ``effort`` are empty. Joint-command labels
+follow ros2_control's ``<joint>/<interface>`` naming. docs/interfaces.md is the
+reference for every topic.
+"""
+from __future__ import annotations
+
+import math
+
+from .model import JOINTS, LEGS
+
+# ---- joint command: one per leg, the PD law's setpoint and gains (Eq 4.12)
+COMMAND_INTERFACES = ("position", "velocity", "stiffness", "damping", "effort")
+MAX_STIFFNESS = 1000.0   # N m / rad: anything above is refused as absurd
+MAX_DAMPING = 20.0       # N m s / rad
+MAX_EFFORT = 50.0        # N m feed-forward
+
+
+def command_topic(leg: str) -> str:
+    return f"/{leg}/joint_command"
+
+
+def foot_force_topic(leg: str) -> str:
+    return f"/{leg}/foot_force"
+
+
+def phase_state_topic(leg: str) -> str:
+    return f"/{leg}/phase_state"
+
+
+def modulation_topic(leg: str) -> str:
+    return f"/{leg}/modulation"
+
+
+def command_labels(leg: str) -> list[str]:
+    return [f"{leg}_{j}/{i}" for j in JOINTS for i in COMMAND_INTERFACES]
+
+
+class CommandError(ValueError):
+    """A joint command that must not reach the actuators."""
+
+
+def check_leg(leg: str) -> str:
+    if leg not in LEGS:
+        raise ValueError(f"unknown leg {leg!r}: expected one of {', '.join(LEGS)}")
+    return leg
+
+
+def pack_command(q_hat, qd_hat, kp, kd, ff=(0.0, 0.0, 0.0)) -> list[float]:
+    """Values in the order of command_labels(): per joint position, velocity, K_P, K_D, effort."""
+    out = []
+    for j in range(3):
+        out += [float(q_hat[j]), float(qd_hat[j]), float(kp[j]), float(kd[j]), float(ff[j])]
+    return out
+
+
+def unpack_command(leg: str, labels, values):
+    """(q_hat, qd_hat, kp, kd, ff), each 3 floats, from a labelled command; CommandError if bad."""
+    labels = list(labels)
+    values = list(values)
+    expected = command_labels(leg)
+    if len(labels) != len(values):
+        raise CommandError(f"{len(labels)} labels but {len(values)} values")
+    if labels != expected:
+        if sorted(labels) == sorted(expected):
+            values = [values[labels.index(lab)] for lab in expected]
+        else:
+            unknown = sorted(set(labels) - set(expected))
+            missing = sorted(set(expected) - set(labels))
+            other = {lab.split("_", 1)[0] for lab in labels} - {leg}
+            if other and other <= set(LEGS):
+                raise CommandError(f"command for leg {'/'.join(sorted(other))} on leg {leg}'s topic")
+            raise CommandError(
+                "bad labels: " + ", ".join(
+                    ([f"unknown {unknown}"] if unknown else []) + ([f"missing {missing}"] if missing else [])
+                    + (["duplicated labels"] if not unknown and not missing else [])))
+    for lab, v in zip(expected, values):
+        if not math.isfinite(v):
+            raise CommandError(f"{lab} is {v}")
+    cols = [values[k::5] for k in range(5)]
+    for name, col, top in (("stiffness", cols[2], MAX_STIFFNESS), ("damping", cols[3], MAX_DAMPING)):
+        for j, v in zip(JOINTS, col):
+            if not 0.0 <= v <= top:
+                raise CommandError(f"{leg}_{j}/{name} = {v} outside [0, {top}]")
+    for j, v in zip(JOINTS, cols[4]):
+        if abs(v) > MAX_EFFORT:
+            raise CommandError(f"{leg}_{j}/effort = {v} outside [-{MAX_EFFORT}, {MAX_EFFORT}]")
+    return tuple(cols)
+
+
+# ---- phase state: one per leg, published by its leg controller at every control period
+PHASE_STATE_LABELS = (
+    "stance",      # 1 in stance, 0 in swing
+    "phi",         # oscillator phase (rad), Eq 4.3 / 4.7
+    "omega",       # oscillator angular frequency in use (rad/s)
+    "f_n",         # foot normal force the controller used (N)
+    "chi",         # stance-exit threshold in use chi^ + chi_mod (N)
+    "touchdown",   # 1 on the control period where swing -> stance happened
+    "liftoff",     # 1 on the control period where stance -> swing happened
+    "f_n_lo",      # f_n at the last lift-off (N), Eq 5.4
+)
+
+# ---- modulation inputs of a leg controller (Eq 4.3, Sec 4.4.3): zero unless set
+MODULATION_LABELS = ("omega_mod", "chi_mod")

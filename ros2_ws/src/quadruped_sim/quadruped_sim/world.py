@@ -1,0 +1,215 @@
+"""PyBullet world of the thesis model: physics, PD actuation, contact sensing (no rclpy).
+
+Timing of App. E.1: the controller level runs every h_c = 2 ms, the PD torque law of
+Eq 4.12 is evaluated at every physics step h_p = 0.5 ms from the latest command
+(setpoint and gains), see design.md for why. Ground contact of App. E.2: the foot
+sensor spheres have stiffness 3.0e4 N/m and damping 2.0e3 N s/m.
+"""
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+
+import numpy as np
+import pybullet as pb
+
+from quadruped_description import model
+from quadruped_description.kinematics import inverse  # the one IK (App. C.3)
+
+
+from .terrain import build_terrain
+
+
+@dataclass
+class WorldConfig:
+    physics_step: float = 0.0005          # h_p (App. E.1)
+    control_period: float = 0.002         # h_c (App. E.1)
+    torque_limit: float = 20.0            # N m, |Gamma| clip per joint
+    contact_stiffness: float = 3.0e4      # N/m (App. E.2)
+    contact_damping: float = 2.0e3        # N s/m (App. E.2)
+    friction: float = 1.0                 # Coulomb, not given in the thesis (design.md)
+    body_height: float = 0.18             # H^ of App. D: foot sensor centre 0.18 m below the hips
+    terrain: dict = field(default_factory=lambda: {"type": "flat"})
+    gui: bool = False
+
+    @property
+    def substeps(self) -> int:
+        n = round(self.control_period / self.physics_step)
+        if n < 1 or abs(n * self.physics_step - self.control_period) > 1e-12:
+            raise ValueError(
+                f"control_period {self.control_period} s must be a whole multiple of physics_step {self.physics_step} s")
+        return n
+
+
+@dataclass
+class State:
+    """What the simulator publishes after each control period."""
+    time_ns: int
+    position: np.ndarray      # 12 joint angles (rad), order model.JOINT_NAMES
+    velocity: np.ndarray      # 12 joint speeds (rad/s)
+    effort: np.ndarray        # 12 torques applied at the last physics step (N m)
+    foot_force: np.ndarray    # 4 normal forces f_n (N), order model.LEGS
+    base_position: tuple      # trunk centre of mass, world (m)
+    base_orientation: tuple   # quaternion x, y, z, w
+    base_linear_velocity: tuple
+    base_angular_velocity: tuple
+
+
+class World:
+    """One PyBullet DIRECT (or GUI) client holding the robot and its terrain."""
+
+    def __init__(self, config: WorldConfig | None = None):
+        self.config = config or WorldConfig()
+        cfg = self.config
+        self._substeps = cfg.substeps
+        self.client = pb.connect(pb.GUI if cfg.gui else pb.DIRECT)
+        pb.setGravity(0, 0, -model.GRAVITY, physicsClientId=self.client)
+        pb.setTimeStep(cfg.physics_step, physicsClientId=self.client)
+        self.ground = build_terrain(self.client, cfg.terrain, cfg.friction)
+        with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as f:
+            f.write(model.urdf())
+            path = f.name
+        try:
+            self.robot = pb.loadURDF(path, flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=self.client)
+        finally:
+            os.unlink(path)
+        names = {}
+        for i in range(pb.getNumJoints(self.robot, physicsClientId=self.client)):
+            info = pb.getJointInfo(self.robot, i, physicsClientId=self.client)
+            names[info[1].decode()] = i
+            names.setdefault("link:" + info[12].decode(), i)
+        self.joint_index = [names[n] for n in model.JOINT_NAMES]
+        self.sensor_index = [names[f"link:{leg}_sensor"] for leg in model.LEGS]
+        # PyBullet defaults that the thesis model does not have (design.md)
+        for link in [-1] + list(range(pb.getNumJoints(self.robot, physicsClientId=self.client))):
+            pb.changeDynamics(self.robot, link, linearDamping=0.0, angularDamping=0.0,
+                              physicsClientId=self.client)
+        for link in self.sensor_index:
+            pb.changeDynamics(self.robot, link, contactStiffness=cfg.contact_stiffness,
+                              contactDamping=cfg.contact_damping, lateralFriction=cfg.friction,
+                              physicsClientId=self.client)
+        # free the joints from PyBullet's default velocity motors before torque control
+        pb.setJointMotorControlArray(self.robot, self.joint_index, pb.VELOCITY_CONTROL,
+                                     forces=[0.0] * 12, physicsClientId=self.client)
+        n = len(model.JOINT_NAMES)
+        self.q_hat = np.zeros(n)
+        self.qd_hat = np.zeros(n)
+        self.kp = np.zeros(n)
+        self.kd = np.zeros(n)
+        self.ff = np.zeros(n)
+        self.effort = np.zeros(n)
+        self.steps = 0
+        self._push_force = np.zeros(3)
+        self._push_until = -1.0
+        self.reset()
+
+    @property
+    def time_ns(self) -> int:
+        """Sim time in integer nanoseconds (exact: a whole number of physics steps)."""
+        return self.steps * round(self.config.physics_step * 1e9)
+
+    @property
+    def time(self) -> float:
+        return self.time_ns * 1e-9
+
+    # ----------------------------------------------------------------- set-up
+    def reset(self, joint_angles=None):
+        """App. D initial condition: every foot at r = (0, H^) below its hip, trunk at rest.
+
+        ``joint_angles`` (12 values) overrides the pose; the trunk is placed so that the
+        lowest sensor sphere just touches the ground.
+        """
+        if joint_angles is None:
+            theta, _ = inverse((0.0, self.config.body_height), (0.0, 0.0))
+            joint_angles = list(theta) * 4
+        q = np.asarray(joint_angles, dtype=float)
+        for i, j in enumerate(self.joint_index):
+            pb.resetJointState(self.robot, j, q[i], 0.0, physicsClientId=self.client)
+        # put the trunk level with its hips at the height that makes the lowest sphere touch z = ground
+        pb.resetBasePositionAndOrientation(self.robot, (0, 0, 1.0), (0, 0, 0, 1), physicsClientId=self.client)
+        lowest = min(pb.getLinkState(self.robot, s, physicsClientId=self.client)[0][2] for s in self.sensor_index)
+        ground_z = self.ground.height_at(0.0)
+        z = 1.0 - lowest + model.SENSOR_RADIUS + ground_z
+        pb.resetBasePositionAndOrientation(self.robot, (model.COM_X, 0, z), (0, 0, 0, 1),
+                                           physicsClientId=self.client)
+        pb.resetBaseVelocity(self.robot, (0, 0, 0), (0, 0, 0), physicsClientId=self.client)
+        self.q_hat[:] = q
+        self.qd_hat[:] = 0.0
+        self.kp[:] = 0.0
+        self.kd[:] = 0.0
+        self.ff[:] = 0.0
+        self.steps = 0
+        self.effort[:] = 0.0
+        self._push_until = -1.0
+
+    def set_command(self, leg_index: int, q_hat, qd_hat, kp, kd, ff=(0.0, 0.0, 0.0)):
+        """Latest PD setpoint and gains for one leg (3 joints, order hip, knee, ankle)."""
+        s = slice(3 * leg_index, 3 * leg_index + 3)
+        self.q_hat[s] = q_hat
+        self.qd_hat[s] = qd_hat
+        self.kp[s] = kp
+        self.kd[s] = kd
+        self.ff[s] = ff
+
+    def push(self, force, duration: float):
+        """External force (N, world frame) at the trunk's centre of mass for ``duration`` s (Sec 5.2.1)."""
+        self._push_force = np.asarray(force, dtype=float)
+        self._push_until = self.time + duration
+
+    # ---------------------------------------------------------------- stepping
+    def step(self):
+        """Advance one control period: Eq 4.12 at every physics step from the held command."""
+        c = self.client
+        lim = self.config.torque_limit
+        for _ in range(self._substeps):
+            js = pb.getJointStates(self.robot, self.joint_index, physicsClientId=c)
+            q = np.array([s[0] for s in js])
+            qd = np.array([s[1] for s in js])
+            tau = self.kp * (self.q_hat - q) + self.kd * (self.qd_hat - qd) + self.ff   # Eq 4.12
+            np.clip(tau, -lim, lim, out=tau)
+            pb.setJointMotorControlArray(self.robot, self.joint_index, pb.TORQUE_CONTROL,
+                                         forces=tau.tolist(), physicsClientId=c)
+            if self.time < self._push_until - 1e-9:
+                com, _ = pb.getBasePositionAndOrientation(self.robot, physicsClientId=c)
+                pb.applyExternalForce(self.robot, -1, self._push_force.tolist(), com, pb.WORLD_FRAME,
+                                      physicsClientId=c)
+            pb.stepSimulation(physicsClientId=c)
+            self.steps += 1
+            self.effort = tau
+
+    def foot_forces(self) -> np.ndarray:
+        """f_n per leg: sum of the normal forces of the sensor sphere's contacts (App. E.2)."""
+        return np.array([
+            sum(cp[9] for cp in pb.getContactPoints(bodyA=self.robot, linkIndexA=s, physicsClientId=self.client))
+            for s in self.sensor_index])
+
+    def state(self) -> State:
+        c = self.client
+        js = pb.getJointStates(self.robot, self.joint_index, physicsClientId=c)
+        pos, orn = pb.getBasePositionAndOrientation(self.robot, physicsClientId=c)
+        lin, ang = pb.getBaseVelocity(self.robot, physicsClientId=c)
+        return State(
+            time_ns=self.time_ns,
+            position=np.array([s[0] for s in js]),
+            velocity=np.array([s[1] for s in js]),
+            effort=self.effort.copy(),
+            foot_force=self.foot_forces(),
+            base_position=pos, base_orientation=orn,
+            base_linear_velocity=lin, base_angular_velocity=ang,
+        )
+
+    def close(self):
+        if self.client is not None and pb.isConnected(self.client):
+            pb.disconnect(self.client)
+        self.client = None
+
+
+def roll_pitch_yaw(quaternion) -> tuple[float, float, float]:
+    """Trunk roll (about x; positive = right side down), pitch (about y; positive = nose down) and yaw."""
+    x, y, z, w = quaternion
+    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return roll, pitch, yaw

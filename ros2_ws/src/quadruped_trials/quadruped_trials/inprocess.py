@@ -1,0 +1,62 @@
+"""In-process trial runner: the simulator core and four leg-controller cores, no DDS.
+
+It calls exactly what the nodes call, in the same order, with the same numbers (the
+lock-step graph carries float64 values unchanged), so it reproduces a lock-step graph
+trial bit for bit (test_inprocess_matches_graph). Used by the experiments, for speed.
+"""
+from __future__ import annotations
+
+from quadruped_description.model import LEGS
+from quadruped_sim.world import World, WorldConfig, roll_pitch_yaw
+from leg_controller.controller import LegController
+
+from .series import Series
+
+
+def run(leg_params: dict, world_config: WorldConfig | None = None, duration: float = 20.0,
+        push=None, coordination=None, progress=None, stop_on_fall=True) -> Series:
+    """Run one trial; ``leg_params`` maps each leg to its parameter dict.
+
+    push: optional object with ``update(t, phase_states, world)`` (the perturbation core).
+    coordination: optional object with ``update(phase_states) -> {leg: (omega_mod, chi_mod)}``.
+    """
+    world = World(world_config or WorldConfig())
+    try:
+        ctrls = [LegController(leg_params[leg]) for leg in LEGS]
+        h_ns = round(world.config.control_period * 1e9)
+        n = round(duration / world.config.control_period)
+        series = Series()
+        mods = {leg: (0.0, 0.0) for leg in LEGS}
+        prev_ns = None
+        state = world.state()
+        for k in range(n + 1):
+            dt = h_ns / 1e9 if prev_ns is None else (state.time_ns - prev_ns) / 1e9
+            prev_ns = state.time_ns
+            outs = []
+            for i, (leg, c) in enumerate(zip(LEGS, ctrls)):
+                o = c.step(dt, state.position[3 * i:3 * i + 3], float(state.foot_force[i]), *mods[leg])
+                world.set_command(i, o.q_hat, o.qd_hat, o.kp, o.kd)
+                outs.append(o)
+            roll, pitch, yaw = roll_pitch_yaw(state.base_orientation)
+            bp = state.base_position
+            series.t.append(state.time_ns * 1e-9)
+            series.stance.append([o.stance for o in outs])
+            series.phi.append([o.phi for o in outs])
+            series.f_n.append(list(state.foot_force))
+            series.chi.append([o.chi for o in outs])
+            series.base.append([bp[0], bp[1], bp[2], roll, pitch, yaw, state.base_linear_velocity[0]])
+            series.joints.append(list(state.position))
+            if stop_on_fall and (bp[2] < 0.08 or abs(roll) > 0.8 or abs(pitch) > 0.8):
+                break
+            if coordination is not None:
+                mods = coordination.update(dict(zip(LEGS, outs)))
+            if push is not None:
+                push.update(state.time_ns * 1e-9, dict(zip(LEGS, outs)), world)
+            if k < n:
+                world.step()
+                state = world.state()
+            if progress is not None:
+                progress(1)
+        return series
+    finally:
+        world.close()
