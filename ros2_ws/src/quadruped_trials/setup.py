@@ -1,0 +1,22 @@
+from setuptools import setup
+
+package_name = 'quadruped_trials'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=[package_name],
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    description='Walking trials of the whole graph: bring-up, MCAP recorder, reports, figures, experiments and benchmark.',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'recorder = quadruped_trials.recorder_node:main'
+        ],
+    },
+)
