@@ -3,7 +3,6 @@
 # `make build` (or `make test` / `make walk`) creates .venv and ros2_ws/install first.
 _qw_root="$(cd "$(dirname "${BASH_SOURCE[0]:-$0}")" && pwd)"
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
-export ROS_LOCALHOST_ONLY=0  # deprecated switch; the range above is the Jazzy way
 export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
 export PYTHONUNBUFFERED=1
 if [ -f "$_qw_root/.venv/bin/activate" ]; then

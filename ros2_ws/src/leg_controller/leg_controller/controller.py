@@ -45,15 +45,17 @@ def _reachable(r):
     return (r[0] * s, r[1] * s)
 
 
+# parameters that act at once; the others (timing, geometry) take effect at the next transition
+IMMEDIATE = {"chi", "kp_stance", "kd_stance", "kp_swing", "kd_swing", "c", "stance_exit", "phi_cnd"}
+
+
 class LegController:
     def __init__(self, params: dict):
         p = validate(params)
         self.p = p
         self.leg = p["leg"]
-        self.r_aep = (p["L_str"] / 2.0, p["H"] - p["dy_aep"])                  # Eq 4.5, 4.6
-        self.kp_st, self.kd_st = stance_gains(p["kp_stance"], p["kd_stance"], p["c"])
-        self.kp_sw, self.kd_sw = tuple(p["kp_swing"]), tuple(p["kd_swing"])
-        self.exit_rule = p["stance_exit"]
+        self._pending = None
+        self._derive(p)
         # App. D: every foot at r = (0, H^), at rest; right legs swing with phi = 0 and a
         # first-swing omega_mod = omega^, left legs stand with phi = pi.
         right = self.leg[1] == "R"
@@ -62,6 +64,32 @@ class LegController:
         self.startup_omega_mod = self.osc.omega_hat if right else 0.0
         self.f_n_lo = 0.0
         self.traj = self._swing() if right else self._stance(self.r_cmd)
+
+    def _derive(self, p):
+        self.r_aep = (p["L_str"] / 2.0, p["H"] - p["dy_aep"])                  # Eq 4.5, 4.6
+        self.kp_st, self.kd_st = stance_gains(p["kp_stance"], p["kd_stance"], p["c"])
+        self.kp_sw, self.kd_sw = tuple(p["kp_swing"]), tuple(p["kd_swing"])
+        self.exit_rule = p["stance_exit"]
+
+    def update(self, changes: dict):
+        """Change parameters on the fly (ValueError if invalid, nothing changed then).
+
+        Gains, chi, c and the stance-exit rule act at once; T_sw, beta, H, L_str,
+        dy_aep and the trajectory shapes at the leg's next transition.
+        """
+        p = validate({**self.p, **changes})
+        now = {k: v for k, v in p.items() if k in IMMEDIATE}
+        self.p = {**self.p, **now}
+        self._derive(self.p)
+        if any(self.p[k] != p[k] for k in p):
+            self._pending = p
+
+    def _transition(self):
+        if self._pending is not None:
+            p, self._pending = self._pending, None
+            self.p = p
+            self._derive(p)
+            self.osc.retime(p["T_sw"], p["beta"])
 
     def _swing(self):
         p = self.p
@@ -86,11 +114,13 @@ class LegController:
         td = lo = False
         if not osc.stance and transitions.touchdown(f_n, osc.phi, osc.phi_aep):
             r_td = forward(theta)              # r_TD measured from the joint angles (design.md)
+            self._transition()
             osc.start_stance()
             self.traj = self._stance(r_td)
             self.startup_omega_mod = 0.0
             td = True
         elif osc.stance and self._stance_exit(f_n, chi):
+            self._transition()
             osc.start_swing()                  # r_LO, v_LO: the command at lift-off (design.md)
             self.traj = self._swing()
             self.f_n_lo = f_n

@@ -30,6 +30,11 @@ class Oscillator:
         self.omega = self.omega_hat
         self.phi_dot = 0.0
 
+    def retime(self, T_sw: float, beta: float):
+        """New nominal timing (applied by the controller at a transition)."""
+        self.omega_hat = nominal_omega(T_sw, beta)
+        self.phi_aep = phi_aep(beta)
+
     def start_swing(self):
         """Stance -> swing: phi reset to phi^_PEP = 0 (Sec 4.4.2.1)."""
         self.stance = False

@@ -7,47 +7,11 @@ ROS parameters; the in-process runner and the config loader validate against the
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from quadruped_description.model import LEGS
+from quadruped_description.parameters import Param, validate_values
 
 from .transitions import STANCE_EXITS
-
-
-@dataclass(frozen=True)
-class Param:
-    name: str
-    default: object
-    description: str
-    lo: float | None = None          # inclusive bounds for numbers (every element of an array)
-    hi: float | None = None
-    choices: tuple | None = None
-    length: int | None = None        # arrays: required length
-    open_lo: bool = False            # exclusive lower bound
-
-    def check(self, value):
-        """Return the value converted to its type, or raise ValueError naming the parameter."""
-        if self.choices is not None:
-            if value not in self.choices:
-                raise ValueError(f"{self.name} = {value!r} is not one of {', '.join(map(str, self.choices))}")
-            return value
-        if self.length is not None:
-            if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != self.length:
-                raise ValueError(f"{self.name} must be a list of {self.length} numbers, got {value!r}")
-            return [self._number(v) for v in value]
-        return self._number(value)
-
-    def _number(self, v):
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise ValueError(f"{self.name} must be a number, got {v!r}")
-        v = float(v)
-        if not math.isfinite(v):
-            raise ValueError(f"{self.name} must be finite, got {v}")
-        low_bad = (v <= self.lo) if self.open_lo else (v < self.lo)
-        if (self.lo is not None and low_bad) or (self.hi is not None and v > self.hi):
-            lo_b = "(" if self.open_lo else "["
-            raise ValueError(f"{self.name} = {v} is outside {lo_b}{self.lo}, {self.hi}]")
-        return v
 
 
 PARAMETERS = (
@@ -78,14 +42,6 @@ BY_NAME = {p.name: p for p in PARAMETERS}
 DEFAULTS = {p.name: p.default for p in PARAMETERS}
 
 
-def validate(values: dict, source: str = "parameters") -> dict:
+def validate(values: dict, source: str = "leg controller parameters") -> dict:
     """Defaults completed by ``values``; ValueError naming ``source`` and the bad key."""
-    out = dict(DEFAULTS)
-    for key, value in values.items():
-        if key not in BY_NAME:
-            raise ValueError(f"{source}: unknown leg controller parameter {key!r}")
-        try:
-            out[key] = BY_NAME[key].check(value)
-        except ValueError as e:
-            raise ValueError(f"{source}: {e}") from None
-    return out
+    return validate_values(PARAMETERS, values, source)

@@ -1,0 +1,143 @@
+"""`ros2 run leg_controller leg_controller --ros-args -p leg:=FL`: one leg's controller.
+
+Translates only: its own leg's joint angles (from /joint_states) and foot force ->
+LegController.step -> joint command + phase state. It answers each simulator state
+once both messages of that state (same stamp) have arrived, which is what lets the
+simulator run in lock-step. Topics: docs/interfaces.md.
+"""
+from __future__ import annotations
+
+import math
+import sys
+
+import rclpy
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import WrenchStamped
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
+
+from quadruped_description import interface, model, qos
+from quadruped_description.ros_parameters import declare
+
+from .controller import LegController
+from .params import PARAMETERS
+
+CONTROL_PERIOD_NS = 2_000_000  # h_c, used only for the very first state (no previous stamp)
+
+
+def _ns(t) -> int:
+    return t.sec * 1_000_000_000 + t.nanosec
+
+
+class LegControllerNode(Node):
+    def __init__(self, leg: str | None = None, node_name: str | None = None, **kwargs):
+        overrides = list(kwargs.pop("parameter_overrides", []))
+        if leg is not None:
+            overrides.append(Parameter("leg", value=leg))
+        super().__init__(node_name or (f"leg_controller_{leg}" if leg else "leg_controller"),
+                         parameter_overrides=overrides, **kwargs)
+        if "use_sim_time" not in self._parameter_overrides:
+            self.set_parameters([Parameter("use_sim_time", value=True)])
+        self.values = declare(self, PARAMETERS, self._on_params)
+        self.leg = interface.check_leg(self.values["leg"])
+        self.controller = LegController(self.values)
+        self._idx = None
+        self._theta = None
+        self._js_ns = self._ff_ns = None
+        self._last_ns = None
+        self._f_n = 0.0
+        self.omega_mod = 0.0
+        self.chi_mod = 0.0
+        self.pub_cmd = self.create_publisher(JointState, interface.command_topic(self.leg), qos.COMMAND)
+        self.pub_phase = self.create_publisher(JointState, interface.phase_state_topic(self.leg), qos.COMMAND)
+        self.create_subscription(JointState, "/joint_states", self._on_joint_states, qos.STATE)
+        self.create_subscription(WrenchStamped, interface.foot_force_topic(self.leg), self._on_foot, qos.STATE)
+        self.create_subscription(JointState, interface.modulation_topic(self.leg), self._on_modulation, qos.COMMAND)
+        self._cmd = JointState(name=interface.command_labels(self.leg))
+        self._phase = JointState(name=list(interface.PHASE_STATE_LABELS))
+        self.get_logger().info(f"{self.leg} leg controller ready (stance exit: {self.values['stance_exit']})")
+
+    def _on_params(self, changed: dict):
+        if "leg" in changed and changed["leg"] != self.leg:
+            self.get_logger().error("the leg of a running controller cannot change; start another node")
+            return
+        self.controller.update(changed)
+        self.values.update(changed)
+
+    def _on_joint_states(self, msg: JointState):
+        if self._idx is None:
+            try:
+                self._idx = [msg.name.index(f"{self.leg}_{j}") for j in model.JOINTS]
+            except ValueError:
+                self.get_logger().error(f"/joint_states lacks the joints of {self.leg}: {list(msg.name)}")
+                return
+        p = msg.position
+        self._theta = (p[self._idx[0]], p[self._idx[1]], p[self._idx[2]])
+        self._js_ns = _ns(msg.header.stamp)
+        self._answer()
+
+    def _on_foot(self, msg: WrenchStamped):
+        self._f_n = msg.wrench.force.z
+        self._ff_ns = _ns(msg.header.stamp)
+        self._answer()
+
+    def _on_modulation(self, msg: JointState):
+        vals = dict(zip(msg.name, msg.position))
+        om, cm = vals.get("omega_mod", 0.0), vals.get("chi_mod", 0.0)
+        if not (math.isfinite(om) and math.isfinite(cm)):
+            self.get_logger().warning(f"ignored a non-finite modulation {vals}")
+            return
+        self.omega_mod, self.chi_mod = om, cm
+
+    def _answer(self):
+        ns = self._js_ns
+        if ns is None or ns != self._ff_ns or ns == self._last_ns:
+            return
+        if self._last_ns is not None and ns < self._last_ns:
+            self.get_logger().info("sim time went back (reset): restarting from the App. D state")
+            self.controller = LegController(self.values)
+            self._last_ns = None
+        dt = (CONTROL_PERIOD_NS if self._last_ns is None else ns - self._last_ns) / 1e9
+        self._last_ns = ns
+        o = self.controller.step(dt, self._theta, self._f_n, self.omega_mod, self.chi_mod)
+        cmd = self._cmd
+        cmd.header.stamp = Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+        cmd.position = interface.pack_command(o.q_hat, o.qd_hat, o.kp, o.kd)
+        self.pub_cmd.publish(cmd)
+        ph = self._phase
+        ph.header.stamp = cmd.header.stamp
+        ph.position = [float(o.stance), o.phi, o.omega, self._f_n, o.chi,
+                       float(o.touchdown), float(o.liftoff), o.f_n_lo]
+        self.pub_phase.publish(ph)
+
+
+def _leg_from_argv(argv) -> str | None:
+    for a in argv:
+        if a.startswith("leg:="):
+            return a.split(":=", 1)[1]
+    return None
+
+
+def main(args=None):
+    argv = sys.argv if args is None else args
+    rclpy.init(args=argv)
+    node = None
+    try:
+        leg = _leg_from_argv(argv)
+        node = LegControllerNode(node_name=f"leg_controller_{leg}" if leg else None)
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except ValueError as e:
+        print(f"leg_controller: {e}", file=sys.stderr)
+        sys.exit(2)
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
