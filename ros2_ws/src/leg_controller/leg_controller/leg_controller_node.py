@@ -50,11 +50,11 @@ class LegControllerNode(Node):
         self._f_n = 0.0
         self.omega_mod = 0.0
         self.chi_mod = 0.0
-        self.pub_cmd = self.create_publisher(JointState, interface.command_topic(self.leg), qos.COMMAND)
-        self.pub_phase = self.create_publisher(JointState, interface.phase_state_topic(self.leg), qos.COMMAND)
-        self.create_subscription(JointState, "/joint_states", self._on_joint_states, qos.STATE)
-        self.create_subscription(WrenchStamped, interface.foot_force_topic(self.leg), self._on_foot, qos.STATE)
-        self.create_subscription(JointState, interface.modulation_topic(self.leg), self._on_modulation, qos.COMMAND)
+        self.pub_cmd = self.create_publisher(JointState, interface.command_topic(self.leg), qos.COMMAND, event_callbacks=qos.LEAN_PUB)
+        self.pub_phase = self.create_publisher(JointState, interface.phase_state_topic(self.leg), qos.COMMAND, event_callbacks=qos.LEAN_PUB)
+        self.create_subscription(JointState, "/joint_states", self._on_joint_states, qos.STATE, event_callbacks=qos.LEAN_SUB)
+        self.create_subscription(WrenchStamped, interface.foot_force_topic(self.leg), self._on_foot, qos.STATE, event_callbacks=qos.LEAN_SUB)
+        self.create_subscription(JointState, interface.modulation_topic(self.leg), self._on_modulation, qos.COMMAND, event_callbacks=qos.LEAN_SUB)
         self._cmd = JointState(name=interface.command_labels(self.leg))
         self._phase = JointState(name=list(interface.PHASE_STATE_LABELS))
         self.get_logger().info(f"{self.leg} leg controller ready (stance exit: {self.values['stance_exit']})")

@@ -35,6 +35,11 @@ class Param:
             if isinstance(value, str) or not all(v in self.choices for v in value):
                 raise ValueError(f"{self.name} = {value!r}: every item must be one of {', '.join(self.choices)}")
             return list(value)
+        if isinstance(self.default, list) and self.default and isinstance(self.default[0], str) \
+                and self.choices is None:
+            if isinstance(value, str) or not all(isinstance(v, str) for v in value):
+                raise ValueError(f"{self.name} must be a list of strings, got {value!r}")
+            return list(value)
         if self.choices is not None:
             if value not in self.choices:
                 raise ValueError(f"{self.name} = {value!r} is not one of {', '.join(map(str, self.choices))}")

@@ -1,12 +1,21 @@
 """QoS profiles of the project's topics (docs/interfaces.md); needs rclpy."""
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-# simulator state (/clock, /joint_states, foot forces, /odom, ...): reliable (a bag must hold every
-# message), transient-local depth 1 so that a controller started later still receives the state it
-# must answer. Subscribers that need that last state use the same profile.
-STATE = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                   durability=DurabilityPolicy.TRANSIENT_LOCAL)
-# commands, phase states, modulations, diagnostics, pushes: reliable, volatile, depth 10
-COMMAND = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
+# Every control and state topic: reliable (a bag must hold every message), volatile, and a
+# history deep enough (100 samples = 0.2 s of sim time) that a subscriber that falls behind for
+# a moment (the recorder) loses nothing. A controller started late gets the state it must answer
+# because the simulator re-publishes the current state while it waits (docs/interfaces.md).
+STATE = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                   durability=DurabilityPolicy.VOLATILE)
+COMMAND = STATE
 # /robot_description: latched
-LATCHED = STATE
+LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# High-rate topics skip rclpy's default QoS-event handlers (incompatible QoS / type warnings):
+# every handler is a waitable the executor re-adds to its wait set on every spin, which
+# measured as the largest cost of a lock-step graph (docs/benchmark.md).
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks  # noqa: E402
+
+LEAN_PUB = PublisherEventCallbacks(use_default_callbacks=False)
+LEAN_SUB = SubscriptionEventCallbacks(use_default_callbacks=False)

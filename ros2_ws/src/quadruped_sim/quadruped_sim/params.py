@@ -17,6 +17,10 @@ PARAMETERS = (
           "step (a controller registers by publishing a command)", choices=LEGS),
     Param("lockstep_timeout", 1.0, "lock-step: wall seconds to wait for a registered controller before "
           "declaring it lost, holding its last command and stepping without it", 0.0, 60.0, open_lo=True),
+    Param("republish_period", 0.5, "lock-step: while waiting, re-publish the current state every this many "
+          "wall seconds, so that a controller started later gets a state to answer", 0.01, 60.0),
+    Param("start_paused", False, "start paused (resume with the ~/pause service); lets a bring-up connect "
+          "its recorder before the first step", read_only=True),
     Param("realtime_factor", 1.0, "free mode: sim seconds per wall second", 0.0, 100.0, open_lo=True),
     Param("physics_step", 0.0005, "physics step h_p (s), App. E.1", 1e-5, 0.01, read_only=True),
     Param("control_period", 0.002, "control period h_c (s), App. E.1; a multiple of physics_step",

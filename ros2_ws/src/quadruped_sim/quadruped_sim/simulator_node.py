@@ -10,6 +10,7 @@ import math
 import sys
 
 import rclpy
+import rclpy.parameter
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
@@ -54,10 +55,13 @@ def _quat_rotate_inverse(q, v):
 class Simulator(Node):
     def __init__(self, **kwargs):
         super().__init__("simulator", **kwargs)
+        if "use_sim_time" not in self._parameter_overrides:
+            # its own /clock: logs and parameter events carry sim time like every other node's
+            self.set_parameters([rclpy.parameter.Parameter("use_sim_time", value=True)])
         self.values = validate(declare(self, PARAMETERS, self._on_params), self.get_name())
         self.world = World(world_config(self.values))
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.paused = False
+        self.paused = self.values["start_paused"]
         # lock-step bookkeeping, per leg
         self.registered: set[str] = set()
         self.lost: set[str] = set()
@@ -67,19 +71,20 @@ class Simulator(Node):
         self._wrench_until_ns = None
         self.steps_published = 0
 
-        self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS)
-        self.pub_joints = self.create_publisher(JointState, "/joint_states", STATE_QOS)
-        self.pub_feet = [self.create_publisher(WrenchStamped, interface.foot_force_topic(leg), STATE_QOS)
+        self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_joints = self.create_publisher(JointState, "/joint_states", STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_feet = [self.create_publisher(WrenchStamped, interface.foot_force_topic(leg), STATE_QOS, event_callbacks=qos.LEAN_PUB)
                          for leg in model.LEGS]
-        self.pub_odom = self.create_publisher(Odometry, "/odom", STATE_QOS)
-        self.pub_imu = self.create_publisher(Imu, "/imu", STATE_QOS)
-        self.pub_rpy = self.create_publisher(Vector3Stamped, "/trunk_rpy", STATE_QOS)
+        self.pub_odom = self.create_publisher(Odometry, "/odom", STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_imu = self.create_publisher(Imu, "/imu", STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_rpy = self.create_publisher(Vector3Stamped, "/trunk_rpy", STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", COMMAND_QOS)
         self.pub_description = self.create_publisher(String, "/robot_description", LATCHED_QOS)
         self.pub_description.publish(String(data=model.urdf()))
         for i, leg in enumerate(model.LEGS):
             self.create_subscription(JointState, interface.command_topic(leg),
-                                     lambda msg, i=i, leg=leg: self._on_command(i, leg, msg), COMMAND_QOS)
+                                     lambda msg, i=i, leg=leg: self._on_command(i, leg, msg), COMMAND_QOS,
+                                     event_callbacks=qos.LEAN_SUB)
         self.create_subscription(WrenchStamped, "/trunk_wrench", self._on_wrench, COMMAND_QOS)
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(SetBool, "~/pause", self._on_pause)
@@ -102,6 +107,7 @@ class Simulator(Node):
         self._free_timer = None
         self._configure_mode()
         self._publish_state()
+        self._stepped_at = self._published_at
         self.get_logger().info(
             f"simulator ready: mode={self.values['mode']}, h_p={self.world.config.physics_step} s, "
             f"h_c={self.world.config.control_period} s, terrain={self.values['terrain']['type']}")
@@ -188,6 +194,7 @@ class Simulator(Node):
         response.success = True
         response.message = "paused" if self.paused else "running"
         if not self.paused:
+            self._stepped_at = self._steady.now().nanoseconds
             self._try_step()
         return response
 
@@ -212,12 +219,16 @@ class Simulator(Node):
     def _step(self):
         self.world.step()
         self._publish_state()
+        self._stepped_at = self._published_at
 
     def _watchdog(self):
-        if self.paused or self.values["mode"] != "lockstep":
+        if self.values["mode"] != "lockstep":
             return
-        waited = (self._steady.now().nanoseconds - self._published_at) * 1e-9
-        if waited < self.values["lockstep_timeout"]:
+        now_ns = self._steady.now().nanoseconds
+        if (now_ns - self._published_at) * 1e-9 >= self.values["republish_period"]:
+            self._publish_state()  # same stamp again: for controllers that joined late
+        waited = (now_ns - self._stepped_at) * 1e-9
+        if self.paused or waited < self.values["lockstep_timeout"]:
             return
         now = self.world.time_ns
         late = [leg for leg in self._active() if self.answered[leg] != now]

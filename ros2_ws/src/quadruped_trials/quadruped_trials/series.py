@@ -28,3 +28,64 @@ class Series:
             raise ValueError("no samples recorded")
         return gait_metrics.summarize(a["t"], a["stance"], a["base"][:, 3], a["base"][:, 0], a["base"][:, 2],
                                       pitch=a["base"][:, 4], t_start=t_start)
+
+
+class SeriesBuilder:
+    """Assemble a Series from the graph's messages (live, or read back from a bag).
+
+    Rows are keyed by stamp; a row is complete once the four phase states, /odom and
+    /trunk_rpy of that stamp have arrived. Duplicates (a re-published state) replace.
+    """
+    LEGS = ("HL", "FL", "HR", "FR")
+    TOPICS = tuple(f"/{leg}/phase_state" for leg in LEGS) + ("/odom", "/trunk_rpy")
+
+    def __init__(self):
+        self.rows: dict[int, dict] = {}
+
+    def add(self, topic: str, msg):
+        ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        row = self.rows.setdefault(ns, {})
+        if topic == "/odom":
+            p = msg.pose.pose.position
+            row["odom"] = (p.x, p.y, p.z, msg.twist.twist.linear.x)
+        elif topic == "/trunk_rpy":
+            row["rpy"] = (msg.vector.x, msg.vector.y, msg.vector.z)
+        else:
+            leg = topic.split("/")[1]
+            row[leg] = dict(zip(msg.name, msg.position))
+
+    def series(self) -> Series:
+        s = Series()
+        for ns in sorted(self.rows):
+            row = self.rows[ns]
+            if not all(k in row for k in self.LEGS + ("odom", "rpy")):
+                continue
+            x, y, z, vx = row["odom"]
+            roll, pitch, yaw = row["rpy"]
+            s.t.append(ns * 1e-9)
+            s.stance.append([row[leg]["stance"] > 0.5 for leg in self.LEGS])
+            s.phi.append([row[leg]["phi"] for leg in self.LEGS])
+            s.f_n.append([row[leg]["f_n"] for leg in self.LEGS])
+            s.chi.append([row[leg]["chi"] for leg in self.LEGS])
+            s.base.append([x, y, z, roll, pitch, yaw, vx])
+        return s
+
+
+def series_from_bag(bag) -> Series:
+    """The Series of a recorded trial (any bag with the project's topics)."""
+    from mcap_ros2.decoder import DecoderFactory
+
+    from .bag import read_messages
+
+    factory = DecoderFactory()
+    decoders = {}
+    b = SeriesBuilder()
+    for topic, schema, _, data in read_messages(bag, set(SeriesBuilder.TOPICS)):
+        dec = decoders.get(schema.name)
+        if dec is None:
+            dec = decoders[schema.name] = factory.decoder_for("cdr", schema)
+        b.add(topic, dec(data))
+    s = b.series()
+    if not s.t:
+        raise ValueError(f"{bag}: no complete samples of {', '.join(SeriesBuilder.TOPICS)}")
+    return s

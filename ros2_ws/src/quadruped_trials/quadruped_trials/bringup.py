@@ -1,0 +1,248 @@
+"""Bring a walking trial's graph up and down (ros2 launch is not installable here).
+
+Every node is its own `ros2 run` process: simulator (started paused), four leg
+controllers, the recorder, and optionally the coordination and perturbation nodes.
+Once the recorder has subscribed to every topic, the simulator is resumed; a monitor
+node in this process follows /clock for progress and assembles the live Series. Every
+process is ended by its pid (SIGINT, then SIGKILL after a grace period), also on Ctrl-C
+or an error, and the recorder last so that the bag is finalised.
+"""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from quadruped_description.model import LEGS
+
+from .series import SeriesBuilder
+
+ROOT = Path(os.environ.get("QUADRUPED_ROOT", Path(__file__).resolve().parents[4]))
+
+
+def ros_value(v) -> str:
+    """A Python value as a `-p name:=value` literal."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (list, tuple)):
+        return "[" + ",".join(ros_value(x) for x in v) + "]"
+    return str(v)
+
+
+@dataclass
+class GraphSpec:
+    """What to start: parameter files and per-node overrides."""
+    leg_files: list
+    leg_params: dict                      # leg -> {key: value} (validated, complete)
+    sim_params: dict = field(default_factory=dict)
+    sim_file: str = str(ROOT / "config" / "sim.yaml")
+    coordination: bool = False
+    push: dict | None = None              # lateral_push parameters, or None
+    extra_nodes: list = field(default_factory=list)
+
+
+class Graph:
+    def __init__(self, spec: GraphSpec, out_dir: Path, log_dir: Path | None = None):
+        self.spec = spec
+        self.out = Path(out_dir)
+        self.log_dir = Path(log_dir or self.out / "logs")
+        self.procs: dict[str, subprocess.Popen] = {}
+        self.env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+
+    # ----------------------------------------------------------------- processes
+    def _start(self, name, package, executable, args):
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+        log = open(self.log_dir / f"{name}.log", "w")
+        p = subprocess.Popen(["ros2", "run", package, executable, "--ros-args", *args],
+                             stdout=log, stderr=subprocess.STDOUT, env=self.env, start_new_session=True)
+        self.procs[name] = p
+        return p
+
+    def start(self, bag_dir: Path):
+        s = self.spec
+        sim_args = ["--params-file", s.sim_file, "-p", "start_paused:=true"]
+        for k, v in s.sim_params.items():
+            sim_args += ["-p", f"{k}:={ros_value(v)}"]
+        self._start("simulator", "quadruped_sim", "simulator", sim_args)
+        self._start("recorder", "quadruped_trials", "recorder", ["-p", f"out:={bag_dir}"])
+        for leg in LEGS:
+            args = ["-p", f"leg:={leg}"]
+            for f in s.leg_files:
+                args += ["--params-file", str(f)]
+            for k, v in s.leg_params[leg].items():
+                args += ["-p", f"{k}:={ros_value(v)}"]
+            self._start(f"leg_controller_{leg}", "leg_controller", "leg_controller", args)
+        if s.coordination:
+            self._start("ascending_coordination", "coordination", "ascending_coordination", [])
+        if s.push:
+            self._start("lateral_push", "perturbation", "lateral_push",
+                        [a for k, v in s.push.items() for a in ("-p", f"{k}:={ros_value(v)}")])
+
+    def check_alive(self):
+        for name, p in self.procs.items():
+            if p.poll() is not None:
+                tail = (self.log_dir / f"{name}.log").read_text()[-2000:]
+                raise RuntimeError(f"{name} exited with code {p.returncode}:\n{tail}")
+
+    def stop(self, grace: float = 10.0):
+        """SIGINT every process (recorder last), SIGKILL what has not exited after ``grace`` s."""
+        order = [n for n in self.procs if n != "recorder"] + (["recorder"] if "recorder" in self.procs else [])
+        for batch in (order[:-1], order[-1:]):
+            for n in batch:
+                if self.procs[n].poll() is None:
+                    self.procs[n].send_signal(signal.SIGINT)
+            end = time.monotonic() + grace
+            for n in batch:
+                p = self.procs[n]
+                try:
+                    p.wait(max(0.1, end - time.monotonic()))
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait(5)
+
+
+class Monitor:
+    """A node in the trial process: sim time, the live Series, and the simulator's pause service."""
+
+    def __init__(self):
+        import rclpy
+        from nav_msgs.msg import Odometry
+        from geometry_msgs.msg import Vector3Stamped
+        from rosgraph_msgs.msg import Clock
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from sensor_msgs.msg import JointState
+        from diagnostic_msgs.msg import DiagnosticArray
+        from std_srvs.srv import SetBool
+
+        from quadruped_description import qos
+
+        self.rclpy = rclpy
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node("trial_monitor", context=self.context)
+        self.builder = SeriesBuilder()
+        self.sim_time = 0.0
+        deep = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        self.node.create_subscription(Clock, "/clock", self._on_clock, deep, event_callbacks=qos.LEAN_SUB)
+        for leg in LEGS:
+            topic = f"/{leg}/phase_state"
+            self.node.create_subscription(JointState, topic, lambda m, t=topic: self.builder.add(t, m), deep,
+                                          event_callbacks=qos.LEAN_SUB)
+        self.node.create_subscription(Odometry, "/odom", lambda m: self.builder.add("/odom", m), deep,
+                                      event_callbacks=qos.LEAN_SUB)
+        self.node.create_subscription(Vector3Stamped, "/trunk_rpy", lambda m: self.builder.add("/trunk_rpy", m),
+                                      deep, event_callbacks=qos.LEAN_SUB)
+        self.pause = self.node.create_client(SetBool, "/simulator/pause")
+        self.registered: set[str] = set()
+        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, deep)
+
+    def _on_diagnostics(self, msg):
+        for st in msg.status:
+            if st.name.startswith("simulator: ") and st.name.endswith(" command"):
+                leg = st.name.split()[1]
+                if any(kv.key == "registered" and kv.value == "True" for kv in st.values):
+                    self.registered.add(leg)
+
+    def _on_clock(self, msg):
+        self.sim_time = msg.clock.sec + msg.clock.nanosec * 1e-9
+
+    def spin(self, seconds: float):
+        from rclpy.executors import SingleThreadedExecutor
+        if not hasattr(self, "_ex"):
+            self._ex = SingleThreadedExecutor(context=self.context)
+            self._ex.add_node(self.node)
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self._ex.spin_once(timeout_sec=0.01)
+
+    def subscribed_by(self, node_name: str, topics) -> bool:
+        for t in topics:
+            if not any(i.node_name == node_name for i in self.node.get_subscriptions_info_by_topic(t)):
+                return False
+        return True
+
+    def publishers_on(self, topics) -> bool:
+        return all(self.node.count_publishers(t) > 0 for t in topics)
+
+    def resume(self, timeout: float = 10.0):
+        from std_srvs.srv import SetBool
+        if not self.pause.wait_for_service(timeout_sec=timeout):
+            raise RuntimeError("the simulator's pause service did not appear")
+        fut = self.pause.call_async(SetBool.Request(data=False))
+        end = time.monotonic() + timeout
+        while not fut.done():
+            if time.monotonic() > end:
+                raise RuntimeError("the simulator did not answer the resume request")
+            self.spin(0.05)
+
+    def close(self):
+        if hasattr(self, "_ex"):
+            self._ex.shutdown()
+        self.node.destroy_node()
+        self.rclpy.try_shutdown(context=self.context)
+
+
+def expected_topics(spec: GraphSpec) -> list[str]:
+    t = ["/clock", "/joint_states", "/odom", "/imu", "/trunk_rpy", "/diagnostics"]
+    for leg in LEGS:
+        t += [f"/{leg}/foot_force", f"/{leg}/joint_command", f"/{leg}/phase_state"]
+    return t
+
+
+def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, bring_up_timeout: float = 60.0,
+              stop_on_fall: bool = True):
+    """Run one trial through the graph; returns (live Series, bag dir, wall seconds of the walk)."""
+    out_dir = Path(out_dir)
+    bag_dir = out_dir / "bag"
+    graph = Graph(spec, out_dir)
+    monitor = Monitor()
+    try:
+        graph.start(bag_dir)
+        topics = expected_topics(spec)
+        end = time.monotonic() + bring_up_timeout
+        while not (monitor.publishers_on(topics) and monitor.subscribed_by("recorder", topics)):
+            graph.check_alive()
+            if time.monotonic() > end:
+                raise RuntimeError(f"the graph did not come up within {bring_up_timeout} s (logs: {graph.log_dir})")
+            monitor.spin(0.1)
+        end = time.monotonic() + bring_up_timeout
+        while not monitor.registered >= set(LEGS):
+            graph.check_alive()
+            if time.monotonic() > end:
+                missing = sorted(set(LEGS) - monitor.registered)
+                raise RuntimeError(f"leg controller(s) {', '.join(missing)} did not register with the simulator "
+                                   f"within {bring_up_timeout} s (logs: {graph.log_dir})")
+            monitor.spin(0.1)
+        monitor.resume()
+        t0 = time.monotonic()
+        last = 0.0
+        while monitor.sim_time < duration:
+            monitor.spin(0.2)
+            graph.check_alive()
+            if progress is not None:
+                progress(monitor.sim_time - last)
+                last = monitor.sim_time
+            if stop_on_fall and _fallen(monitor.builder):
+                break
+            if time.monotonic() - t0 > 60 + 20 * duration:
+                raise RuntimeError(f"the trial made no progress (sim time {monitor.sim_time:.2f} s)")
+        wall = time.monotonic() - t0
+        monitor.spin(0.5)  # the last messages
+    finally:
+        try:
+            graph.stop()
+        finally:
+            monitor.close()
+    return monitor.builder.series(), bag_dir, wall
+
+
+def _fallen(builder: SeriesBuilder) -> bool:
+    if not builder.rows:
+        return False
+    row = builder.rows[max(builder.rows)]
+    if "odom" not in row or "rpy" not in row:
+        return False
+    return row["odom"][2] < 0.08 or abs(row["rpy"][0]) > 0.8 or abs(row["rpy"][1]) > 0.8

@@ -1,0 +1,139 @@
+"""The figures of a trial (matplotlib, PNG, written next to the bag)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from leg_controller.gait_metrics import roll_extrema  # noqa: E402
+
+from .series import Series  # noqa: E402
+
+LEGS = ("HL", "FL", "HR", "FR")
+COLOURS = {"HL": "tab:orange", "FL": "tab:red", "HR": "tab:blue", "FR": "tab:cyan"}
+
+
+def _title(summary: dict) -> str:
+    b = summary["beta"]
+    return (f"T_tot = {summary['T_tot_s']:.3f} s, gamma = {summary['gamma']:.3f}, beta = "
+            + ", ".join(f"{leg} {b[leg]:.3f}" for leg in LEGS))
+
+
+def gait_diagram(series: Series, summary: dict, path, window=(None, None)):
+    """Stance bars per leg over time (like thesis Fig 4.9)."""
+    a = series.arrays()
+    t = a["t"]
+    t0 = window[0] if window[0] is not None else max(t[0], t[-1] - 2.0)
+    t1 = window[1] if window[1] is not None else t[-1]
+    m = (t >= t0) & (t <= t1)
+    fig, ax = plt.subplots(figsize=(10, 3.2))
+    for row, leg in enumerate(LEGS):
+        st = a["stance"][m, LEGS.index(leg)]
+        tt = t[m]
+        edges = np.flatnonzero(np.diff(np.r_[0, st.astype(int), 0]))
+        for s, e in zip(edges[::2], edges[1::2]):
+            ax.broken_barh([(tt[s], tt[min(e, len(tt) - 1)] - tt[s])], (row - 0.35, 0.7), color=COLOURS[leg])
+    ax.set_yticks(range(4), LEGS)
+    ax.set_ylim(-0.6, 3.6)
+    ax.invert_yaxis()
+    ax.set_xlabel("sim time (s)")
+    ax.set_ylabel("leg (bar = stance)")
+    ax.set_title("Gait diagram: " + _title(summary), fontsize=9)
+    ax.grid(axis="x", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def roll(series: Series, summary: dict, path):
+    a = series.arrays()
+    t, r = a["t"], a["base"][:, 3]
+    m = t >= summary.get("steady_start_s", 0)
+    tn, theta = roll_extrema(t[m], r[m])
+    fig, ax = plt.subplots(figsize=(10, 3.2))
+    ax.plot(t, r, lw=0.8, label="roll angle")
+    idx = np.searchsorted(t, tn)
+    ax.plot(tn, r[idx], "k.", ms=4, label="extrema Theta_n")
+    ax.set_xlabel("sim time (s)")
+    ax.set_ylabel("body roll (rad)")
+    ax.set_title(f"Body roll: amplitude Theta = {summary['roll_amplitude_rad']:.4f} rad, "
+                 f"sigma = {summary['roll_sigma']:.3f}, I_r = {summary['regularity_index']:.2f}", fontsize=9)
+    ax.legend(loc="upper right", fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def foot_forces(series: Series, summary: dict, path, last=2.0):
+    a = series.arrays()
+    t = a["t"]
+    m = t >= t[-1] - last
+    fig, axes = plt.subplots(4, 1, figsize=(10, 6.5), sharex=True)
+    for ax, leg in zip(axes, LEGS):
+        i = LEGS.index(leg)
+        ax.plot(t[m], a["f_n"][m, i], color=COLOURS[leg], lw=0.9, label="f_n")
+        ax.plot(t[m], a["chi"][m, i], "k--", lw=0.8, label="chi in use")
+        ax.set_ylabel(f"{leg} (N)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="upper right", fontsize=8, ncol=2)
+    axes[0].set_title("Foot normal force and the stance-exit threshold chi", fontsize=9)
+    axes[-1].set_xlabel("sim time (s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def phases(series: Series, summary: dict, path, last=2.0):
+    a = series.arrays()
+    t = a["t"]
+    m = t >= t[-1] - last
+    fig, ax = plt.subplots(figsize=(10, 3.2))
+    for leg in LEGS:
+        ax.plot(t[m], a["phi"][m, LEGS.index(leg)], color=COLOURS[leg], lw=0.9, label=leg)
+    ax.set_xlabel("sim time (s)")
+    ax.set_ylabel("oscillator phase phi (rad)")
+    ax.set_title("Leg controller phases (held at phi_AEP and 2 pi while waiting for a transition)", fontsize=9)
+    ax.legend(loc="upper right", fontsize=8, ncol=4)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def trunk(series: Series, summary: dict, path):
+    a = series.arrays()
+    t = a["t"]
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(10, 5), sharex=True)
+    ax1.plot(t, a["base"][:, 2], lw=0.8)
+    ax1.set_ylabel("trunk COM height (m)")
+    ax1.grid(alpha=0.3)
+    ax2.plot(t, a["base"][:, 6], lw=0.6, alpha=0.6, label="instantaneous")
+    k = max(1, int(round(summary["T_tot_s"] / 0.002))) if np.isfinite(summary["T_tot_s"]) else 1
+    if len(t) > k:
+        ax2.plot(t[k - 1:], np.convolve(a["base"][:, 6], np.ones(k) / k, mode="valid"), lw=1.2,
+                 label="mean over one cycle")
+    ax2.set_ylabel("forward speed (m/s)")
+    ax2.set_xlabel("sim time (s)")
+    ax2.legend(loc="upper right", fontsize=8)
+    ax2.grid(alpha=0.3)
+    ax1.set_title(f"Trunk: steady speed {summary['speed_mps']:.3f} m/s", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def all_figures(series: Series, summary: dict, out_dir) -> list[str]:
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    made = []
+    for name, fn in (("gait_diagram", gait_diagram), ("roll", roll), ("foot_forces", foot_forces),
+                     ("phases", phases), ("trunk", trunk)):
+        p = out / f"{name}.png"
+        fn(series, summary, p)
+        made.append(str(p))
+    return made
