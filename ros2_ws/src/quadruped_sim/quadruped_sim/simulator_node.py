@@ -168,6 +168,7 @@ class Simulator(Node):
         if leg not in self.registered:
             self.registered.add(leg)
             self.get_logger().info(f"{leg} controller registered")
+            self._publish_diagnostics()
         self.answered[leg] = ns
         self._try_step()
 
