@@ -10,15 +10,14 @@ from __future__ import annotations
 import math
 import sys
 
-import rclpy
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import WrenchStamped
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
 from quadruped_description import interface, model, qos
+from quadruped_description.node_main import run
 from quadruped_description.ros_parameters import declare
 
 from .controller import LegController
@@ -122,21 +121,8 @@ def _leg_from_argv(argv) -> str | None:
 
 def main(args=None):
     argv = sys.argv if args is None else args
-    rclpy.init(args=argv)
-    node = None
-    try:
-        leg = _leg_from_argv(argv)
-        node = LegControllerNode(node_name=f"leg_controller_{leg}" if leg else None)
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except ValueError as e:
-        print(f"leg_controller: {e}", file=sys.stderr)
-        sys.exit(2)
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    leg = _leg_from_argv(argv)
+    run(lambda: LegControllerNode(node_name=f"leg_controller_{leg}" if leg else None), "leg_controller", argv)
 
 
 if __name__ == "__main__":

@@ -10,8 +10,10 @@ from __future__ import annotations
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 
 
-def _params_files(node) -> list[str]:
-    args = list(node.context._args) if hasattr(node.context, "_args") else []
+def _params_files() -> list[str]:
+    """--params-file arguments of this process (rclpy keeps no copy of the context's arguments)."""
+    import sys
+    args = sys.argv
     return [args[i + 1] for i, a in enumerate(args[:-1]) if a == "--params-file"]
 
 
@@ -34,8 +36,8 @@ def declare(node, table, on_change=None) -> dict:
             raise ValueError(f"{node.get_name()}: {e}") from None
     unknown = sorted(set(node._parameter_overrides) - set(node._parameters))
     if unknown:
-        files = _params_files(node)
-        where = f" in {', '.join(files)}" if files else ""
+        files = _params_files()
+        where = f" in {' or '.join(files)}" if files else ""
         raise ValueError(f"{node.get_name()}: unknown parameter {unknown[0]!r}{where} "
                          f"(known: {', '.join(p.name for p in table)})")
     by_name = {p.name: p for p in table}

@@ -21,6 +21,8 @@ PARAMETERS = (
           "wall seconds, so that a controller started later gets a state to answer", 0.01, 60.0),
     Param("start_paused", False, "start paused (resume with the ~/pause service); lets a bring-up connect "
           "its recorder before the first step", read_only=True),
+    Param("stop_at", 0.0, "hold the world at this sim time (s), still answering services; 0 = run on. "
+          "A trial sets it to its duration so that every recorder sees the same end", 0.0, 1e6),
     Param("realtime_factor", 1.0, "free mode: sim seconds per wall second", 0.0, 100.0, open_lo=True),
     Param("physics_step", 0.0005, "physics step h_p (s), App. E.1", 1e-5, 0.01, read_only=True),
     Param("control_period", 0.002, "control period h_c (s), App. E.1; a multiple of physics_step",

@@ -7,7 +7,6 @@ state). Topics, QoS and semantics: docs/interfaces.md.
 from __future__ import annotations
 
 import math
-import sys
 
 import rclpy
 import rclpy.parameter
@@ -16,7 +15,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import Imu, JointState
@@ -24,6 +22,7 @@ from std_msgs.msg import String
 from std_srvs.srv import SetBool, Trigger
 
 from quadruped_description import interface, model, qos
+from quadruped_description.node_main import run
 from quadruped_description.ros_parameters import declare
 
 from .params import PARAMETERS, validate, world_config
@@ -218,6 +217,9 @@ class Simulator(Node):
             self._step()
 
     def _step(self):
+        stop = self.values["stop_at"]
+        if stop > 0 and self.world.time_ns >= round(stop * 1e9):
+            return
         self.world.step()
         self._publish_state()
         self._stepped_at = self._published_at
@@ -314,20 +316,7 @@ class Simulator(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = Simulator()
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except ValueError as e:
-        print(f"simulator: {e}", file=sys.stderr)
-        sys.exit(2)
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+    run(Simulator, "simulator", args)
 
 
 if __name__ == "__main__":

@@ -4,8 +4,9 @@ Layout as rosbag2's MCAP storage writes it (Jazzy, metadata version 9): a bag
 directory holding ``<name>_0.mcap`` and ``metadata.yaml``; MCAP profile ``ros2``,
 schemas ``pkg/msg/Type`` in ``ros2msg`` encoding (the .msg text with its dependencies),
 ``cdr`` messages, channel metadata ``offered_qos_profiles`` and ``topic_type_hash``,
-chunked and zstd-compressed. The file is opened unbuffered, so after a SIGKILL every
-chunk already written stays readable (``read_messages`` stops at the torn tail).
+chunked and zstd-compressed. Every write of the MCAP writer (a whole chunk) is flushed
+to the OS at once, so after a SIGKILL every chunk already written stays readable
+(``read_messages`` stops at the torn tail).
 """
 from __future__ import annotations
 
@@ -106,6 +107,24 @@ def stamp_of(data: bytes) -> int | None:
     return sec * 1_000_000_000 + nsec
 
 
+class _FlushedFile:
+    """A buffered file flushed after every write: whole chunks reach the OS as they are made."""
+
+    def __init__(self, path):
+        self._f = open(path, "wb")
+
+    def write(self, data) -> int:
+        n = self._f.write(data)
+        self._f.flush()
+        return n
+
+    def tell(self) -> int:
+        return self._f.tell()
+
+    def close(self):
+        self._f.close()
+
+
 class BagWriter:
     """Write one rosbag2-style MCAP bag into directory ``path`` (which must not exist or be empty)."""
 
@@ -115,7 +134,7 @@ class BagWriter:
             raise FileExistsError(f"bag directory {self.dir} exists and is not empty; refusing to overwrite it")
         self.dir.mkdir(parents=True, exist_ok=True)
         self.file_name = f"{self.dir.name}_0.mcap"
-        self._f = open(self.dir / self.file_name, "wb", buffering=0)
+        self._f = _FlushedFile(self.dir / self.file_name)
         comp = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}[compression]
         self.compression = compression
         self._w = Writer(self._f, chunk_size=chunk_size, compression=comp)

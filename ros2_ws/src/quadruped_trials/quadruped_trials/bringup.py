@@ -45,8 +45,9 @@ class GraphSpec:
 
 
 class Graph:
-    def __init__(self, spec: GraphSpec, out_dir: Path, log_dir: Path | None = None):
+    def __init__(self, spec: GraphSpec, out_dir: Path, duration: float, log_dir: Path | None = None):
         self.spec = spec
+        self.duration = duration
         self.out = Path(out_dir)
         self.log_dir = Path(log_dir or self.out / "logs")
         self.procs: dict[str, subprocess.Popen] = {}
@@ -63,7 +64,7 @@ class Graph:
 
     def start(self, bag_dir: Path):
         s = self.spec
-        sim_args = ["--params-file", s.sim_file, "-p", "start_paused:=true"]
+        sim_args = ["--params-file", s.sim_file, "-p", "start_paused:=true", "-p", f"stop_at:={self.duration}"]
         for k, v in s.sim_params.items():
             sim_args += ["-p", f"{k}:={ros_value(v)}"]
         self._start("simulator", "quadruped_sim", "simulator", sim_args)
@@ -167,11 +168,11 @@ class Monitor:
     def publishers_on(self, topics) -> bool:
         return all(self.node.count_publishers(t) > 0 for t in topics)
 
-    def resume(self, timeout: float = 10.0):
+    def set_paused(self, paused: bool, timeout: float = 10.0):
         from std_srvs.srv import SetBool
         if not self.pause.wait_for_service(timeout_sec=timeout):
             raise RuntimeError("the simulator's pause service did not appear")
-        fut = self.pause.call_async(SetBool.Request(data=False))
+        fut = self.pause.call_async(SetBool.Request(data=paused))
         end = time.monotonic() + timeout
         while not fut.done():
             if time.monotonic() > end:
@@ -197,7 +198,7 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
     """Run one trial through the graph; returns (live Series, bag dir, wall seconds of the walk)."""
     out_dir = Path(out_dir)
     bag_dir = out_dir / "bag"
-    graph = Graph(spec, out_dir)
+    graph = Graph(spec, out_dir, duration)
     monitor = Monitor()
     try:
         graph.start(bag_dir)
@@ -216,7 +217,7 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
                 raise RuntimeError(f"leg controller(s) {', '.join(missing)} did not register with the simulator "
                                    f"within {bring_up_timeout} s (logs: {graph.log_dir})")
             monitor.spin(0.1)
-        monitor.resume()
+        monitor.set_paused(False)
         t0 = time.monotonic()
         last = 0.0
         while monitor.sim_time < duration:
@@ -226,17 +227,28 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
                 progress(monitor.sim_time - last)
                 last = monitor.sim_time
             if stop_on_fall and _fallen(monitor.builder):
+                monitor.set_paused(True)   # the recorder and this monitor then hold the same messages
                 break
             if time.monotonic() - t0 > 60 + 20 * duration:
                 raise RuntimeError(f"the trial made no progress (sim time {monitor.sim_time:.2f} s)")
         wall = time.monotonic() - t0
-        monitor.spin(0.5)  # the last messages
+        # the simulator holds at `duration` (or was paused on a fall): let the last messages arrive
+        last_ns = round(duration * 1e9)
+        end = time.monotonic() + 10.0
+        while monitor.sim_time >= duration and not _complete(monitor.builder, last_ns) and time.monotonic() < end:
+            monitor.spin(0.05)
+        monitor.spin(0.5)
     finally:
         try:
             graph.stop()
         finally:
             monitor.close()
     return monitor.builder.series(), bag_dir, wall
+
+
+def _complete(builder: SeriesBuilder, ns: int) -> bool:
+    row = builder.rows.get(ns, {})
+    return all(k in row for k in SeriesBuilder.LEGS + ("odom", "rpy"))
 
 
 def _fallen(builder: SeriesBuilder) -> bool:

@@ -9,17 +9,15 @@ bag (summary, index, metadata.yaml).
 from __future__ import annotations
 
 import importlib
-import signal
 import sys
 
-import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from quadruped_description.parameters import Param
+from quadruped_description.node_main import run
 from quadruped_description.ros_parameters import declare
 
 from .bag import BagWriter, qos_yaml, schema_text, stamp_of
@@ -102,24 +100,13 @@ class Recorder(Node):
         self.bag.close()
 
 
+def _finalise(node):
+    node.close()
+    print(f"recorder: bag finalised: {node.bag.dir} ({node.bag.count} messages)", file=sys.stderr)
+
+
 def main(args=None):
-    rclpy.init(args=args)
-    node = None
-    try:
-        node = Recorder()
-        signal.signal(signal.SIGTERM, lambda *_: rclpy.try_shutdown())
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except (ValueError, FileExistsError) as e:
-        print(f"recorder: {e}", file=sys.stderr)
-        sys.exit(2)
-    finally:
-        if node is not None:
-            node.close()
-            print(f"recorder: bag finalised: {node.bag.dir} ({node.bag.count} messages)", file=sys.stderr)
-            node.destroy_node()
-        rclpy.try_shutdown()
+    run(Recorder, "recorder", args, on_exit=_finalise)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,39 @@
+"""The `main()` every node executable shares: init, spin, clean shutdown; needs rclpy."""
+from __future__ import annotations
+
+import sys
+
+
+def run(factory, name: str, args=None, on_exit=None):
+    """Create the node with ``factory()`` and spin it until SIGINT / SIGTERM.
+
+    A ValueError from the factory (bad parameter, unknown key in a config file) is printed
+    and exits with status 2 before anything runs. ``on_exit(node)`` runs before the node is
+    destroyed, on every exit path.
+    """
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = factory()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except (ValueError, FileExistsError) as e:
+        print(f"{name}: {e}", file=sys.stderr)
+        code = 2
+    except RuntimeError:
+        if rclpy.ok():
+            raise
+        # a signal shut the context down while the executor was taking a message: a clean stop
+    finally:
+        if node is not None:
+            if on_exit is not None:
+                on_exit(node)
+            node.destroy_node()
+        rclpy.try_shutdown()
+    if code:
+        sys.exit(code)

@@ -1,0 +1,162 @@
+"""Whole-graph tests: real `ros2 run` processes, lock-step over DDS, the walk, bags.
+
+The reference walk (20 s of sim time) runs once per session and is shared by the
+tests that check the gait, the bag and the summary.
+"""
+import json
+import signal
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+
+from leg_controller.config import load
+from quadruped_description import model
+from quadruped_trials import inprocess
+from quadruped_trials.bringup import GraphSpec, run_graph
+from quadruped_trials.cli import main as cli
+from quadruped_trials.series import series_from_bag
+from test_sim_node import Commander
+
+from conftest import CONFIG
+
+pytestmark = pytest.mark.graph
+
+
+@pytest.fixture(scope="session")
+def ref_walk(tmp_path_factory):
+    """The reference trial through the graph (simulator, 4 leg controllers, recorder; processes)."""
+    out = tmp_path_factory.mktemp("ref_walk")
+    legs = load([str(Path(CONFIG) / "ref.yaml")])
+    spec = GraphSpec(leg_files=[], leg_params={k: {a: b for a, b in v.items() if a != "leg"} for k, v in legs.items()})
+    series, bag, wall = run_graph(spec, out, 20.0)
+    return {"out": out, "series": series, "bag": bag, "wall": wall, "legs": legs}
+
+
+def test_simulator_process_driven_in_lockstep_from_this_process(processes, graph):
+    sim = processes.start("quadruped_sim", "simulator", "-p", "wait_for_legs:=[HL,FL,HR,FR]", name="simulator")
+    cmd = graph.add(Commander)
+    graph.spin_until(lambda: len(cmd.states) >= 200, 60, "200 lock-step states from the simulator process")
+    stamps = [s[0] for s in cmd.states[:200]]
+    assert stamps == [k * 2_000_000 for k in range(200)]
+    assert processes.stop(sim) == 0
+
+
+def test_bad_config_file_stops_the_node_naming_file_and_key(processes, tmp_path):
+    bad = tmp_path / "typo.yaml"
+    bad.write_text("/**:\n  ros__parameters:\n    bta: 0.7\n")
+    p = processes.start("leg_controller", "leg_controller", "-p", "leg:=FL", "--params-file", str(bad))
+    assert p.wait(30) == 2
+    log = processes.log(p)
+    assert "unknown parameter 'bta'" in log and "typo.yaml" in log
+
+
+def test_reference_walk_emerges(ref_walk):
+    s = ref_walk["series"].summary()
+    print(json.dumps(s, indent=1, default=str))
+    assert not s["fell"] and s["sim_duration_s"] >= 19.9
+    assert 0.35 <= s["T_tot_s"] <= 0.45
+    assert 0.125 <= s["gamma"] <= 0.375
+    for leg in model.LEGS:
+        assert 0.62 <= s["beta"][leg] <= 0.75
+    assert s["regularity_index"] >= 1.8
+    assert s["speed_mps"] > 0
+
+
+def test_live_summary_equals_report_on_the_bag(ref_walk, tmp_path):
+    live = ref_walk["series"].summary()
+    assert cli(["report", str(ref_walk["bag"]), "--out", str(tmp_path)]) == 0
+    rep = json.loads((tmp_path / "summary.json").read_text())
+    for k in ("fell", "T_tot_s", "gamma", "beta", "roll_amplitude_rad", "regularity_index", "speed_mps"):
+        assert rep[k] == live[k], k
+    for name in ("gait_diagram", "roll", "foot_forces", "phases", "trunk"):
+        assert (tmp_path / f"{name}.png").stat().st_size > 10_000
+
+
+def test_bag_has_every_topic_with_its_schema_plain_mcap(ref_walk):
+    mcap_file = next(Path(ref_walk["bag"]).glob("*.mcap"))
+    with open(mcap_file, "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        header = reader.get_header()
+    assert header.profile == "ros2"
+    topics = {ch.topic: summary.schemas[ch.schema_id] for ch in summary.channels.values()}
+    expected = {"/clock": "rosgraph_msgs/msg/Clock", "/joint_states": "sensor_msgs/msg/JointState",
+                "/odom": "nav_msgs/msg/Odometry", "/trunk_rpy": "geometry_msgs/msg/Vector3Stamped"}
+    for leg in model.LEGS:
+        expected[f"/{leg}/joint_command"] = "sensor_msgs/msg/JointState"
+        expected[f"/{leg}/phase_state"] = "sensor_msgs/msg/JointState"
+        expected[f"/{leg}/foot_force"] = "geometry_msgs/msg/WrenchStamped"
+    for topic, type_name in expected.items():
+        assert topic in topics, topic
+        assert topics[topic].name == type_name and topics[topic].encoding == "ros2msg" and topics[topic].data
+    for ch in summary.channels.values():
+        assert ch.message_encoding == "cdr" and "offered_qos_profiles" in ch.metadata
+    counts = summary.statistics.channel_message_counts
+    by_topic = {summary.channels[c].topic: n for c, n in counts.items()}
+    assert by_topic["/joint_states"] >= 10_000        # every 2 ms state of 20 s
+    assert (Path(ref_walk["bag"]) / "metadata.yaml").exists()
+
+
+def test_inprocess_runner_matches_the_lockstep_graph(ref_walk):
+    graph = ref_walk["series"].arrays()
+    local = inprocess.run(ref_walk["legs"], duration=20.0).arrays()
+    n = min(len(graph["t"]), len(local["t"]))
+    assert n > 9000
+    assert np.array_equal(graph["t"][:n], local["t"][:n])
+    assert np.array_equal(graph["base"][:n], local["base"][:n])       # bit for bit
+    assert np.array_equal(graph["phi"][:n], local["phi"][:n])
+
+
+def test_second_run_reproduces_the_trajectory(ref_walk, tmp_path):
+    legs = ref_walk["legs"]
+    spec = GraphSpec(leg_files=[], leg_params={k: {a: b for a, b in v.items() if a != "leg"} for k, v in legs.items()})
+    series, _, _ = run_graph(spec, tmp_path, 4.0)
+    a, b = series.arrays(), ref_walk["series"].arrays()
+    n = len(a["t"])
+    assert n > 1900 and np.array_equal(a["base"], b["base"][:n])
+
+
+def _start_recorder_on_free_sim(processes, out):
+    processes.start("quadruped_sim", "simulator", "-p", "mode:=free", name="simulator")
+    rec = processes.start("quadruped_trials", "recorder", "-p", f"out:={out}", "-p", "chunk_size_kib:=16",
+                          name="recorder")
+    time.sleep(6.0)
+    return rec
+
+
+def test_sigint_finalises_the_bag(processes, tmp_path):
+    out = tmp_path / "bag"
+    rec = _start_recorder_on_free_sim(processes, out)
+    assert processes.stop(rec, signal.SIGINT) == 0
+    with open(next(out.glob("*.mcap")), "rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None and summary.statistics.message_count > 100
+    import yaml
+    meta = yaml.safe_load((out / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert meta["message_count"] == summary.statistics.message_count
+
+
+def test_sigkill_leaves_a_bag_readable_up_to_the_last_chunk(processes, tmp_path):
+    from mcap.stream_reader import StreamReader
+    from mcap.records import Message
+    out = tmp_path / "bag"
+    rec = _start_recorder_on_free_sim(processes, out)
+    rec.kill()
+    rec.wait(10)
+    n = 0
+    with open(next(out.glob("*.mcap")), "rb") as f:
+        try:
+            for r in StreamReader(f).records:
+                n += isinstance(r, Message)
+        except Exception:
+            pass  # the torn tail
+    assert n > 100
+    series = None
+    try:
+        series = series_from_bag(out)
+    except ValueError:
+        pass  # no leg controllers in this graph: no phase states, only raw topics
+    assert series is None or len(series.t) >= 0

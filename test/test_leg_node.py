@@ -1,0 +1,50 @@
+"""The leg controller node in-process: parameters, and one leg answering the simulator."""
+import pytest
+from rclpy.parameter import Parameter
+
+from leg_controller.leg_controller_node import LegControllerNode
+from quadruped_sim.simulator_node import Simulator
+
+
+def test_declares_table_4_3_with_descriptions(graph):
+    node = graph.add(LegControllerNode, leg="FL")
+    assert node.get_parameter("T_sw").value == 0.15
+    desc = node.describe_parameter("beta")
+    assert "duty ratio" in desc.description and desc.floating_point_range
+
+
+@pytest.mark.parametrize("name,value,reason", [("beta", 1.5, "beta"), ("T_sw", -0.1, "T_sw"),
+                                               ("stance_exit", "magic", "stance_exit"), ("kp_stance", [1.0], "kp_stance")])
+def test_bad_parameters_are_refused_with_the_reason(graph, name, value, reason):
+    node = graph.add(LegControllerNode, leg="HL")
+    before = node.get_parameter(name).value
+    result = node.set_parameters([Parameter(name, value=value)])[0]
+    assert not result.successful and reason in result.reason
+    assert node.get_parameter(name).value == before
+
+
+def test_good_parameter_reaches_the_controller(graph):
+    node = graph.add(LegControllerNode, leg="HL")
+    assert node.set_parameters([Parameter("chi", value=12.5)])[0].successful
+    assert node.controller.p["chi"] == 12.5
+
+
+def test_unknown_key_in_a_config_file_fails_naming_the_key(graph, tmp_path):
+    import rclpy
+    bad = tmp_path / "legs.yaml"
+    bad.write_text("/**:\n  ros__parameters:\n    chii: 3.0\n")
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, args=["x", "--ros-args", "--params-file", str(bad)])
+    try:
+        with pytest.raises(ValueError, match=r"unknown parameter 'chii'"):
+            LegControllerNode(leg="HL", context=ctx)
+    finally:
+        rclpy.try_shutdown(context=ctx)
+
+
+def test_one_leg_answers_every_state(graph):
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["HL"])])
+    leg = graph.add(LegControllerNode, leg="HL")
+    graph.spin_until(lambda: sim.world.time >= 0.2, 60, "0.2 s of lock-step")
+    assert sim.registered == {"HL"} and not sim.rejected["HL"]
+    assert leg._last_ns == sim.world.time_ns or leg._last_ns == sim.world.time_ns - 2_000_000

@@ -1,0 +1,142 @@
+"""The simulator node in-process: topics, lock-step, rejected commands, determinism."""
+import math
+
+import numpy as np
+import pytest
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+
+from quadruped_description import interface, model, qos
+from quadruped_description.kinematics import inverse
+from quadruped_sim.simulator_node import Simulator
+
+STAND, _ = inverse((0.0, 0.18), (0.0, 0.0))
+
+
+class Commander(Node):
+    """Answers every simulator state for the given legs with a scripted command (like a leg controller)."""
+
+    def __init__(self, legs=model.LEGS, script=None, **kw):
+        super().__init__("commander", **kw)
+        self.legs = legs
+        self.script = script or (lambda k, leg: (STAND, (0, 0, 0), (40, 20, 10), (0.56, 0.4, 0.28)))
+        self.pubs = {leg: self.create_publisher(JointState, interface.command_topic(leg), qos.COMMAND)
+                     for leg in legs}
+        self.states = []
+        self.answered = set()
+        self.create_subscription(JointState, "/joint_states", self.on_state, qos.STATE)
+
+    def on_state(self, msg):
+        ns = msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
+        if ns in self.answered:
+            return
+        self.answered.add(ns)
+        self.states.append((ns, list(msg.position)))
+        k = len(self.states) - 1
+        for leg in self.legs:
+            self.send(leg, msg.header.stamp, *self.script(k, leg))
+
+    def send(self, leg, stamp, q, qd, kp, kd, labels=None, values=None):
+        m = JointState()
+        m.header.stamp = stamp
+        m.name = labels if labels is not None else interface.command_labels(leg)
+        m.position = values if values is not None else interface.pack_command(q, qd, kp, kd)
+        self.pubs[leg].publish(m)
+
+
+def test_publishes_state_topics(graph):
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("mode", value="free")])
+    probe = graph.add(Node, "probe")
+    got = {}
+    for topic, T in (("/clock", Clock), ("/joint_states", JointState), ("/odom", Odometry),
+                     ("/FL/foot_force", WrenchStamped)):
+        probe.create_subscription(T, topic, lambda m, t=topic: got.setdefault(t, m), qos.STATE)
+    graph.spin_until(lambda: len(got) == 4, 20, "the state topics")
+    assert list(got["/joint_states"].name) == list(model.JOINT_NAMES)
+    assert got["/odom"].pose.pose.position.z == pytest.approx(0.195, abs=0.01)
+    assert got["/FL/foot_force"].wrench.force.z >= 0.0
+    assert sim.world.time > 0  # free mode steps on its own
+
+
+def test_lockstep_advances_one_period_per_answer(graph):
+    sim = graph.add(Simulator)
+    cmd = graph.add(Commander)
+    graph.spin_until(lambda: len(cmd.states) >= 50, 30, "50 lock-step states")
+    stamps = [s[0] for s in cmd.states[:50]]
+    assert stamps == [k * 2_000_000 for k in range(50)]
+    # standing under stiff PD: the robot stays up
+    assert sim.world.state().base_position[2] > 0.17
+
+
+def test_lockstep_waits_for_every_registered_leg(graph):
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["FL"]),
+                                                    Parameter("lockstep_timeout", value=30.0)])
+    cmd = graph.add(Commander, legs=("FL", "HR"))
+    graph.spin_until(lambda: len(cmd.states) >= 10, 30, "10 states")
+    # HR stops answering: the simulator must not advance past the state HR has not answered
+    cmd.legs = ("FL",)
+    t_before = sim.world.time_ns
+    graph.spin_for(1.0)
+    assert sim.world.time_ns <= t_before + 2_000_000
+    assert "HR" in sim.registered and not sim.lost
+
+
+def test_lost_controller_is_reported_and_skipped(graph):
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["FL"]),
+                                                    Parameter("lockstep_timeout", value=0.3)])
+    cmd = graph.add(Commander, legs=("FL", "HR"))
+    graph.spin_until(lambda: len(cmd.states) >= 10, 30, "10 states")
+    cmd.legs = ("FL",)
+    graph.spin_until(lambda: "HR" in sim.lost, 10, "HR declared lost")
+    n = len(cmd.states)
+    graph.spin_until(lambda: len(cmd.states) >= n + 20, 10, "stepping without HR")
+    cmd.legs = ("FL", "HR")
+    graph.spin_until(lambda: "HR" not in sim.lost, 10, "HR back")
+
+
+@pytest.mark.parametrize("labels,values,kind", [
+    (None, [math.nan] + [0.0] * 14, "invalid"),
+    (None, [0.0] * 14, "invalid"),
+    (["FL_hip/position"] * 15, [0.0] * 15, "invalid"),
+    ([f"FL_toe/{i}" for i in interface.COMMAND_INTERFACES] * 3, [0.0] * 15, "invalid"),
+])
+def test_bad_command_is_rejected_and_previous_stays(graph, labels, values, kind):
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["FL"])])
+    cmd = graph.add(Commander, legs=("FL",))
+    graph.spin_until(lambda: len(cmd.states) >= 5, 30, "5 states")
+    cmd.legs = ()
+    before = (sim.world.q_hat.copy(), sim.world.kp.copy())
+    stamp = cmd.get_clock().now().to_msg()
+    stamp.sec, stamp.nanosec = divmod(sim.world.time_ns, 10**9)
+    cmd.send("FL", stamp, None, None, None, None,
+             labels=labels if labels is not None else interface.command_labels("FL"), values=values)
+    graph.spin_until(lambda: sim.rejected["FL"], 10, "the rejection")
+    assert kind in sim.rejected["FL"]
+    assert sim.last_reason["FL"]
+    assert np.array_equal(sim.world.q_hat, before[0]) and np.array_equal(sim.world.kp, before[1])
+
+
+def _lockstep_run(n, ctx_graph):
+    rng = np.random.default_rng(7)
+    seq = [STAND + rng.normal(0, 0.08, 3) for _ in range(n + 5)]
+    ctx_graph.add(Simulator)
+    cmd = ctx_graph.add(Commander, script=lambda k, leg: (seq[k], (0, 0, 0), (40, 20, 10), (0.56, 0.4, 0.28)))
+    ctx_graph.spin_until(lambda: len(cmd.states) >= n, 60, f"{n} states")
+    return np.array([s[1] for s in cmd.states[:n]])
+
+
+def test_two_lockstep_runs_are_bit_identical():
+    from conftest import Graph
+    runs = []
+    for _ in range(2):
+        g = Graph()
+        try:
+            runs.append(_lockstep_run(300, g))
+        finally:
+            g.close()
+    assert np.array_equal(runs[0], runs[1])
+    assert not np.array_equal(runs[0][0], runs[0][-1])   # it did move
