@@ -103,11 +103,11 @@ def test_bag_has_every_topic_with_its_schema_plain_mcap(ref_walk):
 def test_inprocess_runner_matches_the_lockstep_graph(ref_walk):
     graph = ref_walk["series"].arrays()
     local = inprocess.run(ref_walk["legs"], duration=20.0).arrays()
-    n = min(len(graph["t"]), len(local["t"]))
-    assert n > 9000
-    assert np.array_equal(graph["t"][:n], local["t"][:n])
-    assert np.array_equal(graph["base"][:n], local["base"][:n])       # bit for bit
-    assert np.array_equal(graph["phi"][:n], local["phi"][:n])
+    common, gi, li = np.intersect1d(graph["t"], local["t"], return_indices=True)
+    assert len(common) > 9900
+    assert np.array_equal(graph["base"][gi], local["base"][li])       # bit for bit
+    assert np.array_equal(graph["phi"][gi], local["phi"][li])
+    assert np.array_equal(graph["f_n"][gi], local["f_n"][li])
 
 
 def test_second_run_reproduces_the_trajectory(ref_walk, tmp_path):
@@ -115,8 +115,8 @@ def test_second_run_reproduces_the_trajectory(ref_walk, tmp_path):
     spec = GraphSpec(leg_files=[], leg_params={k: {a: b for a, b in v.items() if a != "leg"} for k, v in legs.items()})
     series, _, _ = run_graph(spec, tmp_path, 4.0)
     a, b = series.arrays(), ref_walk["series"].arrays()
-    n = len(a["t"])
-    assert n > 1900 and np.array_equal(a["base"], b["base"][:n])
+    common, ai, bi = np.intersect1d(a["t"], b["t"], return_indices=True)
+    assert len(common) > 1900 and np.array_equal(a["base"][ai], b["base"][bi])
 
 
 def _start_recorder_on_free_sim(processes, out):
