@@ -12,6 +12,7 @@ import sys
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import WrenchStamped
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
@@ -24,6 +25,7 @@ from .controller import LegController
 from .params import PARAMETERS
 
 CONTROL_PERIOD_NS = 2_000_000  # h_c, used only for the very first state (no previous stamp)
+MODULATION_TIMEOUT = 0.5       # wall s without the modulation of the previous period: coordination is gone
 
 
 def _ns(t) -> int:
@@ -49,6 +51,10 @@ class LegControllerNode(Node):
         self._f_n = 0.0
         self.omega_mod = 0.0
         self.chi_mod = 0.0
+        self._mod_ns = None          # stamp of the last modulation (None: no coordination running)
+        self._deferred_since = None  # steady ns since an answer waits for the modulation
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.1, self._check_modulation, clock=self._steady)
         self.pub_cmd = self.create_publisher(JointState, interface.command_topic(self.leg), qos.COMMAND, event_callbacks=qos.LEAN_PUB)
         self.pub_phase = self.create_publisher(JointState, interface.phase_state_topic(self.leg), qos.COMMAND, event_callbacks=qos.LEAN_PUB)
         self.create_subscription(JointState, "/joint_states", self._on_joint_states, qos.STATE, event_callbacks=qos.LEAN_SUB)
@@ -88,12 +94,32 @@ class LegControllerNode(Node):
         if not (math.isfinite(om) and math.isfinite(cm)):
             self.get_logger().warning(f"ignored a non-finite modulation {vals}")
             return
+        if self._mod_ns is None:
+            self.get_logger().info("coordination is modulating this leg; answers now wait for it")
         self.omega_mod, self.chi_mod = om, cm
+        self._mod_ns = _ns(msg.header.stamp)
+        self._answer()
+
+    def _check_modulation(self):
+        if self._deferred_since is None:
+            return
+        if (self._steady.now().nanoseconds - self._deferred_since) * 1e-9 > MODULATION_TIMEOUT:
+            self.get_logger().warning("no modulation for the last period: coordination stopped; inputs back to zero")
+            self.omega_mod = self.chi_mod = 0.0
+            self._mod_ns = None
+            self._deferred_since = None
+            self._answer()
 
     def _answer(self):
         ns = self._js_ns
         if ns is None or ns != self._ff_ns or ns == self._last_ns:
             return
+        if self._mod_ns is not None and self._last_ns is not None and self._mod_ns < self._last_ns <= ns:
+            # lock-step with coordination: use the modulation computed from the previous period
+            if self._deferred_since is None:
+                self._deferred_since = self._steady.now().nanoseconds
+            return
+        self._deferred_since = None
         if self._last_ns is not None and ns < self._last_ns:
             self.get_logger().info("sim time went back (reset): restarting from the App. D state")
             self.controller = LegController(self.values)

@@ -8,9 +8,11 @@
 * ``{type: lateral_step, height: H}``               a long block under both right legs
 * ``{type: slope, angle_deg: A}``                   uphill (A > 0) or downhill (A < 0) from ``start_x``
 
-Lengths in metres, x forward from the robot's start. The blocks' x positions
-(``start_x``, ``length``) have defaults that put them in the path of the intended
-leg a few strides after start-up; they can be overridden in the dict.
+Lengths in metres, x forward from the robot's start. The single-leg steps appear at sim
+time ``at_time`` (default 5 s, in steady walking) just ahead of that leg's foot, ``length``
+long, so that this foot lands on it at its next touchdown and the other right leg, 0.23 m
+away, does not meet it (the thesis does not say how its blocks were placed). The lateral
+step and the slopes start at ``start_x`` (default 0.6 m, reached after about 3 s).
 """
 from __future__ import annotations
 
@@ -21,15 +23,12 @@ import pybullet as pb
 TYPES = ("flat", "hind_step", "fore_step", "lateral_step", "slope")
 # defaults (m): where each block starts along x and how long it is
 _DEFAULTS = {
-    # between the hind and the fore feet at start (hips at x = -0.092 / +0.138 from the COM):
-    # the foreleg never reaches it, the right hind leg steps on it once.
-    "hind_step": {"start_x": 0.02, "length": 0.08},
-    # ahead of the forelegs; the right hind leg would meet it too, so it is short and the trial
-    # stops after the foreleg has crossed it (see the experiment).
-    "fore_step": {"start_x": 0.30, "length": 0.08},
-    "lateral_step": {"start_x": 0.30, "length": 20.0},
-    "slope": {"start_x": 0.40, "length": 20.0},
+    "hind_step": {"at_time": 5.0, "gap": 0.02, "length": 0.10},
+    "fore_step": {"at_time": 5.0, "gap": 0.02, "length": 0.10},
+    "lateral_step": {"start_x": 0.6, "length": 20.0},
+    "slope": {"start_x": 0.6, "length": 20.0},
 }
+STEP_LEG = {"hind_step": "HR", "fore_step": "FR"}
 
 
 class Terrain:
@@ -66,6 +65,12 @@ def validate(spec: dict) -> dict:
     return out
 
 
+def right_block(client, x0: float, length: float, height: float, friction: float):
+    """A block on the right side only: y from -0.25 m to -0.01 m (the right feet are at y = -0.06 m)."""
+    if height > 0:
+        _box(client, (length / 2, 0.12, height / 2), (x0 + length / 2, -0.13, height / 2), friction)
+
+
 def _box(client, half, pos, friction, pitch=0.0):
     col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=client)
     vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=(0.6, 0.55, 0.45, 1),
@@ -83,11 +88,8 @@ def build_terrain(client: int, spec: dict, friction: float) -> Terrain:
     plane = pb.createMultiBody(0, col, physicsClientId=client)
     pb.changeDynamics(plane, -1, lateralFriction=friction, physicsClientId=client)
     t = spec["type"]
-    if t in ("hind_step", "fore_step", "lateral_step"):
-        h, x0, length = float(spec["height"]), float(spec["start_x"]), float(spec["length"])
-        if h > 0:
-            # right side only: y from -0.25 m to -0.01 m (the right feet are at y = -0.06 m)
-            _box(client, (length / 2, 0.12, h / 2), (x0 + length / 2, -0.13, h / 2), friction)
+    if t == "lateral_step":
+        right_block(client, float(spec["start_x"]), float(spec["length"]), float(spec["height"]), friction)
     elif t == "slope":
         a = math.radians(float(spec["angle_deg"]))
         x0, length, thick = float(spec["start_x"]), float(spec["length"]), 0.5

@@ -19,7 +19,7 @@ from quadruped_description import model
 from quadruped_description.kinematics import inverse  # the one IK (App. C.3)
 
 
-from .terrain import build_terrain
+from .terrain import STEP_LEG, build_terrain, right_block
 
 
 @dataclass
@@ -103,6 +103,10 @@ class World:
         self.steps = 0
         self._push_force = np.zeros(3)
         self._push_until = -1.0
+        spec = self.ground.spec
+        self._block = (spec["at_time"], model.LEGS.index(STEP_LEG[spec["type"]]), spec) \
+            if spec["type"] in STEP_LEG else None
+        self.block_x = None
         self.reset()
 
     @property
@@ -159,9 +163,20 @@ class World:
         self._push_until = self.time + duration
 
     # ---------------------------------------------------------------- stepping
+    def _place_block(self):
+        """The single-leg step of Sec 5.5 appears just ahead of its leg's foot (terrain.py)."""
+        t_at, leg, spec = self._block
+        if self.block_x is not None or self.time < t_at:
+            return
+        foot = pb.getLinkState(self.robot, self.sensor_index[leg], physicsClientId=self.client)[0]
+        self.block_x = foot[0] + spec["gap"]
+        right_block(self.client, self.block_x, spec["length"], float(spec["height"]), self.config.friction)
+
     def step(self):
         """Advance one control period: Eq 4.12 at every physics step from the held command."""
         c = self.client
+        if self._block is not None:
+            self._place_block()
         lim = self.config.torque_limit
         for _ in range(self._substeps):
             js = pb.getJointStates(self.robot, self.joint_index, physicsClientId=c)

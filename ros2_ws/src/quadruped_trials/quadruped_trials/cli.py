@@ -177,6 +177,18 @@ def cmd_bag_info(a):
     return 0
 
 
+def cmd_experiment(a):
+    from .experiments import run
+
+    try:
+        run(a.name, Path(a.out), quick=a.quick, workers=a.jobs)
+    except ValueError as e:
+        print(f"quadruped experiment: {e}", file=sys.stderr)
+        return 2
+    print(f"results: {Path(a.out) / a.name}.csv, .md, .png")
+    return 0
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="quadruped", description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -198,6 +210,12 @@ def main(argv=None):
     bi = bsub.add_parser("info", help="topics, types, counts, duration")
     bi.add_argument("bag")
     bi.set_defaults(fn=cmd_bag_info)
+    e = sub.add_parser("experiment", help="reproduce a thesis figure or table (in-process runner, parallel)")
+    e.add_argument("name", help="fig5_4, table5_2, fig4_7, fig4_8, fig4_10, fig4_15")
+    e.add_argument("--quick", action="store_true", help="coarse version (a few minutes)")
+    e.add_argument("--out", default=str(ROOT / "results"), help="where to write NAME.csv/.md/.png")
+    e.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")
+    e.set_defaults(fn=cmd_experiment)
     a = p.parse_args(argv)
     return a.fn(a)
 

@@ -46,7 +46,9 @@ def run(leg_params: dict, world_config: WorldConfig | None = None, duration: flo
             series.chi.append([o.chi for o in outs])
             series.base.append([bp[0], bp[1], bp[2], roll, pitch, yaw, state.base_linear_velocity[0]])
             series.joints.append(list(state.position))
-            if stop_on_fall and (bp[2] < 0.08 or abs(roll) > 0.8 or abs(pitch) > 0.8):
+            ground = world.ground.height_at(bp[0])
+            series.ground.append(ground)
+            if stop_on_fall and (bp[2] - ground < 0.08 or abs(roll) > 0.8 or abs(pitch) > 0.8):
                 break
             if coordination is not None:
                 mods = coordination.update(dict(zip(LEGS, outs)))

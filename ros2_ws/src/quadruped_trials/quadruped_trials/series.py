@@ -18,6 +18,7 @@ class Series:
     chi: list = field(default_factory=list)        # 4 thresholds in use (N)
     base: list = field(default_factory=list)       # x, y, z, roll, pitch, yaw, vx
     joints: list = field(default_factory=list)     # 12 joint angles
+    ground: list = field(default_factory=list)     # ground height under the trunk (in-process runner only)
 
     def arrays(self) -> dict:
         return {k: np.asarray(v) for k, v in self.__dict__.items()}
@@ -27,7 +28,8 @@ class Series:
         if len(a["t"]) == 0:
             raise ValueError("no samples recorded")
         return gait_metrics.summarize(a["t"], a["stance"], a["base"][:, 3], a["base"][:, 0], a["base"][:, 2],
-                                      pitch=a["base"][:, 4], t_start=t_start)
+                                      pitch=a["base"][:, 4], t_start=t_start,
+                                      ground_z=a["ground"] if len(a["ground"]) == len(a["t"]) else None)
 
 
 class SeriesBuilder:

@@ -1,0 +1,82 @@
+"""`ros2 run coordination ascending_coordination`: Eq 5.2-5.4 on a live graph.
+
+Translates only: the four phase states of a control period -> AscendingCoordination ->
+the forelegs' /<LEG>/modulation, stamped with that period. The forelegs' controllers then
+wait for it before answering the next state (lock-step stays deterministic); when this
+node stops they fall back to zero modulation (docs/interfaces.md).
+"""
+from __future__ import annotations
+
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
+
+from quadruped_description import interface, qos
+from quadruped_description.model import LEGS
+from quadruped_description.node_main import run
+from quadruped_description.parameters import Param
+from quadruped_description.ros_parameters import declare
+
+from .ascending import PAIRS, AscendingCoordination
+
+PARAMETERS = (
+    Param("chi_ampl", 15.0, "maximum chi modulation chi_ampl (N), Table 5.1", 0.0, 100.0),
+    Param("lambda", 1.0, "gain lambda of the omega modulation, Eq 5.4, Table 5.1", 0.0, 10.0),
+    Param("phi_s_fraction", 0.55, "Phi_s / phi^_AEP, Table 5.1", 0.0, 1.0),
+    Param("T_sw", 0.15, "the leg controllers' T^_sw (s), for omega^ of Eq 5.4", 0.0, 2.0, open_lo=True),
+    Param("beta", 0.75, "the leg controllers' beta^, for phi^_AEP", 0.0, 0.99, open_lo=True),
+    Param("chi", 10.0, "the forelegs' chi^ (N), Eq 5.4", 0.0, 100.0),
+)
+
+
+class _State:
+    __slots__ = ("stance", "phi", "liftoff", "touchdown", "f_n_lo")
+
+    def __init__(self, d):
+        self.stance, self.phi = d["stance"] > 0.5, d["phi"]
+        self.liftoff, self.touchdown, self.f_n_lo = d["liftoff"] > 0.5, d["touchdown"] > 0.5, d["f_n_lo"]
+
+
+class CoordinationNode(Node):
+    def __init__(self, **kwargs):
+        super().__init__("ascending_coordination", **kwargs)
+        if "use_sim_time" not in self._parameter_overrides:
+            self.set_parameters([Parameter("use_sim_time", value=True)])
+        v = declare(self, PARAMETERS, lambda _: self._rebuild())
+        self._rebuild(v)
+        self.pending: dict[int, dict] = {}
+        self.pubs = {fore: self.create_publisher(JointState, interface.modulation_topic(fore), qos.COMMAND,
+                                                 event_callbacks=qos.LEAN_PUB) for _, fore in PAIRS}
+        for leg in LEGS:
+            self.create_subscription(JointState, interface.phase_state_topic(leg),
+                                     lambda m, leg=leg: self._on_phase(leg, m), qos.COMMAND,
+                                     event_callbacks=qos.LEAN_SUB)
+        self.get_logger().info("ascending coordination running (Eq 5.2-5.4)")
+
+    def _rebuild(self, v=None):
+        v = v or {p.name: self.get_parameter(p.name).value for p in PARAMETERS}
+        self.core = AscendingCoordination(v["T_sw"], v["beta"], v["chi"], v["chi_ampl"], v["lambda"],
+                                          v["phi_s_fraction"])
+
+    def _on_phase(self, leg: str, msg: JointState):
+        ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        row = self.pending.setdefault(ns, {})
+        row[leg] = _State(dict(zip(msg.name, msg.position)))
+        if len(row) < len(LEGS):
+            return
+        del self.pending[ns]
+        for old in [k for k in self.pending if k < ns]:
+            del self.pending[old]
+        out = self.core.update(row)
+        for _, fore in PAIRS:
+            m = JointState(name=list(interface.MODULATION_LABELS), position=list(out[fore]))
+            m.header.stamp = msg.header.stamp
+            self.pubs[fore].publish(m)
+
+
+def main(args=None):
+    run(CoordinationNode, "ascending_coordination", args)
+
+
+if __name__ == "__main__":
+    main()

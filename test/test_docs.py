@@ -1,0 +1,20 @@
+"""The interface doc lists every declared parameter and every topic the graph uses."""
+from pathlib import Path
+
+from leg_controller.params import PARAMETERS as LEG
+from quadruped_sim.params import PARAMETERS as SIM
+from quadruped_trials.recorder_node import PARAMETERS as REC
+
+DOC = (Path(__file__).parent.parent / "docs" / "interfaces.md").read_text()
+
+
+def test_every_parameter_is_documented():
+    for p in LEG + SIM + REC:
+        assert f"`{p.name}`" in DOC, p.name
+
+
+def test_every_topic_is_documented():
+    for t in ("/clock", "/joint_states", "/odom", "/imu", "/trunk_rpy", "/diagnostics", "/robot_description",
+              "/<LEG>/foot_force", "/<LEG>/joint_command", "/<LEG>/phase_state", "/<LEG>/modulation",
+              "/trunk_wrench"):
+        assert f"`{t}`" in DOC, t
