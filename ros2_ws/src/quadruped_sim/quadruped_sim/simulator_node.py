@@ -6,6 +6,7 @@ state). Topics, QoS and semantics: docs/interfaces.md.
 """
 from __future__ import annotations
 
+import collections
 import math
 
 import rclpy
@@ -67,8 +68,8 @@ class Simulator(Node):
         self.answered = {leg: -1 for leg in model.LEGS}
         self.rejected = {leg: {} for leg in model.LEGS}   # reason kind -> count
         self.last_reason = {leg: "" for leg in model.LEGS}
-        self._wrench_until_ns = None
         self.steps_published = 0
+        self.round_trips = collections.deque(maxlen=200_000)   # wall s from a state to its last answer
 
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_joints = self.create_publisher(JointState, "/joint_states", STATE_QOS, event_callbacks=qos.LEAN_PUB)
@@ -210,6 +211,7 @@ class Simulator(Node):
             return
         now = self.world.time_ns
         if all(self.answered[leg] == now for leg in active):
+            self.round_trips.append((self._steady.now().nanoseconds - self._published_at) * 1e-9)
             self._step()
 
     def _free_step(self):
@@ -311,6 +313,11 @@ class Simulator(Node):
         self.pub_diag.publish(arr)
 
     def destroy_node(self):
+        if self.round_trips:
+            rt = sorted(self.round_trips)
+            p = lambda q: rt[min(len(rt) - 1, int(q * len(rt)))] * 1e3  # noqa: E731
+            self.get_logger().info(f"lock-step round trip (state -> every answer) over {len(rt)} steps: "
+                                   f"p50 {p(0.5):.3f} ms, p99 {p(0.99):.3f} ms")
         self.world.close()
         return super().destroy_node()
 

@@ -258,3 +258,65 @@ def _fallen(builder: SeriesBuilder) -> bool:
     if "odom" not in row or "rpy" not in row:
         return False
     return row["odom"][2] < 0.08 or abs(row["rpy"][0]) > 0.8 or abs(row["rpy"][1]) > 0.8
+
+
+def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
+    """The same graph with every node in this process on one SingleThreadedExecutor (the ROS 2
+    component-container habit). Returns (live Series, bag dir, wall seconds, round trips)."""
+    import yaml
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.parameter import Parameter
+
+    from coordination.coordination_node import CoordinationNode
+    from leg_controller.leg_controller_node import LegControllerNode
+    from quadruped_sim.simulator_node import Simulator
+
+    from .recorder_node import Recorder
+
+    out_dir = Path(out_dir)
+    bag_dir = out_dir / "bag"
+    monitor = Monitor()
+    ctx = monitor.context
+    sim_values = yaml.safe_load(Path(spec.sim_file).read_text())["simulator"]["ros__parameters"]
+    sim_values.update(spec.sim_params, stop_at=duration, start_paused=True)
+    nodes = []
+    ex = SingleThreadedExecutor(context=ctx)
+    try:
+        nodes.append(Simulator(context=ctx, parameter_overrides=[Parameter(k, value=v) for k, v in sim_values.items()]))
+        nodes.append(Recorder(context=ctx, parameter_overrides=[Parameter("out", value=str(bag_dir))]))
+        for leg in LEGS:
+            nodes.append(LegControllerNode(leg=leg, context=ctx, parameter_overrides=[
+                Parameter(k, value=v) for k, v in spec.leg_params[leg].items()]))
+        if spec.coordination:
+            nodes.append(CoordinationNode(context=ctx))
+        for n in nodes + [monitor.node]:
+            ex.add_node(n)
+        monitor._ex = ex
+        sim, rec = nodes[0], nodes[1]
+        topics = expected_topics(spec)
+        end = time.monotonic() + 30
+        while not topics_ready(rec, topics):
+            if time.monotonic() > end:
+                raise RuntimeError("composed graph: the recorder did not subscribe to every topic")
+            ex.spin_once(timeout_sec=0.05)
+        monitor.set_paused(False)
+        t0 = time.monotonic()
+        while sim.world.time < duration - 1e-9:
+            ex.spin_once(timeout_sec=0.5)
+            if time.monotonic() - t0 > 60 + 20 * duration:
+                raise RuntimeError("composed graph made no progress")
+        wall = time.monotonic() - t0
+        monitor.spin(0.5)
+        return monitor.builder.series(), bag_dir, wall, list(sim.round_trips)
+    finally:
+        for n in nodes:
+            if isinstance(n, Recorder):
+                n.close()
+            ex.remove_node(n)
+            n.destroy_node()
+        monitor.close()
+
+
+def topics_ready(recorder, topics) -> bool:
+    recorder._discover()
+    return set(topics) <= recorder.recording()

@@ -93,7 +93,7 @@ def cmd_trial(a):
     from tqdm import tqdm
 
     from . import figures
-    from .bringup import GraphSpec, run_graph
+    from .bringup import GraphSpec, run_composed, run_graph
 
     try:
         files, legs, sim_sets, config = resolve(a.pattern, a.config, a.set)
@@ -111,8 +111,12 @@ def cmd_trial(a):
     with tqdm(total=a.duration, unit="sim s", bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s "
               "[{elapsed}<{remaining}]", mininterval=0.5 if sys.stderr.isatty() else 10.0) as bar:
         try:
-            series, bag_dir, wall = run_graph(spec, out, a.duration, progress=lambda d: bar.update(
-                min(d, a.duration - bar.n)))
+            if a.composed:
+                series, bag_dir, wall, _ = run_composed(spec, out, a.duration)
+                bar.update(a.duration)
+            else:
+                series, bag_dir, wall = run_graph(spec, out, a.duration, progress=lambda d: bar.update(
+                    min(d, a.duration - bar.n)))
         except KeyboardInterrupt:
             print("\ninterrupted: every process stopped; the bag was finalised", file=sys.stderr)
             return 130
@@ -189,6 +193,12 @@ def cmd_experiment(a):
     return 0
 
 
+def cmd_bench(a):
+    from .bench import main as bench
+    bench(a.out, a.seconds)
+    return 0
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(prog="quadruped", description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -200,6 +210,8 @@ def main(argv=None):
     t.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override: KEY (all legs), LEG.KEY (one leg) or sim.KEY (simulator)")
     t.add_argument("--coordination", action="store_true", help="also run the ascending coordination node")
+    t.add_argument("--composed", action="store_true",
+                   help="every node in this one process on one executor (faster) instead of a process per node")
     t.set_defaults(fn=cmd_trial)
     r = sub.add_parser("report", help="recompute summary.json and the figures from a bag")
     r.add_argument("bag")
@@ -216,6 +228,10 @@ def main(argv=None):
     e.add_argument("--out", default=str(ROOT / "results"), help="where to write NAME.csv/.md/.png")
     e.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")
     e.set_defaults(fn=cmd_experiment)
+    bn = sub.add_parser("bench", help="real-time factors of the graph and its limits, side by side")
+    bn.add_argument("--out", default="bench.json", help="JSON output (default bench.json)")
+    bn.add_argument("--seconds", type=float, default=5.0, help="sim seconds per measurement")
+    bn.set_defaults(fn=cmd_bench)
     a = p.parse_args(argv)
     return a.fn(a)
 
