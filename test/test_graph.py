@@ -160,3 +160,39 @@ def test_sigkill_leaves_a_bag_readable_up_to_the_last_chunk(processes, tmp_path)
     except ValueError:
         pass  # no leg controllers in this graph: no phase states, only raw topics
     assert series is None or len(series.t) >= 0
+
+
+def test_killed_leg_controller_is_detected_held_and_replaced(processes, graph):
+    """SIGKILL one leg controller mid-walk: the simulator notices within lockstep_timeout, reports it
+    on /diagnostics, keeps stepping without it, and resumes lock-step when a new one starts."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rosgraph_msgs.msg import Clock
+
+    from quadruped_description import qos
+
+    ref = str(Path(CONFIG) / "ref.yaml")
+    processes.start("quadruped_sim", "simulator", "-p", "lockstep_timeout:=0.5", name="simulator")
+    legs = {leg: processes.start("leg_controller", "leg_controller", "-p", f"leg:={leg}", "--params-file", ref,
+                                 name=f"leg_{leg}") for leg in model.LEGS}
+    probe = graph.add(Commander, legs=())
+    status, clock = {}, [0.0]
+
+    def on_diag(msg):
+        for st in msg.status:
+            status[st.name] = ({kv.key: kv.value for kv in st.values}, st.level, st.message)
+
+    probe.create_subscription(DiagnosticArray, "/diagnostics", on_diag, qos.COMMAND)
+    probe.create_subscription(Clock, "/clock", lambda m: clock.__setitem__(0, m.clock.sec + m.clock.nanosec * 1e-9),
+                              qos.STATE)
+    graph.spin_until(lambda: clock[0] >= 2.0, 120, "2 s of walking")
+    legs["FL"].kill()
+    killed_at = time.monotonic()
+    graph.spin_until(lambda: status.get("simulator: FL command", ({}, 0, ""))[0].get("lost") == "True", 30,
+                     "FL reported lost")
+    assert time.monotonic() - killed_at < 0.5 + 1.5          # timeout + diagnostics latency
+    assert status["simulator: FL command"][1] in (2, b"\x02")   # DiagnosticStatus.ERROR
+    t_lost = clock[0]
+    graph.spin_until(lambda: clock[0] >= t_lost + 0.5, 60, "stepping on without FL")
+    processes.start("leg_controller", "leg_controller", "-p", "leg:=FL", "--params-file", ref, name="leg_FL_new")
+    graph.spin_until(lambda: status.get("simulator: FL command", ({}, 0, ""))[0].get("lost") == "False", 60,
+                     "FL back in lock-step")
