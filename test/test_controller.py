@@ -127,3 +127,26 @@ def test_reference_config_is_table_4_3():
     for leg in cfg.values():
         assert leg["T_sw"] == 0.15 and leg["beta"] == 0.75 and leg["chi"] == 10.0
         assert leg["kp_stance"] == [40, 20, 10] and leg["kd_swing"] == [0.40, 0.28, 0.20]
+
+
+@pytest.mark.parametrize("steps", [30, 60, 120, 170])
+def test_take_over_is_bumpless(steps):
+    """A second controller taking over from the first's phase state and last command continues
+    with nearly the same commands. Criterion: setpoint within 1 degree and 1 rad/s of what the old
+    controller would have sent (measured: <= 0.013 rad, <= 0.6 rad/s, late in swing where the rest
+    of the swing is a re-fitted cycloid; a 1 degree step at swing gains is a 0.17 N m torque step)."""
+    from quadruped_description.kinematics import inverse
+    a = LegController({**DEFAULTS, "leg": "HL"})
+    theta = THETA0
+    outs = []
+    for k in range(steps):
+        f_n = 15.0 if k < 100 else 0.0        # loaded, then unloaded: lift-off and swing
+        outs.append(a.step(0.002, theta, f_n))
+    last = outs[-1]
+    b = LegController({**DEFAULTS, "leg": "HL"})
+    b.take_over(last.stance, last.phi, last.q_hat, last.qd_hat, last.f_n_lo)
+    f_n = 15.0 if steps < 100 else 0.0
+    na, nb = a.step(0.002, theta, f_n), b.step(0.002, theta, f_n)
+    assert na.stance == nb.stance
+    assert max(abs(x - y) for x, y in zip(na.q_hat, nb.q_hat)) < math.radians(1.0)
+    assert max(abs(x - y) for x, y in zip(na.qd_hat, nb.qd_hat)) < 1.0     # rad/s

@@ -196,3 +196,39 @@ def test_killed_leg_controller_is_detected_held_and_replaced(processes, graph):
     processes.start("leg_controller", "leg_controller", "-p", "leg:=FL", "--params-file", ref, name="leg_FL_new")
     graph.spin_until(lambda: status.get("simulator: FL command", ({}, 0, ""))[0].get("lost") == "False", 60,
                      "FL back in lock-step")
+
+
+def test_swap_controllers_mid_walk_is_bumpless(tmp_path):
+    """Swap FL at t = 5 s and all four at t = 10 s of a 20 s lock-step trial (standby controllers
+    with the same parameters): no fall, walk gait before, between and after."""
+    from leg_controller import gait_metrics as gm
+    from quadruped_trials.bringup import ros_value
+    from quadruped_trials.swap import Switcher
+
+    legs = load([str(Path(CONFIG) / "ref.yaml")])
+    params = {k: {a: b for a, b in v.items() if a not in ("leg", "autostart")} for k, v in legs.items()}
+    extra = []
+    for leg in model.LEGS:
+        args = ["-p", f"leg:={leg}", "-p", "autostart:=false", "-r", f"__node:=leg_controller_{leg}_b"]
+        for k, v in params[leg].items():
+            args += ["-p", f"{k}:={ros_value(v)}"]
+        extra.append((f"leg_controller_{leg}_b", "leg_controller", "leg_controller", args))
+    spec = GraphSpec(leg_files=[], leg_params=params, extra_nodes=extra)
+    plan = [(5.0, [("leg_controller_FL", "leg_controller_FL_b")]),
+            (10.0, [("leg_controller_FL_b", "leg_controller_FL")]
+             + [(f"leg_controller_{leg}", f"leg_controller_{leg}_b") for leg in ("HL", "HR", "FR")])]
+    done = []
+
+    def on_tick(monitor):
+        if len(done) < len(plan) and monitor.sim_time >= plan[len(done)][0]:
+            ok, msg = Switcher(monitor.node, monitor.spin).switch(plan[len(done)][1])
+            done.append((monitor.sim_time, ok, msg))
+
+    series, _, _ = run_graph(spec, tmp_path, 20.0, on_tick=on_tick)
+    assert [d[1] for d in done] == [True, True], done
+    a = series.arrays()
+    assert not series.summary()["fell"] and a["t"][-1] >= 19.9
+    for lo, hi in ((3.0, done[0][0]), (done[0][0] + 1.0, done[1][0]), (done[1][0] + 1.0, 20.0)):
+        m = (a["t"] >= lo) & (a["t"] < hi)
+        g = gm.phase_difference(a["t"][m], a["stance"][m, 0], a["stance"][m, 1])
+        assert len(g) >= 3 and 0.125 <= g.mean() <= 0.375, (lo, hi, g)

@@ -36,6 +36,16 @@ class Output:
     f_n_lo: float
 
 
+class _Offset:
+    """A swing trajectory started part-way, at phase phi0 (take-over)."""
+
+    def __init__(self, traj, phi0: float):
+        self.traj, self.phi0 = traj, phi0
+
+    def sample(self, phi, phi_dot, dt):
+        return self.traj.sample(phi - self.phi0, phi_dot, dt)
+
+
 def _reachable(r):
     """Project a foot target onto the leg's workspace (the IK is undefined outside it)."""
     L = math.hypot(r[0], r[1])
@@ -98,6 +108,32 @@ class LegController:
     def _stance(self, r_td):
         p = self.p
         return StanceTrajectory(r_td, self.osc.phi_aep, p["L_str"], p["H"], p["a_td"], p["a_m"], p["a_d"], p["kappa"])
+
+    def take_over(self, stance: bool, phi: float, q_cmd, qd_cmd, f_n_lo: float = 0.0):
+        """Continue a leg another controller was driving (bumpless swap).
+
+        stance / phi: the old controller's last phase state; q_cmd / qd_cmd: its last joint
+        command, from which the commanded foot position and velocity are recovered (FK).
+        The trajectory resumes from there, over what is left of the current phase.
+        """
+        p, osc = self.p, self.osc
+        r = forward(q_cmd)
+        eps = 1e-6
+        r2 = forward([q + eps * qd for q, qd in zip(q_cmd, qd_cmd)])
+        v = ((r2[0] - r[0]) / eps, (r2[1] - r[1]) / eps)
+        self.r_cmd, self.v_cmd = r, v
+        self.startup_omega_mod = 0.0
+        self.f_n_lo = f_n_lo
+        osc.stance = bool(stance)
+        if osc.stance:
+            osc.phi = min(max(phi, osc.phi_aep), 2 * math.pi)
+            self.traj = StanceTrajectory(r, osc.phi_aep, p["L_str"], p["H"], p["a_td"], p["a_m"], p["a_d"],
+                                         p["kappa"], phi_t0=osc.phi - osc.phi_aep)
+        else:
+            osc.phi = min(max(phi, 0.0), osc.phi_aep * (1 - 1e-6))
+            # from the commanded point and velocity to the AEP over the rest of the swing; the toe
+            # clearance is already in the current height, so no second bump (h_tc = 0)
+            self.traj = _Offset(SwingTrajectory(r, v, self.r_aep, osc.phi_aep - osc.phi, p["a1"], 0.0), osc.phi)
 
     def _stance_exit(self, f_n: float, chi: float) -> bool:
         if self.exit_rule == "phase":

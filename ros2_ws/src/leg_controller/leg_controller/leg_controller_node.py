@@ -4,6 +4,12 @@ Translates only: its own leg's joint angles (from /joint_states) and foot force 
 LegController.step -> joint command + phase state. It answers each simulator state
 once both messages of that state (same stamp) have arrived, which is what lets the
 simulator run in lock-step. Topics: docs/interfaces.md.
+
+A lifecycle node (configure / activate / deactivate). Only an active controller
+commands its leg. An inactive one keeps listening, to its leg's state and to the
+commands and phase states of whichever controller is active, so that when it is
+activated (quadruped swap) it takes over from the live state, bumpless. With
+`autostart` (the default) it configures and activates itself at start-up.
 """
 from __future__ import annotations
 
@@ -13,7 +19,7 @@ import sys
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import WrenchStamped
 from rclpy.clock import Clock, ClockType
-from rclpy.node import Node
+from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
@@ -32,7 +38,7 @@ def _ns(t) -> int:
     return t.sec * 1_000_000_000 + t.nanosec
 
 
-class LegControllerNode(Node):
+class LegControllerNode(LifecycleNode):
     def __init__(self, leg: str | None = None, node_name: str | None = None, **kwargs):
         overrides = list(kwargs.pop("parameter_overrides", []))
         if leg is not None:
@@ -62,7 +68,57 @@ class LegControllerNode(Node):
         self.create_subscription(JointState, interface.modulation_topic(self.leg), self._on_modulation, qos.COMMAND, event_callbacks=qos.LEAN_SUB)
         self._cmd = JointState(name=interface.command_labels(self.leg))
         self._phase = JointState(name=list(interface.PHASE_STATE_LABELS))
-        self.get_logger().info(f"{self.leg} leg controller ready (stance exit: {self.values['stance_exit']})")
+        # what the active controller of this leg (another node, while this one is inactive) last sent
+        self.active = False
+        self._seen_cmd = self._seen_phase = None
+        self.create_subscription(JointState, interface.command_topic(self.leg), self._on_other_command, qos.COMMAND,
+                                 event_callbacks=qos.LEAN_SUB)
+        self.create_subscription(JointState, interface.phase_state_topic(self.leg), self._on_other_phase,
+                                 qos.COMMAND, event_callbacks=qos.LEAN_SUB)
+        if self.values["autostart"]:
+            self.trigger_configure()
+            self.trigger_activate()
+        self.get_logger().info(f"{self.leg} leg controller ready (stance exit: {self.values['stance_exit']}, "
+                               f"{'active' if self.active else 'inactive: waiting to be activated'})")
+
+    # ---------------------------------------------------------------- lifecycle
+    def on_configure(self, state) -> TransitionCallbackReturn:
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_activate(self, state) -> TransitionCallbackReturn:
+        if self._seen_cmd is not None and self._seen_phase is not None:
+            ph = self._seen_phase
+            q, qd = self._seen_cmd[1], self._seen_cmd[2]
+            self.controller.take_over(ph["stance"] > 0.5, ph["phi"], q, qd, ph["f_n_lo"])
+            self.get_logger().info(f"taking over {self.leg} in {'stance' if ph['stance'] > 0.5 else 'swing'} "
+                                   f"at phi = {ph['phi']:.3f}")
+        self.active = True
+        if self._seen_cmd is not None and self._seen_cmd[0] == self._js_ns:
+            self._last_ns = self._js_ns        # the old controller already answered this state
+        self._answer()
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_deactivate(self, state) -> TransitionCallbackReturn:
+        self.active = False
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_cleanup(self, state) -> TransitionCallbackReturn:
+        self.controller = LegController(self.values)
+        self._seen_cmd = self._seen_phase = None
+        return TransitionCallbackReturn.SUCCESS
+
+    def _on_other_command(self, msg: JointState):
+        if self.active:
+            return
+        try:
+            q, qd, _, _, _ = interface.unpack_command(self.leg, msg.name, msg.position)
+        except interface.CommandError:
+            return
+        self._seen_cmd = (_ns(msg.header.stamp), q, qd)
+
+    def _on_other_phase(self, msg: JointState):
+        if not self.active:
+            self._seen_phase = dict(zip(msg.name, msg.position))
 
     def _on_params(self, changed: dict):
         if "leg" in changed and changed["leg"] != self.leg:
@@ -113,6 +169,9 @@ class LegControllerNode(Node):
     def _answer(self):
         ns = self._js_ns
         if ns is None or ns != self._ff_ns or ns == self._last_ns:
+            return
+        if not self.active:
+            self._last_ns = ns        # keep the clock, so that dt is one period when activated
             return
         if self._mod_ns is not None and self._last_ns is not None and self._mod_ns < self._last_ns <= ns:
             # lock-step with coordination: use the modulation computed from the previous period

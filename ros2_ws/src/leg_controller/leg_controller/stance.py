@@ -11,7 +11,9 @@ import math
 
 class StanceTrajectory:
     def __init__(self, r_td, phi_aep: float, L_str: float, H: float,
-                 a_td: float = 0.1, a_m: float = 0.2, a_d: float = 0.7, kappa: float = 0.01):
+                 a_td: float = 0.1, a_m: float = 0.2, a_d: float = 0.7, kappa: float = 0.01, phi_t0: float = 0.0):
+        """phi_t0 > 0 starts the profile part-way (a controller taking over mid-stance): r_td is
+        then the position at phi~ = phi_t0 and the rest of the nu_y profile recovers H^ from it."""
         self.r = [float(r_td[0]), float(r_td[1])]
         self.phi_aep = phi_aep
         st = 2.0 * math.pi - phi_aep                                      # C.20
@@ -32,7 +34,11 @@ class StanceTrajectory:
         # profile integrates exactly to dy even when phi_n is outside its nominal range.
         k = (kappa - 1.0) / self.log_kappa                                # 0.215 for kappa = 0.01
         area = 0.5 * self.phi_m + (self.phi_d - self.phi_m) + k * (st - self.phi_d)
-        self.b_y = dy / area
+        if phi_t0 > 0.0:   # what is left of the profile after phi_t0 (numerically; take-over only)
+            self.b_y = 1.0
+            grid = [phi_t0 + (st - phi_t0) * (i + 0.5) / 2000 for i in range(2000)]
+            area = sum(self.nu(p)[1] for p in grid) * (st - phi_t0) / 2000 if phi_t0 < st else 0.0
+        self.b_y = dy / area if area > 0 else 0.0
 
     def nu(self, phi_t: float):
         """d r_st / d phi at phi~ = phi - phi^_AEP (C.29, C.33)."""

@@ -78,6 +78,8 @@ class Graph:
             self._start(f"leg_controller_{leg}", "leg_controller", "leg_controller", args)
         if s.coordination:
             self._start("ascending_coordination", "coordination", "ascending_coordination", [])
+        for name, package, executable, args in s.extra_nodes:
+            self._start(name, package, executable, args)
         if s.push:
             self._start("lateral_push", "perturbation", "lateral_push",
                         [a for k, v in s.push.items() for a in ("-p", f"{k}:={ros_value(v)}")])
@@ -194,7 +196,7 @@ def expected_topics(spec: GraphSpec) -> list[str]:
 
 
 def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, bring_up_timeout: float = 60.0,
-              stop_on_fall: bool = True):
+              stop_on_fall: bool = True, on_tick=None):
     """Run one trial through the graph; returns (live Series, bag dir, wall seconds of the walk)."""
     out_dir = Path(out_dir)
     bag_dir = out_dir / "bag"
@@ -223,6 +225,8 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
         while monitor.sim_time < duration:
             monitor.spin(0.2)
             graph.check_alive()
+            if on_tick is not None:
+                on_tick(monitor)
             if progress is not None:
                 progress(monitor.sim_time - last)
                 last = monitor.sim_time

@@ -193,6 +193,33 @@ def cmd_experiment(a):
     return 0
 
 
+def cmd_swap(a):
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
+    from .swap import Switcher
+
+    pairs = []
+    for item in a.pairs:
+        if ":" not in item:
+            print(f"quadruped swap: {item!r}: expected OLD:NEW node names", file=sys.stderr)
+            return 2
+        pairs.append(tuple(item.split(":", 1)))
+    rclpy.init()
+    node = rclpy.create_node("quadruped_swap")
+    ex = SingleThreadedExecutor()
+    ex.add_node(node)
+    try:
+        ok, msg = Switcher(node, lambda s: ex.spin_once(timeout_sec=s)).switch(pairs)
+    except RuntimeError as e:
+        ok, msg = False, str(e)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    print(msg, file=sys.stdout if ok else sys.stderr)
+    return 0 if ok else 1
+
+
 def cmd_bench(a):
     from .bench import main as bench
     bench(a.out, a.seconds)
@@ -228,6 +255,9 @@ def main(argv=None):
     e.add_argument("--out", default=str(ROOT / "results"), help="where to write NAME.csv/.md/.png")
     e.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")
     e.set_defaults(fn=cmd_experiment)
+    sw = sub.add_parser("swap", help="swap leg controllers on a live graph (strict, bumpless)")
+    sw.add_argument("pairs", nargs="+", metavar="OLD:NEW", help="e.g. leg_controller_FL:leg_controller_FL_b")
+    sw.set_defaults(fn=cmd_swap)
     bn = sub.add_parser("bench", help="real-time factors of the graph and its limits, side by side")
     bn.add_argument("--out", default="bench.json", help="JSON output (default bench.json)")
     bn.add_argument("--seconds", type=float, default=5.0, help="sim seconds per measurement")

@@ -1,0 +1,71 @@
+"""Swap leg controllers on a live graph, like ros2_control's switch_controller (strict).
+
+Every old controller is deactivated, then every new one configured (if needed) and
+activated, as one step; if any new one fails to activate, the new ones already
+activated are deactivated again and the old ones re-activated, so the old stay in
+charge. In lock-step no sim time passes while the simulator waits for the newcomer,
+which takes over from the live state (LegControllerNode.on_activate).
+"""
+from __future__ import annotations
+
+import time
+
+from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.srv import ChangeState, GetState
+
+
+class Switcher:
+    def __init__(self, node, spin):
+        """node: an rclpy node to make the service calls from; spin(seconds): spins its executor."""
+        self.node, self.spin = node, spin
+        self._clients = {}
+
+    def _call(self, name, srv, request, timeout):
+        key = (name, srv.__name__)
+        if key not in self._clients:
+            suffix = "change_state" if srv is ChangeState else "get_state"
+            self._clients[key] = self.node.create_client(srv, f"/{name}/{suffix}")
+        cli = self._clients[key]
+        end = time.monotonic() + timeout
+        while not cli.service_is_ready():
+            if time.monotonic() > end:
+                raise RuntimeError(f"{name}: no lifecycle service (is the node running?)")
+            self.spin(0.02)
+        fut = cli.call_async(request)
+        while not fut.done():
+            if time.monotonic() > end:
+                raise RuntimeError(f"{name}: lifecycle call timed out")
+            self.spin(0.005)
+        return fut.result()
+
+    def state(self, name, timeout=5.0) -> str:
+        return self._call(name, GetState, GetState.Request(), timeout).current_state.label
+
+    def transition(self, name, tid, timeout=5.0) -> bool:
+        return bool(self._call(name, ChangeState, ChangeState.Request(transition=Transition(id=tid)), timeout).success)
+
+    def switch(self, pairs, timeout=5.0):
+        """pairs: [(old node name, new node name)]. Returns (ok, message)."""
+        for old, new in pairs:
+            if self.state(old, timeout) != "active":
+                return False, f"{old} is not active: nothing to swap out"
+            if self.state(new, timeout) not in ("unconfigured", "inactive"):
+                return False, f"{new} is {self.state(new, timeout)}, expected unconfigured or inactive"
+        for old, _ in pairs:
+            self.transition(old, Transition.TRANSITION_DEACTIVATE, timeout)
+        activated = []
+        for old, new in pairs:
+            if self.state(new, timeout) == "unconfigured" and not self.transition(
+                    new, Transition.TRANSITION_CONFIGURE, timeout):
+                return self._roll_back(pairs, activated, timeout, f"{new} failed to configure")
+            if not self.transition(new, Transition.TRANSITION_ACTIVATE, timeout):
+                return self._roll_back(pairs, activated, timeout, f"{new} failed to activate")
+            activated.append(new)
+        return True, "switched " + ", ".join(f"{o} -> {n}" for o, n in pairs)
+
+    def _roll_back(self, pairs, activated, timeout, why):
+        for new in activated:
+            self.transition(new, Transition.TRANSITION_DEACTIVATE, timeout)
+        for old, _ in pairs:
+            self.transition(old, Transition.TRANSITION_ACTIVATE, timeout)
+        return False, why + "; the old controllers stay in charge"
