@@ -53,6 +53,14 @@ def test_bad_config_file_stops_the_node_naming_file_and_key(processes, tmp_path)
     assert "unknown parameter 'bta'" in log and "typo.yaml" in log
 
 
+def test_malformed_config_file_stops_the_node_naming_the_file(processes, tmp_path):
+    bad = tmp_path / "broken.yaml"
+    bad.write_text("/**: [unclosed\n")
+    p = processes.start("leg_controller", "leg_controller", "-p", "leg:=FL", "--params-file", str(bad))
+    assert p.wait(30) != 0
+    assert "broken.yaml" in processes.log(p)
+
+
 def test_reference_walk_emerges(ref_walk):
     s = ref_walk["series"].summary()
     print(json.dumps(s, indent=1, default=str))

@@ -103,19 +103,30 @@ def test_lost_controller_is_reported_and_skipped(graph):
     (None, [0.0] * 14, "invalid"),
     (["FL_hip/position"] * 15, [0.0] * 15, "invalid"),
     ([f"FL_toe/{i}" for i in interface.COMMAND_INTERFACES] * 3, [0.0] * 15, "invalid"),
+    (interface.command_labels("HR"), [0.0] * 15, "invalid"),                           # another leg's command
+    (None, [0.0, 0.0, 5e4] + [0.0] * 12, "invalid"),                                   # absurd stiffness
+    (None, [0.0, math.inf] + [0.0] * 13, "invalid"),
+    ("stale", None, "stale stamp"),
+    ("future", None, "future stamp"),
 ])
 def test_bad_command_is_rejected_and_previous_stays(graph, labels, values, kind):
-    sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["FL"])])
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["FL"]),
+                                                    Parameter("lockstep_timeout", value=30.0)])
     cmd = graph.add(Commander, legs=("FL",))
     graph.spin_until(lambda: len(cmd.states) >= 5, 30, "5 states")
     cmd.legs = ()
     before = (sim.world.q_hat.copy(), sim.world.kp.copy())
     stamp = cmd.get_clock().now().to_msg()
-    stamp.sec, stamp.nanosec = divmod(sim.world.time_ns, 10**9)
-    cmd.send("FL", stamp, None, None, None, None,
-             labels=labels if labels is not None else interface.command_labels("FL"), values=values)
-    graph.spin_until(lambda: sim.rejected["FL"], 10, "the rejection")
-    assert kind in sim.rejected["FL"]
+    special = labels if isinstance(labels, str) else None
+    ns = sim.world.time_ns + {"stale": -2_000_000, "future": 2_000_000}.get(special, 0)
+    stamp.sec, stamp.nanosec = divmod(ns, 10**9)
+    if special:
+        labels, values = None, interface.pack_command((0.1, 0.2, 0.3), (0, 0, 0), (1, 1, 1), (0, 0, 0))
+    for _ in range(2):   # counted every time, reported once
+        cmd.send("FL", stamp, None, None, None, None,
+                 labels=labels if labels is not None else interface.command_labels("FL"), values=values)
+    graph.spin_until(lambda: sum(sim.rejected["FL"].values()) >= 2, 10, "the rejections")
+    assert sim.rejected["FL"] == {kind: 2}
     assert sim.last_reason["FL"]
     assert np.array_equal(sim.world.q_hat, before[0]) and np.array_equal(sim.world.kp, before[1])
 
