@@ -115,6 +115,7 @@ def test_bad_command_is_rejected_and_previous_stays(graph, labels, values, kind)
     cmd = graph.add(Commander, legs=("FL",))
     graph.spin_until(lambda: len(cmd.states) >= 5, 30, "5 states")
     cmd.legs = ()
+    graph.spin_for(0.3)          # the last answer lands; the simulator then holds, waiting for FL
     before = (sim.world.q_hat.copy(), sim.world.kp.copy())
     stamp = cmd.get_clock().now().to_msg()
     special = labels if isinstance(labels, str) else None
