@@ -135,7 +135,6 @@ def test_take_over_is_bumpless(steps):
     with nearly the same commands. Criterion: setpoint within 1 degree and 1 rad/s of what the old
     controller would have sent (measured: <= 0.013 rad, <= 0.6 rad/s, late in swing where the rest
     of the swing is a re-fitted cycloid; a 1 degree step at swing gains is a 0.17 N m torque step)."""
-    from quadruped_description.kinematics import inverse
     a = LegController({**DEFAULTS, "leg": "HL"})
     theta = THETA0
     outs = []

@@ -8,12 +8,11 @@ node stops they fall back to zero modulation (docs/interfaces.md).
 from __future__ import annotations
 
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
 from quadruped_description import interface, qos
 from quadruped_description.model import LEGS
-from quadruped_description.node_main import run
+from quadruped_description.node_main import default_sim_time, run
 from quadruped_description.parameters import Param
 from quadruped_description.ros_parameters import declare
 
@@ -40,8 +39,7 @@ class _State:
 class CoordinationNode(Node):
     def __init__(self, **kwargs):
         super().__init__("ascending_coordination", **kwargs)
-        if "use_sim_time" not in self._parameter_overrides:
-            self.set_parameters([Parameter("use_sim_time", value=True)])
+        default_sim_time(self)
         v = declare(self, PARAMETERS, lambda _: self._rebuild())
         self._rebuild(v)
         self.pending: dict[int, dict] = {}

@@ -24,7 +24,7 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
 from quadruped_description import interface, model, qos
-from quadruped_description.node_main import run
+from quadruped_description.node_main import default_sim_time, run
 from quadruped_description.ros_parameters import declare
 
 from .controller import LegController
@@ -45,8 +45,7 @@ class LegControllerNode(LifecycleNode):
             overrides.append(Parameter("leg", value=leg))
         super().__init__(node_name or (f"leg_controller_{leg}" if leg else "leg_controller"),
                          parameter_overrides=overrides, **kwargs)
-        if "use_sim_time" not in self._parameter_overrides:
-            self.set_parameters([Parameter("use_sim_time", value=True)])
+        default_sim_time(self)
         self.values = declare(self, PARAMETERS, self._on_params)
         self.leg = interface.check_leg(self.values["leg"])
         self.controller = LegController(self.values)
@@ -71,15 +70,24 @@ class LegControllerNode(LifecycleNode):
         # what the active controller of this leg (another node, while this one is inactive) last sent
         self.active = False
         self._seen_cmd = self._seen_phase = None
-        self.create_subscription(JointState, interface.command_topic(self.leg), self._on_other_command, qos.COMMAND,
-                                 event_callbacks=qos.LEAN_SUB)
-        self.create_subscription(JointState, interface.phase_state_topic(self.leg), self._on_other_phase,
-                                 qos.COMMAND, event_callbacks=qos.LEAN_SUB)
+        self._tracking = []
+        self._track(True)
         if self.values["autostart"]:
             self.trigger_configure()
             self.trigger_activate()
         self.get_logger().info(f"{self.leg} leg controller ready (stance exit: {self.values['stance_exit']}, "
                                f"{'active' if self.active else 'inactive: waiting to be activated'})")
+
+    def _track(self, on: bool):
+        """While inactive, follow the active controller of this leg (its commands and phase states);
+        an active controller drops these subscriptions (they would echo its own messages)."""
+        for sub in self._tracking:
+            self.destroy_subscription(sub)
+        self._tracking = [] if not on else [
+            self.create_subscription(JointState, interface.command_topic(self.leg), self._on_other_command,
+                                     qos.COMMAND, event_callbacks=qos.LEAN_SUB),
+            self.create_subscription(JointState, interface.phase_state_topic(self.leg), self._on_other_phase,
+                                     qos.COMMAND, event_callbacks=qos.LEAN_SUB)]
 
     # ---------------------------------------------------------------- lifecycle
     def on_configure(self, state) -> TransitionCallbackReturn:
@@ -93,6 +101,7 @@ class LegControllerNode(LifecycleNode):
             self.get_logger().info(f"taking over {self.leg} in {'stance' if ph['stance'] > 0.5 else 'swing'} "
                                    f"at phi = {ph['phi']:.3f}")
         self.active = True
+        self._track(False)
         if self._seen_cmd is not None and self._seen_cmd[0] == self._js_ns:
             self._last_ns = self._js_ns        # the old controller already answered this state
         self._answer()
@@ -100,6 +109,8 @@ class LegControllerNode(LifecycleNode):
 
     def on_deactivate(self, state) -> TransitionCallbackReturn:
         self.active = False
+        self._seen_cmd = self._seen_phase = None
+        self._track(True)
         return TransitionCallbackReturn.SUCCESS
 
     def on_cleanup(self, state) -> TransitionCallbackReturn:

@@ -9,12 +9,11 @@ from __future__ import annotations
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
 from quadruped_description import interface, qos
 from quadruped_description.model import LEGS
-from quadruped_description.node_main import run
+from quadruped_description.node_main import default_sim_time, run
 from quadruped_description.parameters import Param
 from quadruped_description.ros_parameters import declare
 
@@ -36,8 +35,7 @@ def _time(ns: int) -> Time:
 class LateralPushNode(Node):
     def __init__(self, **kwargs):
         super().__init__("lateral_push", **kwargs)
-        if "use_sim_time" not in self._parameter_overrides:
-            self.set_parameters([Parameter("use_sim_time", value=True)])
+        default_sim_time(self)
         v = declare(self, PARAMETERS)
         self.core = LateralPush(v["leg"], v["force"], v["duration"], v["after"], int(v["cycle"]))
         self.pub = self.create_publisher(WrenchStamped, "/trunk_wrench", qos.COMMAND)

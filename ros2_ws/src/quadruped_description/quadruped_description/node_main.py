@@ -37,3 +37,11 @@ def run(factory, name: str, args=None, on_exit=None):
         rclpy.try_shutdown()
     if code:
         sys.exit(code)
+
+
+def default_sim_time(node):
+    """Every node of the graph runs on /clock unless use_sim_time was set explicitly."""
+    from rclpy.parameter import Parameter
+
+    if "use_sim_time" not in node._parameter_overrides:
+        node.set_parameters([Parameter("use_sim_time", value=True)])

@@ -9,8 +9,6 @@ from __future__ import annotations
 import collections
 import math
 
-import rclpy
-import rclpy.parameter
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
@@ -23,7 +21,7 @@ from std_msgs.msg import String
 from std_srvs.srv import SetBool, Trigger
 
 from quadruped_description import interface, model, qos
-from quadruped_description.node_main import run
+from quadruped_description.node_main import default_sim_time, run
 from quadruped_description.ros_parameters import declare
 
 from .params import PARAMETERS, validate, world_config
@@ -55,9 +53,7 @@ def _quat_rotate_inverse(q, v):
 class Simulator(Node):
     def __init__(self, **kwargs):
         super().__init__("simulator", **kwargs)
-        if "use_sim_time" not in self._parameter_overrides:
-            # its own /clock: logs and parameter events carry sim time like every other node's
-            self.set_parameters([rclpy.parameter.Parameter("use_sim_time", value=True)])
+        default_sim_time(self)  # its own /clock for the simulator: logs carry sim time like every node
         self.values = validate(declare(self, PARAMETERS, self._on_params), self.get_name())
         self.world = World(world_config(self.values))
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)

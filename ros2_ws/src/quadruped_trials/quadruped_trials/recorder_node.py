@@ -13,11 +13,10 @@ import sys
 
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from quadruped_description.parameters import Param
-from quadruped_description.node_main import run
+from quadruped_description.node_main import default_sim_time, run
 from quadruped_description.ros_parameters import declare
 
 from .bag import BagWriter, qos_yaml, schema_text, stamp_of
@@ -48,8 +47,7 @@ def _starts_with_stamp(type_name: str) -> bool:
 class Recorder(Node):
     def __init__(self, **kwargs):
         super().__init__("recorder", **kwargs)
-        if "use_sim_time" not in self._parameter_overrides:
-            self.set_parameters([Parameter("use_sim_time", value=True)])
+        default_sim_time(self)
         v = declare(self, PARAMETERS)
         if not v["out"]:
             raise ValueError("recorder: parameter 'out' (the bag directory) is required")
