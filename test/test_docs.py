@@ -13,8 +13,13 @@ def test_every_parameter_is_documented():
         assert f"`{p.name}`" in DOC, p.name
 
 
+def test_parameter_tables_are_current():
+    from quadruped_trials.docgen import tables
+    assert tables() in DOC, "run: python -m quadruped_trials.docgen docs/interfaces.md"
+
+
 def test_every_topic_is_documented():
     for t in ("/clock", "/joint_states", "/odom", "/imu", "/trunk_rpy", "/diagnostics", "/robot_description",
               "/<LEG>/foot_force", "/<LEG>/joint_command", "/<LEG>/phase_state", "/<LEG>/modulation",
-              "/trunk_wrench"):
+              "/trunk_wrench", "/lateral_push/applied"):
         assert f"`{t}`" in DOC, t
