@@ -179,7 +179,13 @@ class LegControllerNode(LifecycleNode):
 
     def _answer(self):
         ns = self._js_ns
-        if ns is None or ns != self._ff_ns or ns == self._last_ns:
+        if ns is None or ns != self._ff_ns:
+            return
+        if ns == self._last_ns:
+            # the simulator re-published a state it is still waiting on: our answer may have been
+            # sent before its subscription matched ours, so send the same command again
+            if self.active and self._cmd.position and _ns(self._cmd.header.stamp) == ns:
+                self.pub_cmd.publish(self._cmd)
             return
         if not self.active:
             self._last_ns = ns        # keep the clock, so that dt is one period when activated
