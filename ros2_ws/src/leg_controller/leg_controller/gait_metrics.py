@@ -48,27 +48,25 @@ def phase_difference(t, stance_ref, stance_other):
     return np.array(out)
 
 
-def roll_extrema(t, roll):
-    """Theta_n of Eq 4.13: max of each positive lobe, minus the min of each negative lobe.
-
-    Lobes are separated by crossings of the mean roll, so small ripples inside one
-    half-cycle do not count as extrema.
-    """
+def roll_lobes(roll):
+    """Half-cycles of the roll: (sample indices, True if above the mean), split at crossings of
+    the mean roll so that small ripples inside one half-cycle do not count; the partial first
+    and last lobes are dropped."""
     roll = np.asarray(roll)
     if len(roll) < 3:
-        return np.array([]), np.array([])
-    s = roll - roll.mean()
-    sign = s > 0
+        return []
+    sign = roll - roll.mean() > 0
     cuts = np.flatnonzero(np.diff(sign.astype(np.int8))) + 1
-    lobes = np.split(np.arange(len(roll)), cuts)[1:-1]  # drop the partial first and last lobes
+    return [(idx, bool(sign[idx[0]])) for idx in np.split(np.arange(len(roll)), cuts)[1:-1]]
+
+
+def roll_extrema(t, roll):
+    """Theta_n of Eq 4.13: max of each positive lobe, minus the min of each negative lobe."""
+    roll = np.asarray(roll)
     times, values = [], []
-    for idx in lobes:
-        if sign[idx[0]]:
-            k = idx[np.argmax(roll[idx])]
-            values.append(roll[k])
-        else:
-            k = idx[np.argmin(roll[idx])]
-            values.append(-roll[k])
+    for idx, positive in roll_lobes(roll):
+        k = idx[np.argmax(roll[idx])] if positive else idx[np.argmin(roll[idx])]
+        values.append(roll[k] if positive else -roll[k])
         times.append(t[k])
     return np.array(times), np.array(values)
 

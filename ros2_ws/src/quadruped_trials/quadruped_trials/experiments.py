@@ -65,11 +65,9 @@ def walk_persists(series, t0: float) -> bool:
     if len(g) < 3 or not 0.125 <= float(np.mean(g)) <= 0.375:
         return False
     roll = a["base"][m, 3]
-    sign = roll - roll.mean() > 0
-    cuts = np.flatnonzero(np.diff(sign.astype(np.int8))) + 1
-    lobes = np.split(np.arange(len(roll)), cuts)[1:-1]
-    left = [roll[i].max() for i in lobes if sign[i[0]]]
-    right = [-roll[i].min() for i in lobes if not sign[i[0]]]
+    lobes = gm.roll_lobes(roll)
+    left = [roll[i].max() for i, positive in lobes if positive]
+    right = [-roll[i].min() for i, positive in lobes if not positive]
     if len(left) < 2 or len(right) < 2:
         return False
     ratio = np.mean(left) / max(np.mean(right), 1e-9)
