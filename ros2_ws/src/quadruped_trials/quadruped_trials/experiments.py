@@ -271,9 +271,10 @@ def _sweep(name, values, make_legs, xlabel, out, workers, thesis_note, duration=
     arr = np.array([[r[0]] + [float(x) for x in r[2:]] for r in rows])
     for ax, col, lab in zip(axes, (2, 3, 5, 7), ("gamma", "duty ratio beta (HL, FL)", "roll amplitude Theta (rad)",
                                                    "speed (m/s)")):
-        ax.plot(arr[:, 0], arr[:, col], "o-")
+        ax.plot(arr[:, 0], arr[:, col], "o-", label="HL" if col == 3 else None)
         if col == 3:
-            ax.plot(arr[:, 0], arr[:, 4], "s--")
+            ax.plot(arr[:, 0], arr[:, 4], "s--", label="FL")
+            ax.legend(fontsize=8)
         ax.set_xlabel(xlabel)
         ax.set_ylabel(lab)
         ax.grid(alpha=0.3)
