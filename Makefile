@@ -31,7 +31,7 @@ test-fast: build
 	$(RUN) python -m pytest -q test -m "not graph"
 
 walk: build
-	$(RUN) quadruped trial --out bags/walk_ref --duration 20 --pattern ref
+	$(RUN) quadruped trial --out bags/walk_ref_$$(date +%Y%m%d-%H%M%S) --duration 20 --pattern ref
 
 bench: build
 	$(RUN) quadruped bench
