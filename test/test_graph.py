@@ -240,3 +240,30 @@ def test_swap_controllers_mid_walk_is_bumpless(tmp_path):
         m = (a["t"] >= lo) & (a["t"] < hi)
         g = gm.phase_difference(a["t"][m], a["stance"][m, 0], a["stance"][m, 1])
         assert len(g) >= 3 and 0.125 <= g.mean() <= 0.375, (lo, hi, g)
+
+
+def test_ctrl_c_stops_every_process_and_leaves_a_finalised_bag(tmp_path):
+    import os
+    import subprocess
+    out = tmp_path / "run"
+    p = subprocess.Popen(["quadruped", "trial", "--out", str(out), "--duration", "20"],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        end = time.monotonic() + 120
+        while not (out / "bag" / "metadata.yaml").exists() or time.monotonic() < end - 100:
+            assert time.monotonic() < end and p.poll() is None
+            time.sleep(0.5)
+        time.sleep(3.0)
+        p.send_signal(signal.SIGINT)
+        assert p.wait(60) == 130
+    finally:
+        if p.poll() is None:
+            p.kill()
+    pids = [int(line.split()[0]) for line in (out / "logs" / "pids.txt").read_text().splitlines()]
+    assert len(pids) == 6                                   # simulator, recorder, 4 leg controllers
+    for pid in pids:
+        with pytest.raises(ProcessLookupError):
+            os.kill(pid, 0)
+    with open(next((out / "bag").glob("*.mcap")), "rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None and summary.statistics.message_count > 0

@@ -60,6 +60,8 @@ class Graph:
         p = subprocess.Popen(["ros2", "run", package, executable, "--ros-args", *args],
                              stdout=log, stderr=subprocess.STDOUT, env=self.env, start_new_session=True)
         self.procs[name] = p
+        with open(self.log_dir / "pids.txt", "a") as f:   # what this trial started, for the record
+            f.write(f"{p.pid} {name}\n")
         return p
 
     def start(self, bag_dir: Path):
