@@ -14,6 +14,7 @@ from quadruped_description import interface, qos
 from quadruped_description.model import LEGS
 from quadruped_description.node_main import default_sim_time, run
 from quadruped_description.parameters import Param
+from quadruped_description.stamps import to_ns
 from quadruped_description.ros_parameters import declare
 
 from .ascending import PAIRS, AscendingCoordination
@@ -57,7 +58,7 @@ class CoordinationNode(Node):
                                           v["phi_s_fraction"])
 
     def _on_phase(self, leg: str, msg: JointState):
-        ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        ns = to_ns(msg.header.stamp)
         row = self.pending.setdefault(ns, {})
         row[leg] = _State(dict(zip(msg.name, msg.position)))
         if len(row) < len(LEGS):

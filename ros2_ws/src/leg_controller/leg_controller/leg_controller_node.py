@@ -16,7 +16,6 @@ from __future__ import annotations
 import math
 import sys
 
-from builtin_interfaces.msg import Time
 from geometry_msgs.msg import WrenchStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
@@ -24,6 +23,7 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
 from quadruped_description import interface, model, qos
+from quadruped_description.stamps import to_msg, to_ns as _ns
 from quadruped_description.node_main import default_sim_time, run
 from quadruped_description.ros_parameters import declare
 
@@ -32,10 +32,6 @@ from .params import PARAMETERS
 
 CONTROL_PERIOD_NS = 2_000_000  # h_c, used only for the very first state (no previous stamp)
 MODULATION_TIMEOUT = 0.5       # wall s without the modulation of the previous period: coordination is gone
-
-
-def _ns(t) -> int:
-    return t.sec * 1_000_000_000 + t.nanosec
 
 
 class LegControllerNode(LifecycleNode):
@@ -204,7 +200,7 @@ class LegControllerNode(LifecycleNode):
         self._last_ns = ns
         o = self.controller.step(dt, self._theta, self._f_n, self.omega_mod, self.chi_mod)
         cmd = self._cmd
-        cmd.header.stamp = Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+        cmd.header.stamp = to_msg(ns)
         cmd.position = interface.pack_command(o.q_hat, o.qd_hat, o.kp, o.kd)
         self.pub_cmd.publish(cmd)
         ph = self._phase

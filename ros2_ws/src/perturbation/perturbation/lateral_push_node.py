@@ -6,7 +6,6 @@ sim time (/trunk_wrench), and records what it applied on /lateral_push/applied.
 """
 from __future__ import annotations
 
-from builtin_interfaces.msg import Time
 from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -15,6 +14,7 @@ from quadruped_description import interface, qos
 from quadruped_description.model import LEGS
 from quadruped_description.node_main import default_sim_time, run
 from quadruped_description.parameters import Param
+from quadruped_description.stamps import to_msg, to_ns
 from quadruped_description.ros_parameters import declare
 
 from .push import LateralPush
@@ -26,10 +26,6 @@ PARAMETERS = (
     Param("after", 5.0, "count swing onsets only from this sim time (s): steady state", 0.0, 1e6),
     Param("cycle", 1.0, "push at the cycle-th swing onset after 'after'", 1.0, 1e6),
 )
-
-
-def _time(ns: int) -> Time:
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
 class LateralPushNode(Node):
@@ -47,13 +43,13 @@ class LateralPushNode(Node):
 
     def _on_phase(self, msg: JointState):
         d = dict(zip(msg.name, msg.position))
-        ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        ns = to_ns(msg.header.stamp)
         if not self.core.due(ns * 1e-9, d.get("liftoff", 0.0) > 0.5):
             return
         w = WrenchStamped()
         w.header.frame_id = "world"
         w.wrench.force.y = float(self.core.force)
-        w.header.stamp = _time(ns + round(self.core.duration * 1e9))   # the sim time it ends
+        w.header.stamp = to_msg(ns + round(self.core.duration * 1e9))   # the sim time it ends
         self.pub.publish(w)
         w.header.stamp = msg.header.stamp                              # the sim time it starts
         self.pub_applied.publish(w)

@@ -9,7 +9,6 @@ from __future__ import annotations
 import collections
 import math
 
-from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
@@ -21,6 +20,7 @@ from std_msgs.msg import String
 from std_srvs.srv import SetBool, Trigger
 
 from quadruped_description import interface, model, qos
+from quadruped_description.stamps import to_msg as stamp, to_ns as stamp_ns
 from quadruped_description.node_main import default_sim_time, run
 from quadruped_description.ros_parameters import declare
 
@@ -28,14 +28,6 @@ from .params import PARAMETERS, validate, world_config
 from .world import World, roll_pitch_yaw
 
 STATE_QOS, COMMAND_QOS, LATCHED_QOS = qos.STATE, qos.COMMAND, qos.LATCHED
-
-
-def stamp(ns: int) -> Time:
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
-
-
-def stamp_ns(t) -> int:
-    return t.sec * 1_000_000_000 + t.nanosec
 
 
 def _quat_rotate_inverse(q, v):

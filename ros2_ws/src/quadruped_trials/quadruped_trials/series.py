@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from leg_controller import gait_metrics
+from quadruped_description.stamps import to_ns
 
 
 @dataclass
@@ -45,7 +46,7 @@ class SeriesBuilder:
         self.rows: dict[int, dict] = {}
 
     def add(self, topic: str, msg):
-        ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        ns = to_ns(msg.header.stamp)
         row = self.rows.setdefault(ns, {})
         if topic == "/odom":
             p = msg.pose.pose.position
