@@ -82,10 +82,19 @@ def regularity(theta_n):
     return Theta, sigma, I_r
 
 
-def fell(z, roll, pitch, min_height=0.08, max_tilt=0.8):
-    """Fall detector: trunk centre of mass below min_height (m) or |roll| / |pitch| above max_tilt (rad)."""
+MIN_HEIGHT = 0.08   # m: trunk centre of mass above the ground below which the robot has fallen
+MAX_TILT = 0.8      # rad: |roll| or |pitch| beyond which it has fallen
+
+
+def fallen(z, roll, pitch):
+    """Fall detector for one sample (height above the ground, roll, pitch); works on arrays too."""
+    return (z < MIN_HEIGHT) | (np.abs(roll) > MAX_TILT) | (np.abs(pitch) > MAX_TILT)
+
+
+def fell(z, roll, pitch):
+    """(fell, index of the first fallen sample) of a time series."""
     z, roll, pitch = map(np.asarray, (z, roll, pitch))
-    bad = (z < min_height) | (np.abs(roll) > max_tilt) | (np.abs(pitch) > max_tilt)
+    bad = fallen(z, roll, pitch)
     idx = np.flatnonzero(bad)
     return (True, int(idx[0])) if len(idx) else (False, -1)
 

@@ -263,7 +263,8 @@ def _fallen(builder: SeriesBuilder) -> bool:
     row = builder.rows[max(builder.rows)]
     if "odom" not in row or "rpy" not in row:
         return False
-    return row["odom"][2] < 0.08 or abs(row["rpy"][0]) > 0.8 or abs(row["rpy"][1]) > 0.8
+    from leg_controller.gait_metrics import fallen
+    return bool(fallen(row["odom"][2], row["rpy"][0], row["rpy"][1]))
 
 
 def run_composed(spec: GraphSpec, out_dir: Path, duration: float):

@@ -9,6 +9,7 @@ from __future__ import annotations
 from quadruped_description.model import LEGS
 from quadruped_sim.world import World, WorldConfig, roll_pitch_yaw
 from leg_controller.controller import LegController
+from leg_controller.gait_metrics import fallen
 
 from .series import Series
 
@@ -48,7 +49,7 @@ def run(leg_params: dict, world_config: WorldConfig | None = None, duration: flo
             series.joints.append(list(state.position))
             ground = world.ground.height_at(bp[0])
             series.ground.append(ground)
-            if stop_on_fall and (bp[2] - ground < 0.08 or abs(roll) > 0.8 or abs(pitch) > 0.8):
+            if stop_on_fall and fallen(bp[2] - ground, roll, pitch):
                 break
             if coordination is not None:
                 mods = coordination.update(dict(zip(LEGS, outs)))
