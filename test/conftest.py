@@ -24,16 +24,16 @@ def pytest_configure(config):
 
 
 class Graph:
-    """Nodes in one isolated context, spun by one SingleThreadedExecutor."""
+    """Nodes in one isolated context, spun by one executor (the nodes' own: make_executor)."""
 
     def __init__(self):
         import rclpy
-        from rclpy.executors import SingleThreadedExecutor
+        from quadruped_description.executor import make_executor
 
         self.rclpy = rclpy
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=DOMAIN_ID)
-        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor = make_executor(self.context)
         self.nodes = []
 
     def add(self, factory, *args, **kwargs):

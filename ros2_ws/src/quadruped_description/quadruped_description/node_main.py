@@ -14,12 +14,15 @@ def run(factory, name: str, args=None, on_exit=None):
     import rclpy
     from rclpy.executors import ExternalShutdownException
 
+    from .executor import make_executor
+
     rclpy.init(args=args)
     node = None
     code = 0
     try:
+        executor = make_executor()
         node = factory()
-        rclpy.spin(node)
+        rclpy.spin(node, executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, FileExistsError) as e:

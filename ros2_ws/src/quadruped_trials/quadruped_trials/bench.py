@@ -114,10 +114,11 @@ class _Pinger:
 def echo_main(leg):
     """A bare echo process (used by bench (d))."""
     import rclpy
+    from quadruped_description.executor import make_executor
     rclpy.init()
     node = _echo_node(None, leg)
     try:
-        rclpy.spin(node)
+        rclpy.spin(node, make_executor())
     except BaseException:
         pass
     finally:
@@ -143,11 +144,11 @@ def _drive(context, executor, pinger, steps, subscribers_ready):
 
 def bench_bare(steps: int, composed: bool):
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
+    from quadruped_description.executor import make_executor
 
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
-    ex = SingleThreadedExecutor(context=ctx)
+    ex = make_executor(ctx)
     procs, nodes = [], []
     try:
         pinger = _Pinger(ctx)

@@ -155,9 +155,9 @@ class Monitor:
         self.sim_time = msg.clock.sec + msg.clock.nanosec * 1e-9
 
     def spin(self, seconds: float):
-        from rclpy.executors import SingleThreadedExecutor
+        from quadruped_description.executor import make_executor
         if not hasattr(self, "_ex"):
-            self._ex = SingleThreadedExecutor(context=self.context)
+            self._ex = make_executor(self.context)
             self._ex.add_node(self.node)
         end = time.monotonic() + seconds
         while time.monotonic() < end:
@@ -271,8 +271,9 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
     """The same graph with every node in this process on one SingleThreadedExecutor (the ROS 2
     component-container habit). Returns (live Series, bag dir, wall seconds, round trips)."""
     import yaml
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.parameter import Parameter
+
+    from quadruped_description.executor import make_executor
 
     from coordination.coordination_node import CoordinationNode
     from leg_controller.leg_controller_node import LegControllerNode
@@ -287,7 +288,7 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
     sim_values = yaml.safe_load(Path(spec.sim_file).read_text())["simulator"]["ros__parameters"]
     sim_values.update(spec.sim_params, stop_at=duration, start_paused=True)
     nodes = []
-    ex = SingleThreadedExecutor(context=ctx)
+    ex = make_executor(ctx)
     try:
         nodes.append(Simulator(context=ctx, parameter_overrides=[Parameter(k, value=v) for k, v in sim_values.items()]))
         nodes.append(Recorder(context=ctx, parameter_overrides=[Parameter("out", value=str(bag_dir))]))

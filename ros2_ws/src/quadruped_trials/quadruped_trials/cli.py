@@ -195,7 +195,7 @@ def cmd_experiment(a):
 
 def cmd_swap(a):
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
+    from quadruped_description.executor import make_executor
 
     from .swap import Switcher
 
@@ -207,7 +207,7 @@ def cmd_swap(a):
         pairs.append(tuple(item.split(":", 1)))
     rclpy.init()
     node = rclpy.create_node("quadruped_swap")
-    ex = SingleThreadedExecutor()
+    ex = make_executor()
     ex.add_node(node)
     try:
         ok, msg = Switcher(node, lambda s: ex.spin_once(timeout_sec=s)).switch(pairs)

@@ -1,0 +1,214 @@
+"""A leaner single-threaded executor for the lock-step graph (needs rclpy).
+
+rclpy 7.1.6's SingleThreadedExecutor runs one callback per wait: for every message it
+rebuilds the wait set from every entity of every node (through an ExitStack), wraps the
+callback in a Task coroutine and triggers its own guard condition twice, which wakes the
+next wait at once. Profiled on the composed lock-step graph, that machinery was the largest
+cost (docs/benchmark.md). This executor keeps rclpy's semantics for one thread and does
+the same work with less: one wait, then every entity that wait found ready is taken and
+its callback called directly, in the order timers, subscriptions, services, clients,
+guard conditions, waitables (QoS events). Coroutine callbacks (``async def``) are handed
+to rclpy's Task machinery as usual, and so are futures' done-callbacks.
+
+It is a drop-in for SingleThreadedExecutor (``spin``, ``spin_once``,
+``spin_until_future_complete``, ``add_node``); callback groups are not consulted, since
+one thread never runs two callbacks at once. ``QUADRUPED_EXECUTOR=stock`` makes every
+project node use rclpy's SingleThreadedExecutor instead.
+"""
+from __future__ import annotations
+
+import inspect
+import os
+
+from rclpy.exceptions import InvalidHandle
+from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.subscription import Subscription
+from rclpy.utilities import timeout_sec_to_nsec
+from rclpy.waitable import NumberOfEntities
+
+
+async def _await(coroutine):
+    return await coroutine
+
+
+class LeanExecutor(Executor):
+    """Single-threaded: every callback made ready by one wait runs before the next wait."""
+
+    def spin_once(self, timeout_sec: float | None = None) -> None:
+        self._spin_once(timeout_sec, lambda: False)
+
+    def spin_once_until_future_complete(self, future, timeout_sec=None) -> None:
+        future.add_done_callback(lambda _: self.wake())
+        self._spin_once(timeout_sec, future.done)
+
+    def _later(self, result):
+        """A callback returned a coroutine: let rclpy's Task machinery drive it."""
+        if inspect.iscoroutine(result):
+            self.create_task(_await, result)
+
+    def _run_tasks(self):
+        with self._tasks_lock:
+            tasks = list(self._tasks)
+        if not tasks:
+            return
+        for task, _, _ in tasks:
+            if not task.executing() and not task.done():
+                task()
+                if task.exception() is not None:
+                    raise task.exception()
+        with self._tasks_lock:
+            self._tasks = [t for t in self._tasks if not t[0].done() and not t[0].cancelled()]
+
+    def _spin_once(self, timeout_sec, condition) -> None:
+        if self._is_shutdown or condition():
+            return
+        self._run_tasks()
+        nodes = self.get_nodes()
+        subs, timers, clients, services, guards, waitables = [], [], [], [], [], []
+        for node in nodes:
+            subs.extend(node.subscriptions)
+            timers.extend(node.timers)
+            clients.extend(node.clients)
+            services.extend(node.services)
+            guards.extend(node.guards)
+            waitables.extend(node.waitables)
+        entered = []   # every handle held for the wait (a destroy from another thread waits for it)
+        try:
+            def hold(objs, handle_of):
+                kept = []
+                for o in objs:
+                    h = handle_of(o)
+                    try:
+                        h.__enter__()
+                    except InvalidHandle:
+                        continue
+                    entered.append(h)
+                    kept.append(o)
+                return kept
+            subs = hold(subs, lambda o: o.handle)
+            timers = hold(timers, lambda o: o.handle)
+            clients = hold(clients, lambda o: o.handle)
+            services = hold(services, lambda o: o.handle)
+            all_guards = hold(guards + [self._guard, self._sigint_gc], lambda o: o.handle)
+            waitables = hold(waitables, lambda o: o)
+            ctx = self._context.handle
+            ctx.__enter__()
+            entered.append(ctx)
+            count = NumberOfEntities(len(subs), len(all_guards), len(timers), len(clients), len(services))
+            for w in waitables:
+                count += w.get_num_entities()
+            wait_set = _rclpy.WaitSet(count.num_subscriptions, count.num_guard_conditions, count.num_timers,
+                                      count.num_clients, count.num_services, count.num_events, ctx)
+            wait_set.clear_entities()
+            for s in subs:
+                wait_set.add_subscription(s.handle)
+            for c in clients:
+                wait_set.add_client(c.handle)
+            for s in services:
+                wait_set.add_service(s.handle)
+            for t in timers:
+                wait_set.add_timer(t.handle)
+            for g in all_guards:
+                wait_set.add_guard_condition(g.handle)
+            for w in waitables:
+                w.add_to_wait_set(wait_set)
+            wait_set.wait(timeout_sec_to_nsec(timeout_sec))
+            if self._is_shutdown:
+                return
+            if not self._context.ok():
+                raise ExternalShutdownException()
+            ready_subs = wait_set.get_ready_entities("subscription")
+            ready_timers = wait_set.get_ready_entities("timer")
+            ready_clients = wait_set.get_ready_entities("client")
+            ready_services = wait_set.get_ready_entities("service")
+            ready_guards = wait_set.get_ready_entities("guard_condition")
+            ready_waitables = [(w, w.take_data()) for w in waitables if w.is_ready(wait_set)]
+        finally:
+            for h in reversed(entered):
+                h.__exit__(None, None, None)
+        for t in timers:
+            if t.handle.pointer in ready_timers:
+                self._call_timer(t)
+        for s in subs:
+            if s.handle.pointer in ready_subs:
+                self._call_subscription(s)
+        for s in services:
+            if s.handle.pointer in ready_services:
+                self._call_service(s)
+        for c in clients:
+            if c.handle.pointer in ready_clients:
+                self._call_client(c)
+        for g in guards:
+            if g.handle.pointer in ready_guards and g.callback is not None:
+                self._later(g.callback())
+        for w, data in ready_waitables:
+            for future in w._futures:
+                future._set_executor(self)
+            self._later(w.execute(data))
+        self._run_tasks()
+
+    # the same calls rclpy's Executor._take_* make, without the Task around them
+    def _call_timer(self, t):
+        try:
+            with t.handle:
+                if not t.handle.is_timer_ready():
+                    return
+                t.handle.call_timer()
+        except InvalidHandle:
+            return
+        self._later(t.callback())
+
+    def _call_subscription(self, s):
+        try:
+            with s.handle:
+                info = s.handle.take_message(s.msg_type, s.raw)
+        except InvalidHandle:
+            return
+        if info is None:
+            return
+        if s._callback_type is Subscription.CallbackType.MessageOnly:
+            self._later(s.callback(info[0]))
+        else:
+            self._later(s.callback(*info))
+
+    def _call_service(self, s):
+        try:
+            with s.handle:
+                request, header = s.handle.service_take_request(s.srv_type.Request)
+        except InvalidHandle:
+            return
+        if header is None:
+            return
+        response = s.callback(request, s.srv_type.Response())
+        if inspect.iscoroutine(response):
+            async def reply(coroutine=response):
+                s.send_response(await coroutine, header)
+            self.create_task(reply)
+        else:
+            s.send_response(response, header)
+
+    def _call_client(self, c):
+        try:
+            with c.handle:
+                header, response = c.handle.take_response(c.srv_type.Response)
+        except InvalidHandle:
+            return
+        if header is None:
+            return
+        try:
+            future = c.get_pending_request(header.request_id.sequence_number)
+        except KeyError:
+            return   # the request was cancelled
+        future._set_executor(self)
+        future.set_result(response)
+
+
+def make_executor(context=None) -> Executor:
+    """The executor every project node spins on: LeanExecutor, or rclpy's own with QUADRUPED_EXECUTOR=stock."""
+    kind = os.environ.get("QUADRUPED_EXECUTOR", "lean")
+    if kind == "stock":
+        return SingleThreadedExecutor(context=context)
+    if kind != "lean":
+        raise ValueError(f"QUADRUPED_EXECUTOR={kind!r}: expected 'lean' or 'stock'")
+    return LeanExecutor(context=context)
