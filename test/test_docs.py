@@ -20,6 +20,6 @@ def test_parameter_tables_are_current():
 
 def test_every_topic_is_documented():
     for t in ("/clock", "/joint_states", "/odom", "/imu", "/trunk_rpy", "/diagnostics", "/robot_description",
-              "/<LEG>/foot_force", "/<LEG>/joint_command", "/<LEG>/phase_state", "/<LEG>/modulation",
+              "/<LEG>/leg_state", "/<LEG>/joint_command", "/<LEG>/phase_state", "/<LEG>/modulation",
               "/trunk_wrench", "/lateral_push/applied"):
         assert f"`{t}`" in DOC, t

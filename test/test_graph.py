@@ -96,7 +96,7 @@ def test_bag_has_every_topic_with_its_schema_plain_mcap(ref_walk):
     for leg in model.LEGS:
         expected[f"/{leg}/joint_command"] = "sensor_msgs/msg/JointState"
         expected[f"/{leg}/phase_state"] = "sensor_msgs/msg/JointState"
-        expected[f"/{leg}/foot_force"] = "geometry_msgs/msg/WrenchStamped"
+        expected[f"/{leg}/leg_state"] = "sensor_msgs/msg/JointState"
     for topic, type_name in expected.items():
         assert topic in topics, topic
         assert topics[topic].name == type_name and topics[topic].encoding == "ros2msg" and topics[topic].data

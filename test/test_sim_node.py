@@ -3,7 +3,6 @@ import math
 
 import numpy as np
 import pytest
-from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -12,6 +11,7 @@ from sensor_msgs.msg import JointState
 
 from quadruped_description import interface, model, qos
 from quadruped_description.kinematics import inverse
+from quadruped_description.stamps import to_ns
 from quadruped_sim.simulator_node import Simulator
 
 STAND, _ = inverse((0.0, 0.18), (0.0, 0.0))
@@ -52,14 +52,39 @@ def test_publishes_state_topics(graph):
     sim = graph.add(Simulator, parameter_overrides=[Parameter("mode", value="free")])
     probe = graph.add(Node, "probe")
     got = {}
+    legs = {}
     for topic, T in (("/clock", Clock), ("/joint_states", JointState), ("/odom", Odometry),
-                     ("/FL/foot_force", WrenchStamped)):
+                     ("/FL/leg_state", JointState)):
         probe.create_subscription(T, topic, lambda m, t=topic: got.setdefault(t, m), qos.STATE)
-    graph.spin_until(lambda: len(got) == 4, 20, "the state topics")
+    probe.create_subscription(JointState, "/FL/leg_state", lambda m: legs.setdefault(to_ns(m.header.stamp), m),
+                              qos.STATE)
+    joints = {}
+    probe.create_subscription(JointState, "/joint_states", lambda m: joints.setdefault(to_ns(m.header.stamp), m),
+                              qos.STATE)
+    graph.spin_until(lambda: len(got) == 4 and set(legs) & set(joints), 20, "the state topics")
     assert list(got["/joint_states"].name) == list(model.JOINT_NAMES)
     assert got["/odom"].pose.pose.position.z == pytest.approx(0.195, abs=0.01)
-    assert got["/FL/foot_force"].wrench.force.z >= 0.0
+    assert list(got["/FL/leg_state"].name) == interface.leg_state_labels("FL")
+    ns = min(set(legs) & set(joints))
+    j, leg = joints[ns], legs[ns].position
+    fl = [model.JOINT_NAMES.index(f"FL_{n}") for n in model.JOINTS]
+    assert list(leg[0:9]) == [v for i in fl for v in (j.position[i], j.velocity[i], j.effort[i])]
+    assert leg[9] >= 0.0                                   # f_n, the foot's normal force
     assert sim.world.time > 0  # free mode steps on its own
+
+
+def test_clock_every_clock_period_states_every_control_period(graph):
+    graph.add(Simulator, parameter_overrides=[Parameter("clock_period", value=0.01)])
+    cmd = graph.add(Commander)
+    probe = graph.add(Node, "probe")
+    clocks = []
+    probe.create_subscription(Clock, "/clock", lambda m: clocks.append(to_ns(m.clock)), qos.STATE)
+    graph.spin_until(lambda: len(cmd.states) >= 60, 30, "60 lock-step states")
+    graph.spin_for(0.2)
+    assert [s[0] for s in cmd.states[:60]] == [k * 2_000_000 for k in range(60)]
+    steady = [c for c in clocks if c <= cmd.states[59][0]]
+    assert all(c % 10_000_000 == 0 for c in steady)                  # no /clock between
+    assert set(range(10_000_000, 110_000_000, 10_000_000)) <= set(steady)   # and none missed
 
 
 def test_lockstep_advances_one_period_per_answer(graph):

@@ -1,9 +1,9 @@
 """`ros2 run leg_controller leg_controller --ros-args -p leg:=FL`: one leg's controller.
 
-Translates only: its own leg's joint angles (from /joint_states) and foot force ->
+Translates only: its own leg's state (joint angles and foot force, /<LEG>/leg_state) ->
 LegController.step -> joint command + phase state. It answers each simulator state
-once both messages of that state (same stamp) have arrived, which is what lets the
-simulator run in lock-step. Topics: docs/interfaces.md.
+once, with that state's stamp, which is what lets the simulator run in lock-step.
+Topics: docs/interfaces.md.
 
 A lifecycle node (configure / activate / deactivate). Only an active controller
 commands its leg. An inactive one keeps listening, to its leg's state and to the
@@ -16,13 +16,12 @@ from __future__ import annotations
 import math
 import sys
 
-from geometry_msgs.msg import WrenchStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
-from quadruped_description import interface, model, qos
+from quadruped_description import interface, qos
 from quadruped_description.stamps import to_msg, to_ns as _ns
 from quadruped_description.node_main import default_sim_time, run
 from quadruped_description.ros_parameters import declare
@@ -45,9 +44,9 @@ class LegControllerNode(LifecycleNode):
         self.values = declare(self, PARAMETERS, self._on_params)
         self.leg = interface.check_leg(self.values["leg"])
         self.controller = LegController(self.values)
-        self._idx = None
+        self._labels = interface.leg_state_labels(self.leg)
         self._theta = None
-        self._js_ns = self._ff_ns = None
+        self._js_ns = None
         self._last_ns = None
         self._f_n = 0.0
         self.omega_mod = 0.0
@@ -58,8 +57,8 @@ class LegControllerNode(LifecycleNode):
         self.create_timer(0.1, self._check_modulation, clock=self._steady)
         self.pub_cmd = self.create_publisher(JointState, interface.command_topic(self.leg), qos.COMMAND, event_callbacks=qos.LEAN_PUB)
         self.pub_phase = self.create_publisher(JointState, interface.phase_state_topic(self.leg), qos.COMMAND, event_callbacks=qos.LEAN_PUB)
-        self.create_subscription(JointState, "/joint_states", self._on_joint_states, qos.STATE, event_callbacks=qos.LEAN_SUB)
-        self.create_subscription(WrenchStamped, interface.foot_force_topic(self.leg), self._on_foot, qos.STATE, event_callbacks=qos.LEAN_SUB)
+        self.create_subscription(JointState, interface.leg_state_topic(self.leg), self._on_leg_state, qos.STATE,
+                                 event_callbacks=qos.LEAN_SUB)
         self.create_subscription(JointState, interface.modulation_topic(self.leg), self._on_modulation, qos.COMMAND, event_callbacks=qos.LEAN_SUB)
         self._cmd = JointState(name=interface.command_labels(self.leg))
         self._phase = JointState(name=list(interface.PHASE_STATE_LABELS))
@@ -134,21 +133,13 @@ class LegControllerNode(LifecycleNode):
         self.controller.update(changed)
         self.values.update(changed)
 
-    def _on_joint_states(self, msg: JointState):
-        if self._idx is None:
-            try:
-                self._idx = [msg.name.index(f"{self.leg}_{j}") for j in model.JOINTS]
-            except ValueError:
-                self.get_logger().error(f"/joint_states lacks the joints of {self.leg}: {list(msg.name)}")
-                return
-        p = msg.position
-        self._theta = (p[self._idx[0]], p[self._idx[1]], p[self._idx[2]])
+    def _on_leg_state(self, msg: JointState):
+        if msg.name != self._labels or len(msg.position) != len(self._labels):
+            self.get_logger().error(f"ignored a {interface.leg_state_topic(self.leg)} message with labels "
+                                    f"{list(msg.name)}: expected {self._labels}", throttle_duration_sec=5.0)
+            return
+        self._theta, self._f_n = interface.unpack_leg_state(msg.position)
         self._js_ns = _ns(msg.header.stamp)
-        self._answer()
-
-    def _on_foot(self, msg: WrenchStamped):
-        self._f_n = msg.wrench.force.z
-        self._ff_ns = _ns(msg.header.stamp)
         self._answer()
 
     def _on_modulation(self, msg: JointState):
@@ -175,7 +166,7 @@ class LegControllerNode(LifecycleNode):
 
     def _answer(self):
         ns = self._js_ns
-        if ns is None or ns != self._ff_ns:
+        if ns is None:
             return
         if ns == self._last_ns:
             # the simulator re-published a state it is still waiting on: our answer may have been

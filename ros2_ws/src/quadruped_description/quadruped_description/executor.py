@@ -35,6 +35,10 @@ async def _await(coroutine):
 class LeanExecutor(Executor):
     """Single-threaded: every callback made ready by one wait runs before the next wait."""
 
+    def __init__(self, *, context=None):
+        super().__init__(context=context)
+        self._key = None
+
     def spin_once(self, timeout_sec: float | None = None) -> None:
         self._spin_once(timeout_sec, lambda: False)
 
@@ -60,46 +64,46 @@ class LeanExecutor(Executor):
         with self._tasks_lock:
             self._tasks = [t for t in self._tasks if not t[0].done() and not t[0].cancelled()]
 
-    def _spin_once(self, timeout_sec, condition) -> None:
-        if self._is_shutdown or condition():
-            return
-        self._run_tasks()
-        nodes = self.get_nodes()
+    def _entities(self):
+        """The entities of every node, and a wait set sized for them; rebuilt only when they change."""
         subs, timers, clients, services, guards, waitables = [], [], [], [], [], []
-        for node in nodes:
+        for node in self.get_nodes():
             subs.extend(node.subscriptions)
             timers.extend(node.timers)
             clients.extend(node.clients)
             services.extend(node.services)
             guards.extend(node.guards)
             waitables.extend(node.waitables)
-        entered = []   # every handle held for the wait (a destroy from another thread waits for it)
-        try:
-            def hold(objs, handle_of):
-                kept = []
-                for o in objs:
-                    h = handle_of(o)
-                    try:
-                        h.__enter__()
-                    except InvalidHandle:
-                        continue
-                    entered.append(h)
-                    kept.append(o)
-                return kept
-            subs = hold(subs, lambda o: o.handle)
-            timers = hold(timers, lambda o: o.handle)
-            clients = hold(clients, lambda o: o.handle)
-            services = hold(services, lambda o: o.handle)
-            all_guards = hold(guards + [self._guard, self._sigint_gc], lambda o: o.handle)
-            waitables = hold(waitables, lambda o: o)
-            ctx = self._context.handle
-            ctx.__enter__()
-            entered.append(ctx)
-            count = NumberOfEntities(len(subs), len(all_guards), len(timers), len(clients), len(services))
+        guards += [self._guard, self._sigint_gc]
+        lists = (subs, timers, clients, services, guards, waitables)
+        # the cache holds the entities, so an id in the key cannot be reused by a new one
+        key = tuple(tuple(map(id, lst)) for lst in lists)
+        if key != self._key:
+            count = NumberOfEntities(len(subs), len(guards), len(timers), len(clients), len(services))
             for w in waitables:
                 count += w.get_num_entities()
-            wait_set = _rclpy.WaitSet(count.num_subscriptions, count.num_guard_conditions, count.num_timers,
-                                      count.num_clients, count.num_services, count.num_events, ctx)
+            ctx = self._context.handle
+            self._wait_set = _rclpy.WaitSet(count.num_subscriptions, count.num_guard_conditions, count.num_timers,
+                                            count.num_clients, count.num_services, count.num_events, ctx)
+            self._handles = [e.handle for e in subs + timers + clients + services + guards] + waitables + [ctx]
+            self._key, self._lists = key, lists
+        return self._lists
+
+    def _spin_once(self, timeout_sec, condition) -> None:
+        if self._is_shutdown or condition():
+            return
+        self._run_tasks()
+        subs, timers, clients, services, guards, waitables = self._entities()
+        held = []   # every handle is held for the wait: a destroy from another thread waits for it
+        try:
+            try:
+                for h in self._handles:
+                    h.__enter__()
+                    held.append(h)
+            except InvalidHandle:
+                self._key = None     # destroyed meanwhile: rebuild on the next spin
+                return
+            wait_set = self._wait_set
             wait_set.clear_entities()
             for s in subs:
                 wait_set.add_subscription(s.handle)
@@ -109,7 +113,7 @@ class LeanExecutor(Executor):
                 wait_set.add_service(s.handle)
             for t in timers:
                 wait_set.add_timer(t.handle)
-            for g in all_guards:
+            for g in guards:
                 wait_set.add_guard_condition(g.handle)
             for w in waitables:
                 w.add_to_wait_set(wait_set)
@@ -125,7 +129,7 @@ class LeanExecutor(Executor):
             ready_guards = wait_set.get_ready_entities("guard_condition")
             ready_waitables = [(w, w.take_data()) for w in waitables if w.is_ready(wait_set)]
         finally:
-            for h in reversed(entered):
+            for h in reversed(held):
                 h.__exit__(None, None, None)
         for t in timers:
             if t.handle.pointer in ready_timers:
@@ -140,7 +144,7 @@ class LeanExecutor(Executor):
             if c.handle.pointer in ready_clients:
                 self._call_client(c)
         for g in guards:
-            if g.handle.pointer in ready_guards and g.callback is not None:
+            if g.handle.pointer in ready_guards and getattr(g, "callback", None) is not None:
                 self._later(g.callback())
         for w, data in ready_waitables:
             for future in w._futures:

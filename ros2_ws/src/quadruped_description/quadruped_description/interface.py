@@ -24,8 +24,8 @@ def command_topic(leg: str) -> str:
     return f"/{leg}/joint_command"
 
 
-def foot_force_topic(leg: str) -> str:
-    return f"/{leg}/foot_force"
+def leg_state_topic(leg: str) -> str:
+    return f"/{leg}/leg_state"
 
 
 def phase_state_topic(leg: str) -> str:
@@ -38,6 +38,27 @@ def modulation_topic(leg: str) -> str:
 
 def command_labels(leg: str) -> list[str]:
     return [f"{leg}_{j}/{i}" for j in JOINTS for i in COMMAND_INTERFACES]
+
+
+# ---- leg state: one per leg, what its controller reads (ros2_control-style state interfaces)
+STATE_INTERFACES = ("position", "velocity", "effort")
+
+
+def leg_state_labels(leg: str) -> list[str]:
+    """Per joint angle (rad), speed (rad/s), applied torque (N m); then the foot's normal force f_n (N)."""
+    return [f"{leg}_{j}/{i}" for j in JOINTS for i in STATE_INTERFACES] + [f"{leg}_foot/force.z"]
+
+
+def pack_leg_state(q, qd, tau, f_n) -> list[float]:
+    out = []
+    for j in range(3):
+        out += [float(q[j]), float(qd[j]), float(tau[j])]
+    return out + [float(f_n)]
+
+
+def unpack_leg_state(values) -> tuple[tuple[float, float, float], float]:
+    """(joint angles, f_n) from values in the order of leg_state_labels()."""
+    return (values[0], values[3], values[6]), values[9]
 
 
 class CommandError(ValueError):

@@ -57,12 +57,13 @@ class Simulator(Node):
         self.rejected = {leg: {} for leg in model.LEGS}   # reason kind -> count
         self.last_reason = {leg: "" for leg in model.LEGS}
         self.steps_published = 0
+        self._last_state_ns = None
         self.round_trips = collections.deque(maxlen=200_000)   # wall s from a state to its last answer
 
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_joints = self.create_publisher(JointState, "/joint_states", STATE_QOS, event_callbacks=qos.LEAN_PUB)
-        self.pub_feet = [self.create_publisher(WrenchStamped, interface.foot_force_topic(leg), STATE_QOS, event_callbacks=qos.LEAN_PUB)
-                         for leg in model.LEGS]
+        self.pub_legs = [self.create_publisher(JointState, interface.leg_state_topic(leg), STATE_QOS,
+                                               event_callbacks=qos.LEAN_PUB) for leg in model.LEGS]
         self.pub_odom = self.create_publisher(Odometry, "/odom", STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_imu = self.create_publisher(Imu, "/imu", STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_rpy = self.create_publisher(Vector3Stamped, "/trunk_rpy", STATE_QOS, event_callbacks=qos.LEAN_PUB)
@@ -78,9 +79,7 @@ class Simulator(Node):
         self.create_service(SetBool, "~/pause", self._on_pause)
 
         self._msg_joints = JointState(name=list(model.JOINT_NAMES))
-        self._msg_feet = [WrenchStamped() for _ in model.LEGS]
-        for leg, m in zip(model.LEGS, self._msg_feet):
-            m.header.frame_id = f"{leg}_sensor"
+        self._msg_legs = [JointState(name=interface.leg_state_labels(leg)) for leg in model.LEGS]
         self._msg_odom = Odometry()
         self._msg_odom.header.frame_id = "world"
         self._msg_odom.child_frame_id = "trunk"
@@ -242,17 +241,18 @@ class Simulator(Node):
     def _publish_state(self):
         s = self.world.state()
         t = stamp(s.time_ns)
-        self.pub_clock.publish(ClockMsg(clock=t))
+        # what the leg controllers wait for goes out first: they compute while the rest is published
+        for i, (pub, msg) in enumerate(zip(self.pub_legs, self._msg_legs)):
+            j = slice(3 * i, 3 * i + 3)
+            msg.header.stamp = t
+            msg.position = interface.pack_leg_state(s.position[j], s.velocity[j], s.effort[j], s.foot_force[i])
+            pub.publish(msg)
         m = self._msg_joints
         m.header.stamp = t
         m.position = s.position.tolist()
         m.velocity = s.velocity.tolist()
         m.effort = s.effort.tolist()
         self.pub_joints.publish(m)
-        for pub, msg, f in zip(self.pub_feet, self._msg_feet, s.foot_force):
-            msg.header.stamp = t
-            msg.wrench.force.z = float(f)
-            pub.publish(msg)
         o = self._msg_odom
         o.header.stamp = t
         p = o.pose.pose.position
@@ -273,8 +273,18 @@ class Simulator(Node):
         r.header.stamp = t
         r.vector.x, r.vector.y, r.vector.z = roll_pitch_yaw(s.base_orientation)
         self.pub_rpy.publish(r)
+        if self._clock_due(s.time_ns):
+            self.pub_clock.publish(ClockMsg(clock=t))
+        self._last_state_ns = s.time_ns
         self._published_at = self._steady.now().nanoseconds
         self.steps_published += 1
+
+    def _clock_due(self, ns: int) -> bool:
+        """/clock every clock_period, and whenever a state is re-published (the world holds) or at stop_at."""
+        h = round(self.world.config.control_period * 1e9)
+        k = max(1, round(self.values["clock_period"] / self.world.config.control_period))
+        stop = self.values["stop_at"]
+        return ns % (k * h) == 0 or ns == self._last_state_ns or (stop > 0 and ns >= round(stop * 1e9))
 
     def _publish_diagnostics(self):
         arr = DiagnosticArray()

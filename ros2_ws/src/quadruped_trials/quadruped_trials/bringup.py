@@ -193,7 +193,7 @@ class Monitor:
 def expected_topics(spec: GraphSpec) -> list[str]:
     t = ["/clock", "/joint_states", "/odom", "/imu", "/trunk_rpy", "/diagnostics"]
     for leg in LEGS:
-        t += [f"/{leg}/foot_force", f"/{leg}/joint_command", f"/{leg}/phase_state"]
+        t += [f"/{leg}/leg_state", f"/{leg}/joint_command", f"/{leg}/phase_state"]
     return t
 
 
