@@ -73,7 +73,7 @@ def test_reference_walk_emerges(ref_walk):
     assert s["speed_mps"] > 0
 
 
-def test_live_summary_equals_report_on_the_bag(ref_walk, tmp_path):
+def test_report_on_the_bag_gives_the_trial_summary_and_figures(ref_walk, tmp_path):
     live = ref_walk["series"].summary()
     assert cli(["report", str(ref_walk["bag"]), "--out", str(tmp_path)]) == 0
     rep = json.loads((tmp_path / "summary.json").read_text())

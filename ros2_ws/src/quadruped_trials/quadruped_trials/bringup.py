@@ -3,7 +3,8 @@
 Every node is its own `ros2 run` process: simulator (started paused), four leg
 controllers, the recorder, and optionally the coordination and perturbation nodes.
 Once the recorder has subscribed to every topic, the simulator is resumed; a monitor
-node in this process follows /clock for progress and assembles the live Series. Every
+node in this process follows /clock for progress and /odom for falls; the trial's Series
+is read back from the finalised bag (the bag is the record of a trial). Every
 process is ended by its pid (SIGINT, then SIGKILL after a grace period), also on Ctrl-C
 or an error, and the recorder last so that the bag is finalised.
 """
@@ -16,9 +17,12 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from leg_controller.gait_metrics import fallen
 from quadruped_description.model import LEGS
+from quadruped_description.stamps import to_ns
+from quadruped_sim.world import roll_pitch_yaw
 
-from .series import SeriesBuilder
+from .series import series_from_bag
 
 ROOT = Path(os.environ.get("QUADRUPED_ROOT", Path(__file__).resolve().parents[4]))
 
@@ -110,16 +114,16 @@ class Graph:
 
 
 class Monitor:
-    """A node in the trial process: sim time, the live Series, and the simulator's pause service."""
+    """A node in the trial process: sim time (progress), falls (from /odom), which controllers have
+    registered (/diagnostics), and the simulator's pause service. The trial's data is the bag:
+    the Series comes from it once the recorder has finalised it (series_from_bag)."""
 
     def __init__(self):
         import rclpy
-        from nav_msgs.msg import Odometry
-        from geometry_msgs.msg import Vector3Stamped
-        from rosgraph_msgs.msg import Clock
-        from rclpy.qos import QoSProfile, ReliabilityPolicy
-        from sensor_msgs.msg import JointState
         from diagnostic_msgs.msg import DiagnosticArray
+        from nav_msgs.msg import Odometry
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from rosgraph_msgs.msg import Clock
         from std_srvs.srv import SetBool
 
         from quadruped_description import qos
@@ -128,21 +132,22 @@ class Monitor:
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
         self.node = rclpy.create_node("trial_monitor", context=self.context)
-        self.builder = SeriesBuilder()
         self.sim_time = 0.0
+        self.odom_ns = -1          # stamp of the last /odom seen
+        self.fallen = False
         deep = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
         self.node.create_subscription(Clock, "/clock", self._on_clock, deep, event_callbacks=qos.LEAN_SUB)
-        for leg in LEGS:
-            topic = f"/{leg}/phase_state"
-            self.node.create_subscription(JointState, topic, lambda m, t=topic: self.builder.add(t, m), deep,
-                                          event_callbacks=qos.LEAN_SUB)
-        self.node.create_subscription(Odometry, "/odom", lambda m: self.builder.add("/odom", m), deep,
-                                      event_callbacks=qos.LEAN_SUB)
-        self.node.create_subscription(Vector3Stamped, "/trunk_rpy", lambda m: self.builder.add("/trunk_rpy", m),
-                                      deep, event_callbacks=qos.LEAN_SUB)
+        self.node.create_subscription(Odometry, "/odom", self._on_odom, deep, event_callbacks=qos.LEAN_SUB)
         self.pause = self.node.create_client(SetBool, "/simulator/pause")
         self.registered: set[str] = set()
         self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, deep)
+
+    def _on_odom(self, msg):
+        q = msg.pose.pose.orientation
+        roll, pitch, _ = roll_pitch_yaw((q.x, q.y, q.z, q.w))
+        self.fallen = self.fallen or bool(fallen(msg.pose.pose.position.z, roll, pitch))
+        self.odom_ns = to_ns(msg.header.stamp)
+        self.sim_time = max(self.sim_time, self.odom_ns * 1e-9)
 
     def _on_diagnostics(self, msg):
         for st in msg.status:
@@ -152,7 +157,7 @@ class Monitor:
                     self.registered.add(leg)
 
     def _on_clock(self, msg):
-        self.sim_time = msg.clock.sec + msg.clock.nanosec * 1e-9
+        self.sim_time = max(self.sim_time, msg.clock.sec + msg.clock.nanosec * 1e-9)
 
     def spin(self, seconds: float):
         from quadruped_description.executor import make_executor
@@ -232,16 +237,15 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
             if progress is not None:
                 progress(monitor.sim_time - last)
                 last = monitor.sim_time
-            if stop_on_fall and _fallen(monitor.builder):
+            if stop_on_fall and monitor.fallen:
                 monitor.set_paused(True)   # the recorder and this monitor then hold the same messages
                 break
             if time.monotonic() - t0 > 60 + 20 * duration:
                 raise RuntimeError(f"the trial made no progress (sim time {monitor.sim_time:.2f} s)")
         wall = time.monotonic() - t0
         # the simulator holds at `duration` (or was paused on a fall): let the last messages arrive
-        last_ns = round(duration * 1e9)
         end = time.monotonic() + 10.0
-        while monitor.sim_time >= duration and not _complete(monitor.builder, last_ns) and time.monotonic() < end:
+        while not monitor.fallen and monitor.odom_ns < round(duration * 1e9) and time.monotonic() < end:
             monitor.spin(0.05)
         monitor.spin(0.5)
     finally:
@@ -249,22 +253,7 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
             graph.stop()
         finally:
             monitor.close()
-    return monitor.builder.series(), bag_dir, wall
-
-
-def _complete(builder: SeriesBuilder, ns: int) -> bool:
-    row = builder.rows.get(ns, {})
-    return all(k in row for k in SeriesBuilder.LEGS + ("odom", "rpy"))
-
-
-def _fallen(builder: SeriesBuilder) -> bool:
-    if not builder.rows:
-        return False
-    row = builder.rows[max(builder.rows)]
-    if "odom" not in row or "rpy" not in row:
-        return False
-    from leg_controller.gait_metrics import fallen
-    return bool(fallen(row["odom"][2], row["rpy"][0], row["rpy"][1]))
+    return series_from_bag(bag_dir), bag_dir, wall
 
 
 def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
@@ -315,7 +304,7 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
                 raise RuntimeError("composed graph made no progress")
         wall = time.monotonic() - t0
         monitor.spin(0.5)
-        return monitor.builder.series(), bag_dir, wall, list(sim.round_trips)
+        round_trips = list(sim.round_trips)
     finally:
         for n in nodes:
             if isinstance(n, Recorder):
@@ -323,6 +312,7 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
             ex.remove_node(n)
             n.destroy_node()
         monitor.close()
+    return series_from_bag(bag_dir), bag_dir, wall, round_trips
 
 
 def topics_ready(recorder, topics) -> bool:
