@@ -267,3 +267,16 @@ def test_ctrl_c_stops_every_process_and_leaves_a_finalised_bag(tmp_path):
     with open(next((out / "bag").glob("*.mcap")), "rb") as f:
         summary = make_reader(f).get_summary()
     assert summary is not None and summary.statistics.message_count > 0
+
+
+def test_bench_measures_every_figure_side_by_side(tmp_path, capsys):
+    out = tmp_path / "bench.json"
+    assert cli(["bench", "--seconds", "0.5", "--out", str(out)]) == 0
+    res = json.loads(out.read_text())
+    for k in ("a_world", "b_inprocess", "c_graph", "d_bare", "e_composed", "f_bare_composed",
+              "d0_bare_stock", "f0_bare_composed_stock"):
+        assert 0 < res[k] < 1000, k
+    assert res["ratio_c_d"] == res["c_graph"] / res["d_bare"]
+    assert all(v > 0 for v in res["rtt_ms"].values()), res["rtt_ms"]
+    printed = capsys.readouterr().out
+    assert "(c)/(d)" in printed and "(e)/(f)" in printed and "(b)/(a)" in printed

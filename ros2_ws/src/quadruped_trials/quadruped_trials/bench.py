@@ -8,12 +8,17 @@
 (e) the graph of (c) composed: every node still its own node, all in one process on one
     SingleThreadedExecutor
 (f) the bare pattern of (e), in one process
-Real-time factor = sim seconds per wall second at the 2 ms control period.
+(d0), (f0) the bare patterns again on rclpy's own SingleThreadedExecutor (the issue's baselines)
+Real-time factor = sim seconds per wall second at the 2 ms control period. Every node spins
+on the executor chosen by QUADRUPED_EXECUTOR (quadruped_description.executor; default
+'lean'), the bare patterns (d), (f) too, so that each ratio compares like with like.
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import re
 import subprocess
 import sys
 import time
@@ -183,6 +188,7 @@ def bench_bare(steps: int, composed: bool):
 
 # ------------------------------------------------------------- the full graph
 def bench_graph(seconds: float, composed: bool, out: Path):
+    """Real-time factor and the simulator's lock-step round trips (ms: p50, p99)."""
     from .bringup import GraphSpec, run_graph, run_composed
     from .experiments import legs_for
 
@@ -190,58 +196,80 @@ def bench_graph(seconds: float, composed: bool, out: Path):
     spec = GraphSpec(leg_files=[], leg_params={k: {a: b for a, b in v.items() if a != "leg"} for k, v in legs.items()},
                      coordination=True)
     if composed:
-        series, _, wall, rtts = run_composed(spec, out, seconds)
-    else:
-        series, _, wall = run_graph(spec, out, seconds)
-        rtts = None
-    return seconds / wall, rtts
+        _, _, wall, rtts = run_composed(spec, out, seconds)
+        return seconds / wall, (_pct(rtts, 50), _pct(rtts, 99))
+    _, _, wall = run_graph(spec, out, seconds)
+    # the simulator process logs its round trips when it stops
+    m = re.search(r"round trip .* p50 ([0-9.]+) ms, p99 ([0-9.]+) ms", (out / "logs" / "simulator.log").read_text())
+    return seconds / wall, (float(m.group(1)), float(m.group(2))) if m else (float("nan"),) * 2
+
+
+@contextlib.contextmanager
+def executor(kind: str):
+    """Every node started meanwhile (in this process or a child) spins on ``kind``."""
+    old = os.environ.get("QUADRUPED_EXECUTOR")
+    os.environ["QUADRUPED_EXECUTOR"] = kind
+    try:
+        yield
+    finally:
+        if old is None:
+            del os.environ["QUADRUPED_EXECUTOR"]
+        else:
+            os.environ["QUADRUPED_EXECUTOR"] = old
 
 
 def _pct(x, q):
     return float(np.percentile(np.asarray(x) * 1e3, q)) if x else float("nan")
 
 
-def main(out_file: str | None = None, seconds: float = 5.0):
+def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = None):
     import tempfile
 
-    res = {}
+    kind = kind or os.environ.get("QUADRUPED_EXECUTOR", "lean")
+    res, rtt = {"executor": kind}, {}
+    steps = int(seconds / 0.002)
     tmp = Path(tempfile.mkdtemp(prefix="quadruped-bench-"))
-    print("measuring (a) PyBullet alone ...", flush=True)
-    res["a_world"] = bench_world(seconds)
-    print("measuring (b) in-process controller loop ...", flush=True)
-    res["b_inprocess"] = bench_inprocess(seconds)
-    print("measuring (c) full graph, one process per node ...", flush=True)
-    res["c_graph"], _ = bench_graph(seconds, False, tmp / "c")
-    print("measuring (d) bare pattern, processes ...", flush=True)
-    res["d_bare"], rtt_d = bench_bare(int(seconds / 0.002), False)
-    print("measuring (e) full graph composed in one process ...", flush=True)
-    res["e_composed"], rtt_e = bench_graph(seconds, True, tmp / "e")
-    print("measuring (f) bare pattern, one process ...", flush=True)
-    res["f_bare_composed"], rtt_f = bench_bare(int(seconds / 0.002), True)
+    with executor(kind):
+        print("measuring (a) PyBullet alone ...", flush=True)
+        res["a_world"] = bench_world(seconds)
+        print("measuring (b) in-process controller loop ...", flush=True)
+        res["b_inprocess"] = bench_inprocess(seconds)
+        print("measuring (c) full graph, one process per node ...", flush=True)
+        res["c_graph"], rtt["c"] = bench_graph(seconds, False, tmp / "c")
+        print("measuring (d) bare pattern, processes ...", flush=True)
+        res["d_bare"], r = bench_bare(steps, False)
+        rtt["d"] = (_pct(r, 50), _pct(r, 99))
+        print("measuring (e) full graph composed in one process ...", flush=True)
+        res["e_composed"], rtt["e"] = bench_graph(seconds, True, tmp / "e")
+        print("measuring (f) bare pattern, one process ...", flush=True)
+        res["f_bare_composed"], r = bench_bare(steps, True)
+        rtt["f"] = (_pct(r, 50), _pct(r, 99))
+    if kind != "stock":
+        with executor("stock"):
+            print("measuring (d0), (f0) the bare patterns on rclpy's SingleThreadedExecutor ...", flush=True)
+            res["d0_bare_stock"], _ = bench_bare(steps, False)
+            res["f0_bare_composed_stock"], _ = bench_bare(steps, True)
     res["ratio_c_d"] = res["c_graph"] / res["d_bare"]
     res["ratio_e_f"] = res["e_composed"] / res["f_bare_composed"]
     res["ratio_b_a"] = res["b_inprocess"] / res["a_world"]
-    res["rtt_ms"] = {"d_bare_p50": _pct(rtt_d, 50), "d_bare_p99": _pct(rtt_d, 99),
-                     "e_composed_p50": _pct(rtt_e, 50), "e_composed_p99": _pct(rtt_e, 99),
-                     "f_bare_composed_p50": _pct(rtt_f, 50), "f_bare_composed_p99": _pct(rtt_f, 99)}
+    res["rtt_ms"] = {f"{k}_{q}": v[i] for k, v in rtt.items() for i, q in enumerate(("p50", "p99"))}
     targets = {"c_graph": ">= 1.0", "ratio_c_d": ">= 0.8", "e_composed": ">= 1.5", "ratio_e_f": ">= 0.7",
                "b_inprocess": ">= 15"}
-    rows = [("(a) PyBullet stepping alone", res["a_world"], ""),
-            ("(b) in-process controller loop", res["b_inprocess"], targets["b_inprocess"]),
-            ("(c) graph, a process per node, lock-step", res["c_graph"], targets["c_graph"]),
-            ("(d) bare pattern, processes", res["d_bare"], ""),
-            ("(e) graph composed, one process", res["e_composed"], targets["e_composed"]),
-            ("(f) bare pattern, one process", res["f_bare_composed"], ""),
-            ("(c)/(d)", res["ratio_c_d"], targets["ratio_c_d"]),
-            ("(e)/(f)", res["ratio_e_f"], targets["ratio_e_f"]),
-            ("(b)/(a)", res["ratio_b_a"], "")]
-    print(f"\n{'measurement':<44} {'real-time factor':>16}  target")
-    for name, v, t in rows:
-        print(f"{name:<44} {v:>16.2f}  {t}")
-    r = res["rtt_ms"]
-    print(f"\nround trip state -> 4 commands (ms): bare processes p50 {r['d_bare_p50']:.2f} p99 {r['d_bare_p99']:.2f}; "
-          f"composed graph p50 {r['e_composed_p50']:.2f} p99 {r['e_composed_p99']:.2f}; "
-          f"bare composed p50 {r['f_bare_composed_p50']:.2f} p99 {r['f_bare_composed_p99']:.2f}")
+    rows = [("(a) PyBullet stepping alone", "a_world"),
+            ("(b) in-process controller loop", "b_inprocess"),
+            ("(c) graph, a process per node, lock-step", "c_graph"),
+            ("(d) bare pattern, processes", "d_bare"),
+            ("(e) graph composed, one process", "e_composed"),
+            ("(f) bare pattern, one process", "f_bare_composed"),
+            ("(c)/(d)", "ratio_c_d"), ("(e)/(f)", "ratio_e_f"), ("(b)/(a)", "ratio_b_a"),
+            ("(d0) bare pattern, processes, rclpy executor", "d0_bare_stock"),
+            ("(f0) bare pattern, one process, rclpy executor", "f0_bare_composed_stock")]
+    print(f"\nexecutor: {kind}\n{'measurement':<48} {'real-time factor':>16}  target")
+    for name, key in rows:
+        if key in res:
+            print(f"{name:<48} {res[key]:>16.2f}  {targets.get(key, '')}")
+    print("\nlock-step round trip, state -> every answer (ms): " + "; ".join(
+        f"({k}) p50 {v[0]:.2f} p99 {v[1]:.2f}" for k, v in rtt.items()))
     res["machine"] = {"cpus": os.cpu_count()}
     path = Path(out_file) if out_file else Path("bench.json")
     path.write_text(json.dumps(res, indent=2) + "\n")

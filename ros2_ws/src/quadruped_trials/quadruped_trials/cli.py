@@ -222,7 +222,8 @@ def cmd_swap(a):
 
 def cmd_bench(a):
     from .bench import main as bench
-    bench(a.out, a.seconds)
+    bench(a.out, a.seconds, a.executor)
+    return 0
     return 0
 
 
@@ -261,6 +262,8 @@ def main(argv=None):
     bn = sub.add_parser("bench", help="real-time factors of the graph and its limits, side by side")
     bn.add_argument("--out", default="bench.json", help="JSON output (default bench.json)")
     bn.add_argument("--seconds", type=float, default=5.0, help="sim seconds per measurement")
+    bn.add_argument("--executor", choices=("lean", "stock"), default=None,
+                    help="what every node spins on (default: $QUADRUPED_EXECUTOR, else lean)")
     bn.set_defaults(fn=cmd_bench)
     a = p.parse_args(argv)
     return a.fn(a)
