@@ -15,7 +15,7 @@ from mcap.reader import make_reader
 from leg_controller.config import load
 from quadruped_description import model
 from quadruped_trials import inprocess
-from quadruped_trials.bringup import GraphSpec, run_graph
+from quadruped_trials.bringup import GraphSpec, run_composed, run_graph
 from quadruped_trials.cli import main as cli
 from quadruped_trials.series import series_from_bag
 from test_sim_node import Commander
@@ -116,6 +116,24 @@ def test_inprocess_runner_matches_the_lockstep_graph(ref_walk):
     assert np.array_equal(graph["base"][gi], local["base"][li])       # bit for bit
     assert np.array_equal(graph["phi"][gi], local["phi"][li])
     assert np.array_equal(graph["f_n"][gi], local["f_n"][li])
+
+
+@pytest.mark.parametrize("composed", [False, True], ids=["processes", "composed"])
+def test_graph_with_coordination_matches_the_inprocess_runner(composed, tmp_path):
+    from coordination.ascending import AscendingCoordination
+    legs = load([str(Path(CONFIG) / "ref.yaml")])
+    spec = GraphSpec(leg_files=[], leg_params={k: {a: b for a, b in v.items() if a != "leg"} for k, v in legs.items()},
+                     coordination=True)
+    series = (run_composed(spec, tmp_path, 2.0) if composed else run_graph(spec, tmp_path, 2.0))[0]
+    f = legs["FL"]
+    local = inprocess.run(legs, duration=2.0, coordination=AscendingCoordination(
+        T_sw=f["T_sw"], beta=f["beta"], chi_hat=f["chi"])).arrays()
+    graph = series.arrays()
+    common, gi, li = np.intersect1d(graph["t"], local["t"], return_indices=True)
+    assert len(common) > 990
+    assert len(np.unique(local["chi"][:, 1])) > 10                    # the coordination modulates FL's chi
+    assert np.array_equal(graph["chi"][gi], local["chi"][li])         # the modulated thresholds
+    assert np.array_equal(graph["base"][gi], local["base"][li])       # bit for bit
 
 
 def test_second_run_reproduces_the_trajectory(ref_walk, tmp_path):

@@ -44,6 +44,8 @@ class CoordinationNode(Node):
         v = declare(self, PARAMETERS, lambda _: self._rebuild())
         self._rebuild(v)
         self.pending: dict[int, dict] = {}
+        self._done_ns = -1     # the last period computed: Eq 5.2-5.4 keep state, so each period once
+        self._out = {}         # its modulation messages, sent again for a re-sent phase state
         self.pubs = {fore: self.create_publisher(JointState, interface.modulation_topic(fore), qos.COMMAND,
                                                  event_callbacks=qos.LEAN_PUB) for _, fore in PAIRS}
         for leg in LEGS:
@@ -59,6 +61,15 @@ class CoordinationNode(Node):
 
     def _on_phase(self, leg: str, msg: JointState):
         ns = to_ns(msg.header.stamp)
+        if ns < self._done_ns:
+            if ns != 0:
+                return            # a straggler of a period already computed
+            self._rebuild()       # the simulator was reset: start Eq 5.2-5.4 afresh
+            self._done_ns, self.pending = -1, {}
+        if ns == self._done_ns:   # a leg re-sent its answer to a re-published state: so do we
+            for fore, m in self._out.items():
+                self.pubs[fore].publish(m)
+            return
         row = self.pending.setdefault(ns, {})
         row[leg] = _State(dict(zip(msg.name, msg.position)))
         if len(row) < len(LEGS):
@@ -67,9 +78,11 @@ class CoordinationNode(Node):
         for old in [k for k in self.pending if k < ns]:
             del self.pending[old]
         out = self.core.update(row)
+        self._done_ns = ns
         for _, fore in PAIRS:
             m = JointState(name=list(interface.MODULATION_LABELS), position=list(out[fore]))
             m.header.stamp = msg.header.stamp
+            self._out[fore] = m
             self.pubs[fore].publish(m)
 
 

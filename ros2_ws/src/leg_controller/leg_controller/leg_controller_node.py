@@ -51,7 +51,8 @@ class LegControllerNode(LifecycleNode):
         self._f_n = 0.0
         self.omega_mod = 0.0
         self.chi_mod = 0.0
-        self._mod_ns = None          # stamp of the last modulation (None: no coordination running)
+        # stamp of the last modulation (None: no coordination running; -1: expected, none yet)
+        self._mod_ns = -1 if self.values["wait_for_modulation"] else None
         self._deferred_since = None  # steady ns since an answer waits for the modulation
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.1, self._check_modulation, clock=self._steady)
@@ -140,7 +141,7 @@ class LegControllerNode(LifecycleNode):
             return
         self._theta, self._f_n = interface.unpack_leg_state(msg.position)
         self._js_ns = _ns(msg.header.stamp)
-        self._answer()
+        self._answer(resend=True)
 
     def _on_modulation(self, msg: JointState):
         vals = dict(zip(msg.name, msg.position))
@@ -148,8 +149,8 @@ class LegControllerNode(LifecycleNode):
         if not (math.isfinite(om) and math.isfinite(cm)):
             self.get_logger().warning(f"ignored a non-finite modulation {vals}")
             return
-        if self._mod_ns is None:
-            self.get_logger().info("coordination is modulating this leg; answers now wait for it")
+        if self._mod_ns is None or self._mod_ns < 0:
+            self.get_logger().info("coordination is modulating this leg; answers wait for it")
         self.omega_mod, self.chi_mod = om, cm
         self._mod_ns = _ns(msg.header.stamp)
         self._answer()
@@ -164,15 +165,16 @@ class LegControllerNode(LifecycleNode):
             self._deferred_since = None
             self._answer()
 
-    def _answer(self):
+    def _answer(self, resend: bool = False):
         ns = self._js_ns
         if ns is None:
             return
         if ns == self._last_ns:
             # the simulator re-published a state it is still waiting on: our answer may have been
-            # sent before its subscription matched ours, so send the same command again
-            if self.active and self._cmd.position and _ns(self._cmd.header.stamp) == ns:
+            # sent before its (or the coordination's) subscription matched ours, so send it again
+            if resend and self.active and self._cmd.position and _ns(self._cmd.header.stamp) == ns:
                 self.pub_cmd.publish(self._cmd)
+                self.pub_phase.publish(self._phase)
             return
         if not self.active:
             self._last_ns = ns        # keep the clock, so that dt is one period when activated

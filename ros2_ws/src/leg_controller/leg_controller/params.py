@@ -18,6 +18,10 @@ PARAMETERS = (
     Param("leg", "HL", "which leg this controller drives", choices=LEGS),
     Param("autostart", True, "configure and activate at start-up (lifecycle); false: wait, unconfigured, "
           "for a swap (quadruped swap) to bring it in", read_only=True),
+    Param("wait_for_modulation", False, "lock-step with the ascending coordination node (forelegs): from the "
+          "second period on, answer a state only once the modulation computed from the previous period has "
+          "arrived, as the in-process runner does; without it for 0.5 s, go on with zero modulation",
+          read_only=True),
     Param("T_sw", 0.15, "nominal swing duration T^_sw (s), Eq 4.1", 0.0, 2.0, open_lo=True),
     Param("beta", 0.75, "nominal duty ratio beta^, Eq 4.1-4.2, 4.11; strictly inside (0, 1)", 0.0, 0.99, open_lo=True),
     Param("H", 0.18, "nominal body height H^ (m): hip to foot-sensor centre, Eq 4.6, 4.10", 0.10, 0.24),

@@ -19,6 +19,8 @@ from pathlib import Path
 
 from leg_controller.gait_metrics import fallen
 from quadruped_description.model import LEGS
+
+FORELEGS = ("FL", "FR")
 from quadruped_description.stamps import to_ns
 from quadruped_sim.world import roll_pitch_yaw
 
@@ -46,6 +48,18 @@ class GraphSpec:
     coordination: bool = False
     push: dict | None = None              # lateral_push parameters, or None
     extra_nodes: list = field(default_factory=list)
+
+    def leg_overrides(self, leg: str) -> dict:
+        """The leg's parameters; with coordination, the forelegs wait for its modulation (lock-step)."""
+        p = dict(self.leg_params[leg])
+        if self.coordination and leg in FORELEGS:
+            p["wait_for_modulation"] = True
+        return p
+
+    def coordination_params(self) -> dict:
+        """Eq 5.4 needs the forelegs' T^_sw, beta^ and chi^ (as the in-process runner takes them)."""
+        fore = self.leg_params["FL"]
+        return {k: fore[k] for k in ("T_sw", "beta", "chi") if k in fore}
 
 
 class Graph:
@@ -79,11 +93,12 @@ class Graph:
             args = ["-p", f"leg:={leg}"]
             for f in s.leg_files:
                 args += ["--params-file", str(f)]
-            for k, v in s.leg_params[leg].items():
+            for k, v in s.leg_overrides(leg).items():
                 args += ["-p", f"{k}:={ros_value(v)}"]
             self._start(f"leg_controller_{leg}", "leg_controller", "leg_controller", args)
         if s.coordination:
-            self._start("ascending_coordination", "coordination", "ascending_coordination", [])
+            self._start("ascending_coordination", "coordination", "ascending_coordination",
+                        [a for k, v in s.coordination_params().items() for a in ("-p", f"{k}:={ros_value(v)}")])
         for name, package, executable, args in s.extra_nodes:
             self._start(name, package, executable, args)
         if s.push:
@@ -139,6 +154,8 @@ class Monitor:
         self.node.create_subscription(Clock, "/clock", self._on_clock, deep, event_callbacks=qos.LEAN_SUB)
         self.node.create_subscription(Odometry, "/odom", self._on_odom, deep, event_callbacks=qos.LEAN_SUB)
         self.pause = self.node.create_client(SetBool, "/simulator/pause")
+        self.modulated: set[str] = set()   # forelegs whose modulation for the first period was seen
+        self._mod_subs = []
         self.registered: set[str] = set()
         self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, deep)
 
@@ -155,6 +172,17 @@ class Monitor:
                 leg = st.name.split()[1]
                 if any(kv.key == "registered" and kv.value == "True" for kv in st.values):
                     self.registered.add(leg)
+
+    def watch_modulation(self, on: bool):
+        """During bring-up: note when the coordination has answered the first period for each foreleg."""
+        from sensor_msgs.msg import JointState
+
+        from quadruped_description import qos
+        for sub in self._mod_subs:
+            self.node.destroy_subscription(sub)
+        self._mod_subs = [] if not on else [
+            self.node.create_subscription(JointState, f"/{leg}/modulation", lambda m, leg=leg: self.modulated.add(leg),
+                                          qos.COMMAND, event_callbacks=qos.LEAN_SUB) for leg in FORELEGS]
 
     def _on_clock(self, msg):
         self.sim_time = max(self.sim_time, msg.clock.sec + msg.clock.nanosec * 1e-9)
@@ -199,6 +227,8 @@ def expected_topics(spec: GraphSpec) -> list[str]:
     t = ["/clock", "/joint_states", "/odom", "/imu", "/trunk_rpy", "/diagnostics"]
     for leg in LEGS:
         t += [f"/{leg}/leg_state", f"/{leg}/joint_command", f"/{leg}/phase_state"]
+    if spec.coordination:
+        t += [f"/{leg}/modulation" for leg in FORELEGS]
     return t
 
 
@@ -213,19 +243,14 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
         graph.start(bag_dir)
         topics = expected_topics(spec)
         end = time.monotonic() + bring_up_timeout
-        while not (monitor.publishers_on(topics) and monitor.subscribed_by("recorder", topics)):
+        while not (monitor.publishers_on(topics) and monitor.subscribed_by("recorder", topics)
+                   and (not spec.coordination or monitor.subscribed_by("ascending_coordination",
+                                                                        [f"/{leg}/phase_state" for leg in LEGS]))):
             graph.check_alive()
             if time.monotonic() > end:
                 raise RuntimeError(f"the graph did not come up within {bring_up_timeout} s (logs: {graph.log_dir})")
             monitor.spin(0.1)
-        end = time.monotonic() + bring_up_timeout
-        while not monitor.registered >= set(LEGS):
-            graph.check_alive()
-            if time.monotonic() > end:
-                missing = sorted(set(LEGS) - monitor.registered)
-                raise RuntimeError(f"leg controller(s) {', '.join(missing)} did not register with the simulator "
-                                   f"within {bring_up_timeout} s (logs: {graph.log_dir})")
-            monitor.spin(0.1)
+        wait_registered(monitor, spec, bring_up_timeout, graph.check_alive, graph.log_dir)
         monitor.set_paused(False)
         t0 = time.monotonic()
         last = 0.0
@@ -283,9 +308,10 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
         nodes.append(Recorder(context=ctx, parameter_overrides=[Parameter("out", value=str(bag_dir))]))
         for leg in LEGS:
             nodes.append(LegControllerNode(leg=leg, context=ctx, parameter_overrides=[
-                Parameter(k, value=v) for k, v in spec.leg_params[leg].items()]))
+                Parameter(k, value=v) for k, v in spec.leg_overrides(leg).items()]))
         if spec.coordination:
-            nodes.append(CoordinationNode(context=ctx))
+            nodes.append(CoordinationNode(context=ctx, parameter_overrides=[
+                Parameter(k, value=v) for k, v in spec.coordination_params().items()]))
         for n in nodes + [monitor.node]:
             ex.add_node(n)
         monitor._ex = ex
@@ -296,6 +322,7 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
             if time.monotonic() > end:
                 raise RuntimeError("composed graph: the recorder did not subscribe to every topic")
             ex.spin_once(timeout_sec=0.05)
+        wait_registered(monitor, spec, 30)
         monitor.set_paused(False)
         t0 = time.monotonic()
         while sim.world.time < duration - 1e-9:
@@ -313,6 +340,27 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
             n.destroy_node()
         monitor.close()
     return series_from_bag(bag_dir), bag_dir, wall, round_trips
+
+
+def wait_registered(monitor, spec: GraphSpec, timeout: float, check_alive=lambda: None, log_dir=None):
+    """Until every leg controller has answered the first (held) state and, with coordination, the
+    coordination node has answered that period for both forelegs; then one re-publish period more,
+    so that a subscriber matched late gets the re-sent answers (lock-step stays deterministic)."""
+    monitor.watch_modulation(spec.coordination)
+    end = time.monotonic() + timeout
+    try:
+        while not (monitor.registered >= set(LEGS) and (not spec.coordination or monitor.modulated >= set(FORELEGS))):
+            check_alive()
+            if time.monotonic() > end:
+                missing = sorted(set(LEGS) - monitor.registered)
+                what = (f"leg controller(s) {', '.join(missing)} did not register with the simulator" if missing
+                        else "the coordination node did not answer the first period")
+                raise RuntimeError(f"{what} within {timeout} s (logs: {log_dir})")
+            monitor.spin(0.1)
+        if spec.coordination:
+            monitor.spin(0.7)
+    finally:
+        monitor.watch_modulation(False)
 
 
 def topics_ready(recorder, topics) -> bool:
