@@ -3,7 +3,7 @@
 Subscribes (serialized, no deserialisation) to every topic of the graph as it appears,
 with QoS adapted to the publishers' offers as rosbag2 does, and writes a rosbag2-style
 MCAP bag (quadruped_trials.bag). Log times are sim time: the message's own header stamp
-where its type starts with one, else the node's sim clock. SIGINT / SIGTERM finalise the
+where its type starts with one (not /rosout's, which are wall time), else the node's sim clock. SIGINT / SIGTERM finalise the
 bag (summary, index, metadata.yaml).
 """
 from __future__ import annotations
@@ -73,7 +73,8 @@ class Recorder(Node):
             type_name = types[0]
             try:
                 cls = _message_class(type_name)
-                stamped = _starts_with_stamp(type_name)
+                # /rosout's stamps are wall-clock time (rcutils logging), not sim time
+                stamped = _starts_with_stamp(type_name) and type_name != "rcl_interfaces/msg/Log"
             except (ImportError, AttributeError, FileNotFoundError) as e:
                 self.get_logger().warning(f"not recording {name}: {e}")
                 self._subs[name] = None
