@@ -74,26 +74,36 @@ class LeanExecutor(Executor):
             services.extend(node.services)
             guards.extend(node.guards)
             waitables.extend(node.waitables)
-        guards += [self._guard, self._sigint_gc]
+        own = [self._guard, self._sigint_gc]
         lists = (subs, timers, clients, services, guards, waitables)
         # the cache holds the entities, so an id in the key cannot be reused by a new one
         key = tuple(tuple(map(id, lst)) for lst in lists)
-        if key != self._key:
-            count = NumberOfEntities(len(subs), len(guards), len(timers), len(clients), len(services))
-            for w in waitables:
-                count += w.get_num_entities()
-            ctx = self._context.handle
-            self._wait_set = _rclpy.WaitSet(count.num_subscriptions, count.num_guard_conditions, count.num_timers,
-                                            count.num_clients, count.num_services, count.num_events, ctx)
-            self._handles = [e.handle for e in subs + timers + clients + services + guards] + waitables + [ctx]
-            self._key, self._lists = key, lists
-        return self._lists
+        if key == self._key:
+            return
+        count = NumberOfEntities(len(subs), len(guards) + len(own), len(timers), len(clients), len(services))
+        for w in waitables:
+            count += w.get_num_entities()
+        ctx = self._context.handle
+        ws = _rclpy.WaitSet(count.num_subscriptions, count.num_guard_conditions, count.num_timers,
+                            count.num_clients, count.num_services, count.num_events, ctx)
+        self._wait_set, self._waitables = ws, waitables
+        self._handles = [e.handle for e in subs + timers + clients + services + guards + own] + waitables + [ctx]
+        self._adds = ([(ws.add_subscription, e.handle) for e in subs] + [(ws.add_client, e.handle) for e in clients]
+                      + [(ws.add_service, e.handle) for e in services] + [(ws.add_timer, e.handle) for e in timers]
+                      + [(ws.add_guard_condition, e.handle) for e in guards + own])
+        # ready entity (by pointer) -> what to do with it, in rclpy's order
+        self._calls = {kind: {e.handle.pointer: (fn, e) for e in lst} for kind, lst, fn in (
+            ("timer", timers, self._call_timer), ("subscription", subs, self._call_subscription),
+            ("service", services, self._call_service), ("client", clients, self._call_client),
+            ("guard_condition", [g for g in guards if getattr(g, "callback", None) is not None], self._call_guard))}
+        self._key = key
 
     def _spin_once(self, timeout_sec, condition) -> None:
         if self._is_shutdown or condition():
             return
         self._run_tasks()
-        subs, timers, clients, services, guards, waitables = self._entities()
+        self._entities()
+        ready = []
         held = []   # every handle is held for the wait: a destroy from another thread waits for it
         try:
             try:
@@ -105,47 +115,24 @@ class LeanExecutor(Executor):
                 return
             wait_set = self._wait_set
             wait_set.clear_entities()
-            for s in subs:
-                wait_set.add_subscription(s.handle)
-            for c in clients:
-                wait_set.add_client(c.handle)
-            for s in services:
-                wait_set.add_service(s.handle)
-            for t in timers:
-                wait_set.add_timer(t.handle)
-            for g in guards:
-                wait_set.add_guard_condition(g.handle)
-            for w in waitables:
+            for add, h in self._adds:
+                add(h)
+            for w in self._waitables:
                 w.add_to_wait_set(wait_set)
             wait_set.wait(timeout_sec_to_nsec(timeout_sec))
             if self._is_shutdown:
                 return
             if not self._context.ok():
                 raise ExternalShutdownException()
-            ready_subs = wait_set.get_ready_entities("subscription")
-            ready_timers = wait_set.get_ready_entities("timer")
-            ready_clients = wait_set.get_ready_entities("client")
-            ready_services = wait_set.get_ready_entities("service")
-            ready_guards = wait_set.get_ready_entities("guard_condition")
-            ready_waitables = [(w, w.take_data()) for w in waitables if w.is_ready(wait_set)]
+            for kind, calls in self._calls.items():
+                if calls:
+                    ready += [calls[p] for p in wait_set.get_ready_entities(kind) if p in calls]
+            ready_waitables = [(w, w.take_data()) for w in self._waitables if w.is_ready(wait_set)]
         finally:
             for h in reversed(held):
                 h.__exit__(None, None, None)
-        for t in timers:
-            if t.handle.pointer in ready_timers:
-                self._call_timer(t)
-        for s in subs:
-            if s.handle.pointer in ready_subs:
-                self._call_subscription(s)
-        for s in services:
-            if s.handle.pointer in ready_services:
-                self._call_service(s)
-        for c in clients:
-            if c.handle.pointer in ready_clients:
-                self._call_client(c)
-        for g in guards:
-            if g.handle.pointer in ready_guards and getattr(g, "callback", None) is not None:
-                self._later(g.callback())
+        for fn, entity in ready:
+            fn(entity)
         for w, data in ready_waitables:
             for future in w._futures:
                 future._set_executor(self)
@@ -162,6 +149,9 @@ class LeanExecutor(Executor):
         except InvalidHandle:
             return
         self._later(t.callback())
+
+    def _call_guard(self, g):
+        self._later(g.callback())
 
     def _call_subscription(self, s):
         try:

@@ -16,6 +16,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from quadruped_description.parameters import Param
+from quadruped_description.qos import LEAN_SUB
 from quadruped_description.node_main import default_sim_time, run
 from quadruped_description.ros_parameters import declare
 
@@ -84,7 +85,8 @@ class Recorder(Node):
                              reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
             self._subs[name] = self.create_subscription(
-                cls, name, lambda data, n=name, s=stamped: self._write(n, s, data), qos, raw=True)
+                cls, name, lambda data, n=name, s=stamped: self._write(n, s, data), qos, raw=True,
+                event_callbacks=LEAN_SUB)   # its QoS follows the publishers' offers: nothing to warn about
 
     def _write(self, topic: str, stamped: bool, data: bytes):
         if self.bag.closed:
