@@ -104,7 +104,8 @@ def test_bag_has_every_topic_with_its_schema_plain_mcap(ref_walk):
         assert ch.message_encoding == "cdr" and "offered_qos_profiles" in ch.metadata
     counts = summary.statistics.channel_message_counts
     by_topic = {summary.channels[c].topic: n for c, n in counts.items()}
-    assert by_topic["/joint_states"] >= 10_000        # every 2 ms state of 20 s
+    assert by_topic["/FL/leg_state"] >= 10_000        # every 2 ms state of 20 s
+    assert by_topic["/joint_states"] >= 2_000         # every overview_period (10 ms)
     assert summary.statistics.message_end_time <= 21e9   # log times are sim time, /rosout's too
     assert (Path(ref_walk["bag"]) / "metadata.yaml").exists()
 

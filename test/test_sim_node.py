@@ -28,14 +28,20 @@ class Commander(Node):
                      for leg in legs}
         self.states = []
         self.answered = set()
-        self.create_subscription(JointState, "/joint_states", self.on_state, qos.STATE)
+        self.rows = {}
+        for leg in model.LEGS:   # like a leg controller, from the per-leg states (every control period)
+            self.create_subscription(JointState, interface.leg_state_topic(leg),
+                                     lambda m, leg=leg: self.on_leg_state(leg, m), qos.STATE)
 
-    def on_state(self, msg):
-        ns = msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
-        if ns in self.answered:
+    def on_leg_state(self, leg, msg):
+        ns = to_ns(msg.header.stamp)
+        row = self.rows.setdefault(ns, {})
+        row[leg] = interface.unpack_leg_state(msg.position)[0]
+        if len(row) < len(model.LEGS) or ns in self.answered:
             return
+        del self.rows[ns]
         self.answered.add(ns)
-        self.states.append((ns, list(msg.position)))
+        self.states.append((ns, [q for leg in model.LEGS for q in row[leg]]))   # model.JOINT_NAMES order
         k = len(self.states) - 1
         for leg in self.legs:
             self.send(leg, msg.header.stamp, *self.script(k, leg))
@@ -49,7 +55,8 @@ class Commander(Node):
 
 
 def test_publishes_state_topics(graph):
-    sim = graph.add(Simulator, parameter_overrides=[Parameter("mode", value="free")])
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("mode", value="free"),
+                                                    Parameter("overview_period", value=0.002)])
     probe = graph.add(Node, "probe")
     got = {}
     legs = {}

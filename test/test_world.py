@@ -4,7 +4,8 @@ import pytest
 
 from quadruped_description import model
 from quadruped_description.kinematics import inverse
-from quadruped_sim.world import World, WorldConfig, roll_pitch_yaw
+from quadruped_description.orientation import roll_pitch_yaw
+from quadruped_sim.world import World, WorldConfig
 
 STAND, _ = inverse((0.0, 0.18), (0.0, 0.0))
 

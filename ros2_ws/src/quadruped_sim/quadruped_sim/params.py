@@ -30,6 +30,9 @@ PARAMETERS = (
     Param("clock_period", 0.01, "sim seconds between /clock messages, rounded to whole control periods "
           "(Gazebo's habit: the state topics carry every period's stamp, and every node that follows sim "
           "time handles each /clock message)", 0.0, 1.0, open_lo=True),
+    Param("overview_period", 0.01, "sim seconds between /joint_states, /imu and /trunk_rpy messages, rounded "
+          "to whole control periods (whole-robot views for tools; every period's state is in "
+          "/<LEG>/leg_state and /odom); 0.002 for every period", 0.0, 1.0, open_lo=True),
     Param("torque_limit", 20.0, "|joint torque| limit of the PD law (N m)", 0.0, 200.0, open_lo=True),
     Param("contact_stiffness", 3.0e4, "foot sensor contact stiffness (N/m), App. E.2", 1.0, 1e8, read_only=True),
     Param("contact_damping", 2.0e3, "foot sensor contact damping (N s/m), App. E.2", 0.0, 1e6, read_only=True),

@@ -25,21 +25,11 @@ from quadruped_description.node_main import default_sim_time, run
 from quadruped_description.ros_parameters import declare
 
 from .params import PARAMETERS, validate, world_config
-from .world import World, roll_pitch_yaw
+from quadruped_description.orientation import roll_pitch_yaw, rotate_inverse
+
+from .world import World
 
 STATE_QOS, COMMAND_QOS, LATCHED_QOS = qos.STATE, qos.COMMAND, qos.LATCHED
-
-
-def _quat_rotate_inverse(q, v):
-    """v expressed in the frame of orientation q (x, y, z, w)."""
-    x, y, z, w = q
-    # rotate by the conjugate
-    ux, uy, uz = -x, -y, -z
-    tx = 2 * (uy * v[2] - uz * v[1])
-    ty = 2 * (uz * v[0] - ux * v[2])
-    tz = 2 * (ux * v[1] - uy * v[0])
-    return (v[0] + w * tx + (uy * tz - uz * ty), v[1] + w * ty + (uz * tx - ux * tz),
-            v[2] + w * tz + (ux * ty - uy * tx))
 
 
 class Simulator(Node):
@@ -247,12 +237,6 @@ class Simulator(Node):
             msg.header.stamp = t
             msg.position = interface.pack_leg_state(s.position[j], s.velocity[j], s.effort[j], s.foot_force[i])
             pub.publish(msg)
-        m = self._msg_joints
-        m.header.stamp = t
-        m.position = s.position.tolist()
-        m.velocity = s.velocity.tolist()
-        m.effort = s.effort.tolist()
-        self.pub_joints.publish(m)
         o = self._msg_odom
         o.header.stamp = t
         p = o.pose.pose.position
@@ -263,26 +247,33 @@ class Simulator(Node):
         lin.x, lin.y, lin.z = s.base_linear_velocity
         ang.x, ang.y, ang.z = s.base_angular_velocity
         self.pub_odom.publish(o)
-        imu = self._msg_imu
-        imu.header.stamp = t
-        imu.orientation = q
-        w = imu.angular_velocity
-        w.x, w.y, w.z = _quat_rotate_inverse(s.base_orientation, s.base_angular_velocity)
-        self.pub_imu.publish(imu)
-        r = self._msg_rpy
-        r.header.stamp = t
-        r.vector.x, r.vector.y, r.vector.z = roll_pitch_yaw(s.base_orientation)
-        self.pub_rpy.publish(r)
-        if self._clock_due(s.time_ns):
+        if self._due(s.time_ns, "overview_period"):
+            m = self._msg_joints
+            m.header.stamp = t
+            m.position = s.position.tolist()
+            m.velocity = s.velocity.tolist()
+            m.effort = s.effort.tolist()
+            self.pub_joints.publish(m)
+            imu = self._msg_imu
+            imu.header.stamp = t
+            imu.orientation = q
+            w = imu.angular_velocity
+            w.x, w.y, w.z = rotate_inverse(s.base_orientation, s.base_angular_velocity)
+            self.pub_imu.publish(imu)
+            r = self._msg_rpy
+            r.header.stamp = t
+            r.vector.x, r.vector.y, r.vector.z = roll_pitch_yaw(s.base_orientation)
+            self.pub_rpy.publish(r)
+        if self._due(s.time_ns, "clock_period"):
             self.pub_clock.publish(ClockMsg(clock=t))
         self._last_state_ns = s.time_ns
         self._published_at = self._steady.now().nanoseconds
         self.steps_published += 1
 
-    def _clock_due(self, ns: int) -> bool:
-        """/clock every clock_period, and whenever a state is re-published (the world holds) or at stop_at."""
+    def _due(self, ns: int, period: str) -> bool:
+        """Every ``period`` (a parameter), and whenever a state is re-published (the world holds) or at stop_at."""
         h = round(self.world.config.control_period * 1e9)
-        k = max(1, round(self.values["clock_period"] / self.world.config.control_period))
+        k = max(1, round(self.values[period] / self.world.config.control_period))
         stop = self.values["stop_at"]
         return ns % (k * h) == 0 or ns == self._last_state_ns or (stop > 0 and ns >= round(stop * 1e9))
 

@@ -7,7 +7,6 @@ sensor spheres have stiffness 3.0e4 N/m and damping 2.0e3 N s/m.
 """
 from __future__ import annotations
 
-import math
 import os
 import tempfile
 from dataclasses import dataclass, field
@@ -219,12 +218,3 @@ class World:
         if self.client is not None and pb.isConnected(self.client):
             pb.disconnect(self.client)
         self.client = None
-
-
-def roll_pitch_yaw(quaternion) -> tuple[float, float, float]:
-    """Trunk roll (about x; positive = right side down), pitch (about y; positive = nose down) and yaw."""
-    x, y, z, w = quaternion
-    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
-    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    return roll, pitch, yaw

@@ -21,8 +21,8 @@ from leg_controller.gait_metrics import fallen
 from quadruped_description.model import LEGS
 
 FORELEGS = ("FL", "FR")
+from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_description.stamps import to_ns
-from quadruped_sim.world import roll_pitch_yaw
 
 from .series import series_from_bag
 

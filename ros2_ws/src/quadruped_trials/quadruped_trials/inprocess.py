@@ -7,7 +7,8 @@ trial bit for bit (test_inprocess_matches_graph). Used by the experiments, for s
 from __future__ import annotations
 
 from quadruped_description.model import LEGS
-from quadruped_sim.world import World, WorldConfig, roll_pitch_yaw
+from quadruped_description.orientation import roll_pitch_yaw
+from quadruped_sim.world import World, WorldConfig
 from leg_controller.controller import LegController
 from leg_controller.gait_metrics import fallen
 

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from leg_controller import gait_metrics
+from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_description.stamps import to_ns
 
 
@@ -36,11 +37,12 @@ class Series:
 class SeriesBuilder:
     """Assemble a Series from the graph's messages (live, or read back from a bag).
 
-    Rows are keyed by stamp; a row is complete once the four phase states, /odom and
-    /trunk_rpy of that stamp have arrived. Duplicates (a re-published state) replace.
+    Rows are keyed by stamp; a row is complete once the four phase states and /odom of that
+    stamp have arrived (roll, pitch, yaw from its quaternion, as /trunk_rpy has them).
+    Duplicates (a re-published state) replace.
     """
     LEGS = ("HL", "FL", "HR", "FR")
-    TOPICS = tuple(f"/{leg}/phase_state" for leg in LEGS) + ("/odom", "/trunk_rpy")
+    TOPICS = tuple(f"/{leg}/phase_state" for leg in LEGS) + ("/odom",)
 
     def __init__(self):
         self.rows: dict[int, dict] = {}
@@ -49,10 +51,9 @@ class SeriesBuilder:
         ns = to_ns(msg.header.stamp)
         row = self.rows.setdefault(ns, {})
         if topic == "/odom":
-            p = msg.pose.pose.position
+            p, q = msg.pose.pose.position, msg.pose.pose.orientation
             row["odom"] = (p.x, p.y, p.z, msg.twist.twist.linear.x)
-        elif topic == "/trunk_rpy":
-            row["rpy"] = (msg.vector.x, msg.vector.y, msg.vector.z)
+            row["rpy"] = roll_pitch_yaw((q.x, q.y, q.z, q.w))
         else:
             leg = topic.split("/")[1]
             row[leg] = dict(zip(msg.name, msg.position))

@@ -1,0 +1,25 @@
+"""Trunk orientation conventions shared by the simulator, the monitors and the analysis (no rclpy)."""
+from __future__ import annotations
+
+import math
+
+
+def roll_pitch_yaw(quaternion) -> tuple[float, float, float]:
+    """Trunk roll (about x; positive = right side down), pitch (about y; positive = nose down) and yaw."""
+    x, y, z, w = quaternion
+    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return roll, pitch, yaw
+
+
+def rotate_inverse(q, v):
+    """v expressed in the frame of orientation q (x, y, z, w)."""
+    x, y, z, w = q
+    # rotate by the conjugate
+    ux, uy, uz = -x, -y, -z
+    tx = 2 * (uy * v[2] - uz * v[1])
+    ty = 2 * (uz * v[0] - ux * v[2])
+    tz = 2 * (ux * v[1] - uy * v[0])
+    return (v[0] + w * tx + (uy * tz - uz * ty), v[1] + w * ty + (uz * tx - ux * tz),
+            v[2] + w * tz + (ux * ty - uy * tx))
