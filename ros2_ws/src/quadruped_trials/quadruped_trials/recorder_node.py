@@ -3,7 +3,7 @@
 Subscribes (serialized, no deserialisation) to every topic of the graph as it appears,
 with QoS adapted to the publishers' offers as rosbag2 does, and writes a rosbag2-style
 MCAP bag (quadruped_trials.bag). Log times are sim time: the message's own header stamp
-where its type starts with one (not /rosout's, which are wall time), else the node's sim clock. SIGINT / SIGTERM finalise the
+where its type starts with a Header (and /clock), else the node's sim clock at receipt. SIGINT / SIGTERM finalise the
 bag (summary, index, metadata.yaml).
 """
 from __future__ import annotations
@@ -37,11 +37,16 @@ def _message_class(type_name: str):
     return getattr(importlib.import_module(f"{pkg}.{sub}"), name)
 
 
-def _starts_with_stamp(type_name: str) -> bool:
+def _sim_stamped(type_name: str) -> bool:
+    """Whether a message's own stamp is the sim time it refers to: types that start with a
+    std_msgs/Header (every state topic of the graph) and /clock. Other stamps are node or wall
+    time (rcl_interfaces' Log and ParameterEvent); those messages get the receive time."""
+    if type_name == "rosgraph_msgs/msg/Clock":
+        return True
     for line in schema_text(type_name).splitlines():
         line = line.split("#", 1)[0].strip()
         if line:
-            return line.split()[0] in ("std_msgs/Header", "Header", "builtin_interfaces/Time")
+            return line.split()[0] in ("std_msgs/Header", "Header")
     return False
 
 
@@ -74,8 +79,7 @@ class Recorder(Node):
             type_name = types[0]
             try:
                 cls = _message_class(type_name)
-                # /rosout's stamps are wall-clock time (rcutils logging), not sim time
-                stamped = _starts_with_stamp(type_name) and type_name != "rcl_interfaces/msg/Log"
+                stamped = _sim_stamped(type_name)
             except (ImportError, AttributeError, FileNotFoundError) as e:
                 self.get_logger().warning(f"not recording {name}: {e}")
                 self._subs[name] = None
