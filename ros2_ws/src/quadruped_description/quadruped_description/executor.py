@@ -87,7 +87,9 @@ class LeanExecutor(Executor):
         ws = _rclpy.WaitSet(count.num_subscriptions, count.num_guard_conditions, count.num_timers,
                             count.num_clients, count.num_services, count.num_events, ctx)
         self._wait_set, self._waitables = ws, waitables
-        self._handles = [e.handle for e in subs + timers + clients + services + guards + own] + waitables + [ctx]
+        handles = [e.handle for e in subs + timers + clients + services + guards + own] + waitables + [ctx]
+        self._enters = [h.__enter__ for h in handles]
+        self._exits = [h.__exit__ for h in reversed(handles)]
         self._adds = ([(ws.add_subscription, e.handle) for e in subs] + [(ws.add_client, e.handle) for e in clients]
                       + [(ws.add_service, e.handle) for e in services] + [(ws.add_timer, e.handle) for e in timers]
                       + [(ws.add_guard_condition, e.handle) for e in guards + own])
@@ -104,12 +106,12 @@ class LeanExecutor(Executor):
         self._run_tasks()
         self._entities()
         ready = []
-        held = []   # every handle is held for the wait: a destroy from another thread waits for it
+        held = 0    # every handle is held for the wait: a destroy from another thread waits for it
         try:
             try:
-                for h in self._handles:
-                    h.__enter__()
-                    held.append(h)
+                for enter in self._enters:
+                    enter()
+                    held += 1
             except InvalidHandle:
                 self._key = None     # destroyed meanwhile: rebuild on the next spin
                 return
@@ -129,8 +131,8 @@ class LeanExecutor(Executor):
                     ready += [calls[p] for p in wait_set.get_ready_entities(kind) if p in calls]
             ready_waitables = [(w, w.take_data()) for w in self._waitables if w.is_ready(wait_set)]
         finally:
-            for h in reversed(held):
-                h.__exit__(None, None, None)
+            for leave in self._exits[len(self._exits) - held:]:
+                leave(None, None, None)
         for fn, entity in ready:
             fn(entity)
         for w, data in ready_waitables:
