@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import inspect
 import os
+import time
 
 from rclpy.exceptions import InvalidHandle
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
@@ -35,9 +36,10 @@ async def _await(coroutine):
 class LeanExecutor(Executor):
     """Single-threaded: every callback made ready by one wait runs before the next wait."""
 
-    def __init__(self, *, context=None):
+    def __init__(self, *, context=None, batch: float = 0.0):
         super().__init__(context=context)
         self._key = None
+        self._batch = batch
 
     def spin_once(self, timeout_sec: float | None = None) -> None:
         self._spin_once(timeout_sec, lambda: False)
@@ -135,6 +137,8 @@ class LeanExecutor(Executor):
                 leave(None, None, None)
         for fn, entity in ready:
             fn(entity)
+        if self._batch > 0:
+            time.sleep(self._batch)   # let messages collect; each ready subscription was drained
         for w, data in ready_waitables:
             for future in w._futures:
                 future._set_executor(self)
@@ -156,17 +160,20 @@ class LeanExecutor(Executor):
         self._later(g.callback())
 
     def _call_subscription(self, s):
-        try:
-            with s.handle:
-                info = s.handle.take_message(s.msg_type, s.raw)
-        except InvalidHandle:
-            return
-        if info is None:
-            return
-        if s._callback_type is Subscription.CallbackType.MessageOnly:
-            self._later(s.callback(info[0]))
-        else:
-            self._later(s.callback(*info))
+        while True:
+            try:
+                with s.handle:
+                    info = s.handle.take_message(s.msg_type, s.raw)
+            except InvalidHandle:
+                return
+            if info is None:
+                return
+            if s._callback_type is Subscription.CallbackType.MessageOnly:
+                self._later(s.callback(info[0]))
+            else:
+                self._later(s.callback(*info))
+            if self._batch <= 0:
+                return     # one message per ready subscription per wait, as rclpy does
 
     def _call_service(self, s):
         try:
@@ -200,11 +207,16 @@ class LeanExecutor(Executor):
         future.set_result(response)
 
 
-def make_executor(context=None) -> Executor:
-    """The executor every project node spins on: LeanExecutor, or rclpy's own with QUADRUPED_EXECUTOR=stock."""
+def make_executor(context=None, batch: float = 0.0) -> Executor:
+    """The executor every project node spins on: LeanExecutor, or rclpy's own with QUADRUPED_EXECUTOR=stock.
+
+    ``batch`` > 0 (wall seconds), for nodes off the lock-step path (the recorder, monitors): after
+    handling what one wait found, sleep that long, then take every message a ready subscription
+    holds. Far fewer wake-ups for the same messages; each message waits up to ``batch`` longer.
+    """
     kind = os.environ.get("QUADRUPED_EXECUTOR", "lean")
     if kind == "stock":
         return SingleThreadedExecutor(context=context)
     if kind != "lean":
         raise ValueError(f"QUADRUPED_EXECUTOR={kind!r}: expected 'lean' or 'stock'")
-    return LeanExecutor(context=context)
+    return LeanExecutor(context=context, batch=batch)

@@ -20,9 +20,9 @@ def run(factory, name: str, args=None, on_exit=None):
     node = None
     code = 0
     try:
-        executor = make_executor()
         node = factory()
-        rclpy.spin(node, executor)
+        # a node off the lock-step path (the recorder) may batch its wake-ups: see make_executor
+        rclpy.spin(node, make_executor(batch=getattr(node, "batch_period", 0.0)))
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except (ValueError, FileExistsError) as e:

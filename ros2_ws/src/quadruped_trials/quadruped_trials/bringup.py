@@ -190,7 +190,7 @@ class Monitor:
     def spin(self, seconds: float):
         from quadruped_description.executor import make_executor
         if not hasattr(self, "_ex"):
-            self._ex = make_executor(self.context)
+            self._ex = make_executor(self.context, batch=0.005)   # off the lock-step path
             self._ex.add_node(self.node)
         end = time.monotonic() + seconds
         while time.monotonic() < end:

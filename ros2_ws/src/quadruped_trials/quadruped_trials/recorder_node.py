@@ -29,6 +29,8 @@ PARAMETERS = (
     Param("chunk_size_kib", 256.0, "uncompressed chunk size (KiB): at most this much is lost to a SIGKILL",
           16.0, 65536.0, read_only=True),
     Param("discovery_period", 0.1, "wall seconds between looks for new topics", 0.01, 10.0, read_only=True),
+    Param("batch_period", 0.01, "wall seconds the recorder lets messages collect between wake-ups, then "
+          "takes them all (it is off the lock-step path); 0 = wake for every message", 0.0, 1.0, read_only=True),
 )
 
 
@@ -57,6 +59,7 @@ class Recorder(Node):
         v = declare(self, PARAMETERS)
         if not v["out"]:
             raise ValueError("recorder: parameter 'out' (the bag directory) is required")
+        self.batch_period = v["batch_period"]   # read by node_main.run (the executor)
         self.wanted = {t for t in v["topics"] if t}
         self.bag = BagWriter(v["out"], v["compression"], int(v["chunk_size_kib"] * 1024))
         self._subs = {}
