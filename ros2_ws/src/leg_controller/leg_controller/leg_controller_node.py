@@ -100,6 +100,9 @@ class LegControllerNode(LifecycleNode):
         self._track(False)
         if self._seen_cmd is not None and self._seen_cmd[0] == self._js_ns:
             self._last_ns = self._js_ns        # the old controller already answered this state
+        elif self._js_ns is not None and self._last_ns == self._js_ns:
+            # nobody answered the current state yet: answer it now, one control period on
+            self._last_ns = self._js_ns - CONTROL_PERIOD_NS
         self._answer()
         return TransitionCallbackReturn.SUCCESS
 
