@@ -146,6 +146,15 @@ class LeanExecutor(Executor):
         self._run_tasks()
 
     # the same calls rclpy's Executor._take_* make, without the Task around them
+    @staticmethod
+    def _take(entity, take, *args):
+        """``take(*args)`` with the entity's handle held; None if the entity is gone."""
+        try:
+            with entity.handle:
+                return take(*args)
+        except InvalidHandle:
+            return None
+
     def _call_timer(self, t):
         try:
             with t.handle:
@@ -161,11 +170,7 @@ class LeanExecutor(Executor):
 
     def _call_subscription(self, s):
         while True:
-            try:
-                with s.handle:
-                    info = s.handle.take_message(s.msg_type, s.raw)
-            except InvalidHandle:
-                return
+            info = self._take(s, s.handle.take_message, s.msg_type, s.raw)
             if info is None:
                 return
             if s._callback_type is Subscription.CallbackType.MessageOnly:
@@ -176,11 +181,7 @@ class LeanExecutor(Executor):
                 return     # one message per ready subscription per wait, as rclpy does
 
     def _call_service(self, s):
-        try:
-            with s.handle:
-                request, header = s.handle.service_take_request(s.srv_type.Request)
-        except InvalidHandle:
-            return
+        request, header = self._take(s, s.handle.service_take_request, s.srv_type.Request) or (None, None)
         if header is None:
             return
         response = s.callback(request, s.srv_type.Response())
@@ -192,11 +193,7 @@ class LeanExecutor(Executor):
             s.send_response(response, header)
 
     def _call_client(self, c):
-        try:
-            with c.handle:
-                header, response = c.handle.take_response(c.srv_type.Response)
-        except InvalidHandle:
-            return
+        header, response = self._take(c, c.handle.take_response, c.srv_type.Response) or (None, None)
         if header is None:
             return
         try:
