@@ -22,7 +22,7 @@ import os
 import time
 
 from rclpy.exceptions import InvalidHandle
-from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor, TimeoutObject
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.subscription import Subscription
 from rclpy.utilities import timeout_sec_to_nsec
@@ -123,6 +123,8 @@ class LeanExecutor(Executor):
                 add(h)
             for w in self._waitables:
                 w.add_to_wait_set(wait_set)
+            if isinstance(timeout_sec, TimeoutObject):   # from spin_until_future_complete
+                timeout_sec = timeout_sec.timeout
             wait_set.wait(timeout_sec_to_nsec(timeout_sec))
             if self._is_shutdown:
                 return
