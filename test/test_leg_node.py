@@ -75,3 +75,10 @@ def test_lifecycle_deactivate_cleanup_and_back(graph):
     graph.spin_until(lambda: "HL" not in sim.lost, 10, "HL back in lock-step")
     t = sim.world.time
     graph.spin_until(lambda: sim.world.time >= t + 0.05, 30, "lock-step on with the re-activated controller")
+
+
+def test_a_leg_state_with_wrong_labels_is_ignored(graph):
+    from sensor_msgs.msg import JointState
+    leg = graph.add(LegControllerNode, leg="FL")
+    leg._on_leg_state(JointState(name=["FL_hip/position"], position=[0.3]))
+    assert leg._js_ns is None and leg._theta is None        # nothing taken, nothing answered
