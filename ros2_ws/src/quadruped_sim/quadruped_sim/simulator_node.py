@@ -22,11 +22,10 @@ from std_srvs.srv import SetBool, Trigger
 from quadruped_description import interface, model, qos
 from quadruped_description.stamps import to_msg as stamp, to_ns as stamp_ns
 from quadruped_description.node_main import default_sim_time, run
+from quadruped_description.orientation import roll_pitch_yaw, rotate_inverse
 from quadruped_description.ros_parameters import declare
 
 from .params import PARAMETERS, validate, world_config
-from quadruped_description.orientation import roll_pitch_yaw, rotate_inverse
-
 from .world import World
 
 STATE_QOS, COMMAND_QOS, LATCHED_QOS = qos.STATE, qos.COMMAND, qos.LATCHED
