@@ -45,7 +45,9 @@ class CoordinationNode(Node):
         self._rebuild(v)
         self.pending: dict[int, dict] = {}
         self._done_ns = -1     # the last period computed: Eq 5.2-5.4 keep state, so each period once
-        self._out = {}         # its modulation messages, sent again for a re-sent phase state
+        # one modulation message per foreleg, holding the last period's values (sent again for a re-sent
+        # phase state)
+        self._out = {fore: JointState(name=list(interface.MODULATION_LABELS)) for _, fore in PAIRS}
         self.pubs = {fore: self.create_publisher(JointState, interface.modulation_topic(fore), qos.COMMAND,
                                                  event_callbacks=qos.LEAN_PUB) for _, fore in PAIRS}
         for leg in LEGS:
@@ -79,10 +81,9 @@ class CoordinationNode(Node):
             del self.pending[old]
         out = self.core.update(row)
         self._done_ns = ns
-        for _, fore in PAIRS:
-            m = JointState(name=list(interface.MODULATION_LABELS), position=list(out[fore]))
+        for fore, m in self._out.items():
+            m.position = list(out[fore])
             m.header.stamp = msg.header.stamp
-            self._out[fore] = m
             self.pubs[fore].publish(m)
 
 

@@ -17,14 +17,15 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from coordination.ascending import PAIRS
 from leg_controller.gait_metrics import fallen
 from quadruped_description.model import LEGS
-
-FORELEGS = ("FL", "FR")
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_description.stamps import to_ns
 
 from .series import series_from_bag
+
+FORELEGS = tuple(fore for _, fore in PAIRS)   # the legs the ascending coordination modulates
 
 ROOT = Path(os.environ.get("QUADRUPED_ROOT", Path(__file__).resolve().parents[4]))
 
@@ -243,9 +244,7 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
         graph.start(bag_dir)
         topics = expected_topics(spec)
         end = time.monotonic() + bring_up_timeout
-        while not (monitor.publishers_on(topics) and monitor.subscribed_by("recorder", topics)
-                   and (not spec.coordination or monitor.subscribed_by("ascending_coordination",
-                                                                        [f"/{leg}/phase_state" for leg in LEGS]))):
+        while not (monitor.publishers_on(topics) and monitor.subscribed_by("recorder", topics)):
             graph.check_alive()
             if time.monotonic() > end:
                 raise RuntimeError(f"the graph did not come up within {bring_up_timeout} s (logs: {graph.log_dir})")
@@ -282,8 +281,8 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
 
 
 def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
-    """The same graph with every node in this process on one SingleThreadedExecutor (the ROS 2
-    component-container habit). Returns (live Series, bag dir, wall seconds, round trips)."""
+    """The same graph with every node in this process on one executor (the ROS 2
+    component-container habit). Returns (Series from the bag, bag dir, wall seconds, round trips)."""
     import yaml
     from rclpy.parameter import Parameter
 
