@@ -139,13 +139,13 @@ class LeanExecutor(Executor):
                 leave(None, None, None)
         for fn, entity in ready:
             fn(entity)
-        if self._batch > 0:
-            time.sleep(self._batch)   # let messages collect; each ready subscription was drained
         for w, data in ready_waitables:
             for future in w._futures:
                 future._set_executor(self)
             self._later(w.execute(data))
         self._run_tasks()
+        if self._batch > 0:
+            time.sleep(self._batch)   # let messages collect: the next wait drains every ready subscription
 
     # the same calls rclpy's Executor._take_* make, without the Task around them
     @staticmethod
