@@ -1,6 +1,7 @@
 """The `main()` every node executable shares: init, spin, clean shutdown; needs rclpy."""
 from __future__ import annotations
 
+import signal
 import sys
 
 
@@ -16,6 +17,17 @@ def run(factory, name: str, args=None, on_exit=None):
 
     from .executor import make_executor
 
+    # SIGINT raises KeyboardInterrupt wherever the main thread is; inside rclpy's C++ message
+    # conversion pybind11 turns it into a RuntimeError ("Unable to convert call argument"),
+    # and the context may not be shut down yet. Remember the signal to tell that from a fault.
+    # (Installed before rclpy.init, so rclpy's own handler chains to it.)
+    interrupted = []
+
+    def on_sigint(signum, frame):
+        interrupted.append(signum)
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, on_sigint)
     rclpy.init(args=args)
     node = None
     code = 0
@@ -29,9 +41,9 @@ def run(factory, name: str, args=None, on_exit=None):
         print(f"{name}: {e}", file=sys.stderr)
         code = 2
     except RuntimeError:
-        if rclpy.ok():
+        if rclpy.ok() and not interrupted:
             raise
-        # a signal shut the context down while the executor was taking a message: a clean stop
+        # a signal arrived while the executor was taking a message: a clean stop
     finally:
         if node is not None:
             if on_exit is not None:

@@ -1,0 +1,47 @@
+"""node_main.run, the main() every node executable shares: how a node process ends."""
+import subprocess
+import sys
+import textwrap
+
+# A node whose first timer tick fails the way a signal can make rclpy fail: pybind11 turns a
+# KeyboardInterrupt raised inside rclpy's C++ message conversion into a RuntimeError.
+SCRIPT = textwrap.dedent("""
+    import os, signal, sys, time
+    from rclpy.node import Node
+    from quadruped_description.node_main import run
+
+    SIGNAL = sys.argv[1] == "signal"
+
+    class Probe(Node):
+        def __init__(self):
+            super().__init__("node_main_probe")
+            self.create_timer(0.01, self.tick)
+
+        def tick(self):
+            if not SIGNAL:
+                raise RuntimeError("a real fault")
+            try:
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(5)
+            except KeyboardInterrupt:
+                raise RuntimeError("Unable to convert call argument '0' to Python object")
+
+    run(Probe, "probe", on_exit=lambda node: print("on_exit ran", flush=True))
+""")
+
+
+def run_probe(mode):
+    return subprocess.run([sys.executable, "-c", SCRIPT, mode], capture_output=True, text=True, timeout=60)
+
+
+def test_a_runtime_error_caused_by_sigint_is_a_clean_stop():
+    p = run_probe("signal")
+    assert p.returncode == 0, p.stderr
+    assert "on_exit ran" in p.stdout
+
+
+def test_a_runtime_error_without_a_signal_is_a_failure():
+    p = run_probe("fault")
+    assert p.returncode == 1
+    assert "RuntimeError: a real fault" in p.stderr
+    assert "on_exit ran" in p.stdout
