@@ -7,10 +7,11 @@ from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import Imu, JointState
 
 from quadruped_description import interface, model, qos
 from quadruped_description.kinematics import inverse
+from quadruped_description.orientation import specific_force
 from quadruped_description.stamps import to_ns
 from quadruped_sim.simulator_node import Simulator
 
@@ -61,14 +62,14 @@ def test_publishes_state_topics(graph):
     got = {}
     legs = {}
     for topic, T in (("/clock", Clock), ("/joint_states", JointState), ("/odom", Odometry),
-                     ("/FL/leg_state", JointState)):
+                     ("/FL/leg_state", JointState), ("/imu", Imu)):
         probe.create_subscription(T, topic, lambda m, t=topic: got.setdefault(t, m), qos.STATE)
     probe.create_subscription(JointState, "/FL/leg_state", lambda m: legs.setdefault(to_ns(m.header.stamp), m),
                               qos.STATE)
     joints = {}
     probe.create_subscription(JointState, "/joint_states", lambda m: joints.setdefault(to_ns(m.header.stamp), m),
                               qos.STATE)
-    graph.spin_until(lambda: len(got) == 4 and set(legs) & set(joints), 20, "the state topics")
+    graph.spin_until(lambda: len(got) == 5 and set(legs) & set(joints), 20, "the state topics")
     assert list(got["/joint_states"].name) == list(model.JOINT_NAMES)
     assert got["/odom"].pose.pose.position.z == pytest.approx(0.195, abs=0.01)
     assert list(got["/FL/leg_state"].name) == interface.leg_state_labels("FL")
@@ -78,6 +79,25 @@ def test_publishes_state_topics(graph):
     assert list(leg[0:9]) == [v for i in fl for v in (j.position[i], j.velocity[i], j.effort[i])]
     assert leg[9] >= 0.0                                   # f_n, the foot's normal force
     assert sim.world.time > 0  # free mode steps on its own
+    assert got["/imu"].header.frame_id == "trunk" and got["/imu"].linear_acceleration_covariance[0] == 0.0
+
+
+def test_imu_reads_the_trunk_acceleration_minus_gravity_in_the_trunk_frame(graph):
+    graph.add(Simulator, parameter_overrides=[Parameter("mode", value="free"),
+                                              Parameter("overview_period", value=0.002)])
+    probe = graph.add(Node, "probe")
+    odom, imu = {}, {}
+    probe.create_subscription(Odometry, "/odom", lambda m: odom.setdefault(to_ns(m.header.stamp), m), qos.STATE)
+    probe.create_subscription(Imu, "/imu", lambda m: imu.setdefault(to_ns(m.header.stamp), m), qos.STATE)
+    both = lambda: [ns for ns in imu if ns - 2_000_000 in odom and ns in odom]   # noqa: E731
+    graph.spin_until(lambda: len(both()) >= 20, 20, "/imu with /odom of this period and the one before")
+    for ns in both():        # the trunk falls (zero gains), then lands: the readings vary
+        v0, v1 = (odom[t].twist.twist.linear for t in (ns - 2_000_000, ns))
+        a = [(b - c) / 0.002 for c, b in zip((v0.x, v0.y, v0.z), (v1.x, v1.y, v1.z))]
+        q = odom[ns].pose.pose.orientation
+        expected = specific_force((q.x, q.y, q.z, q.w), a, model.GRAVITY)
+        got = imu[ns].linear_acceleration
+        assert (got.x, got.y, got.z) == pytest.approx(expected, abs=1e-6)
 
 
 def test_clock_every_clock_period_states_every_control_period(graph):

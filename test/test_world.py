@@ -4,7 +4,7 @@ import pytest
 
 from quadruped_description import model
 from quadruped_description.kinematics import inverse
-from quadruped_description.orientation import roll_pitch_yaw
+from quadruped_description.orientation import roll_pitch_yaw, specific_force
 from quadruped_sim.world import World, WorldConfig
 
 STAND, _ = inverse((0.0, 0.18), (0.0, 0.0))
@@ -41,6 +41,15 @@ def test_standing_feet_carry_the_weight_within_2_percent(world):
     assert (s.foot_force > 0).all()
     # the centre of mass is 40 % from the front: the forelegs carry more
     assert s.foot_force[1] > s.foot_force[0] and s.foot_force[3] > s.foot_force[2]
+
+
+def test_trunk_acceleration_in_the_first_fall_then_at_rest(world):
+    world.step()                                  # gains zero: the trunk starts falling
+    a = world.state().base_linear_acceleration
+    assert a[2] == pytest.approx(-model.GRAVITY, abs=0.5)    # nearly free fall in the first period
+    s = stand(world, 1.0)                         # then stands: an accelerometer reads +g up
+    assert np.allclose(specific_force(s.base_orientation, s.base_linear_acceleration, model.GRAVITY),
+                       (0, 0, model.GRAVITY), atol=0.2)
 
 
 def test_same_commands_give_bit_identical_states():

@@ -23,3 +23,11 @@ def rotate_inverse(q, v):
     tz = 2 * (ux * v[1] - uy * v[0])
     return (v[0] + w * tx + (uy * tz - uz * ty), v[1] + w * ty + (uz * tx - ux * tz),
             v[2] + w * tz + (ux * ty - uy * tx))
+
+
+
+def specific_force(q, acceleration, gravity: float):
+    """What an accelerometer fixed to the trunk reads, in the trunk frame (sensor_msgs/Imu convention):
+    the world-frame acceleration minus gravity (0, 0, −g); at rest (0, 0, +g) rotated into the trunk."""
+    ax, ay, az = acceleration
+    return rotate_inverse(q, (ax, ay, az + gravity))

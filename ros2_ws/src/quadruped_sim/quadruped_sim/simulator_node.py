@@ -22,7 +22,7 @@ from std_srvs.srv import SetBool, Trigger
 from quadruped_description import interface, model, qos
 from quadruped_description.stamps import to_msg as stamp, to_ns as stamp_ns
 from quadruped_description.node_main import default_sim_time, run
-from quadruped_description.orientation import roll_pitch_yaw, rotate_inverse
+from quadruped_description.orientation import roll_pitch_yaw, rotate_inverse, specific_force
 from quadruped_description.ros_parameters import declare
 
 from .params import PARAMETERS, validate, world_config
@@ -74,7 +74,6 @@ class Simulator(Node):
         self._msg_odom.child_frame_id = "trunk"
         self._msg_imu = Imu()
         self._msg_imu.header.frame_id = "trunk"
-        self._msg_imu.linear_acceleration_covariance[0] = -1.0   # not measured
         self._msg_rpy = Vector3Stamped()
         self._msg_rpy.header.frame_id = "world"
 
@@ -258,6 +257,8 @@ class Simulator(Node):
             imu.orientation = q
             w = imu.angular_velocity
             w.x, w.y, w.z = rotate_inverse(s.base_orientation, s.base_angular_velocity)
+            a = imu.linear_acceleration
+            a.x, a.y, a.z = specific_force(s.base_orientation, s.base_linear_acceleration, model.GRAVITY)
             self.pub_imu.publish(imu)
             r = self._msg_rpy
             r.header.stamp = t

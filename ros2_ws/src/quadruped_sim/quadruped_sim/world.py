@@ -54,6 +54,7 @@ class State:
     base_orientation: tuple   # quaternion x, y, z, w
     base_linear_velocity: tuple
     base_angular_velocity: tuple
+    base_linear_acceleration: tuple   # mean over the last control period (world frame; m/s^2)
 
 
 class World:
@@ -145,6 +146,7 @@ class World:
         self.ff[:] = 0.0
         self.steps = 0
         self.effort[:] = 0.0
+        self._acceleration = (0.0, 0.0, 0.0)
         self._push_until = -1.0
 
     def set_command(self, leg_index: int, q_hat, qd_hat, kp, kd, ff=(0.0, 0.0, 0.0)):
@@ -177,6 +179,7 @@ class World:
         if self._block is not None:
             self._place_block()
         lim = self.config.torque_limit
+        v0 = pb.getBaseVelocity(self.robot, physicsClientId=c)[0]
         for _ in range(self._substeps):
             js = pb.getJointStates(self.robot, self.joint_index, physicsClientId=c)
             q = np.array([s[0] for s in js])
@@ -192,6 +195,8 @@ class World:
             pb.stepSimulation(physicsClientId=c)
             self.steps += 1
             self.effort = tau
+        v1 = pb.getBaseVelocity(self.robot, physicsClientId=c)[0]
+        self._acceleration = tuple((b - a) / self.config.control_period for a, b in zip(v0, v1))
 
     def foot_forces(self) -> np.ndarray:
         """f_n per leg: sum of the normal forces of the sensor sphere's contacts (App. E.2)."""
@@ -212,6 +217,7 @@ class World:
             foot_force=self.foot_forces(),
             base_position=pos, base_orientation=orn,
             base_linear_velocity=lin, base_angular_velocity=ang,
+            base_linear_acceleration=self._acceleration,
         )
 
     def close(self):
