@@ -3,6 +3,8 @@ import subprocess
 import sys
 import textwrap
 
+import pytest
+
 # A node whose first timer tick fails the way a signal can make rclpy fail: pybind11 turns a
 # KeyboardInterrupt raised inside rclpy's C++ message conversion into a RuntimeError.
 SCRIPT = textwrap.dedent("""
@@ -11,6 +13,7 @@ SCRIPT = textwrap.dedent("""
     from quadruped_description.node_main import run
 
     SIGNAL = sys.argv[1] == "signal"
+    ERROR = {"RuntimeError": RuntimeError, "ValueError": ValueError}[sys.argv[2]]
 
     class Probe(Node):
         def __init__(self):
@@ -19,29 +22,36 @@ SCRIPT = textwrap.dedent("""
 
         def tick(self):
             if not SIGNAL:
-                raise RuntimeError("a real fault")
+                raise ERROR("a real fault")
             try:
                 os.kill(os.getpid(), signal.SIGINT)
                 time.sleep(5)
             except KeyboardInterrupt:
-                raise RuntimeError("Unable to convert call argument '0' to Python object")
+                raise ERROR("Unable to convert call argument '0' to Python object")
 
     run(Probe, "probe", on_exit=lambda node: print("on_exit ran", flush=True))
 """)
 
 
-def run_probe(mode):
-    return subprocess.run([sys.executable, "-c", SCRIPT, mode], capture_output=True, text=True, timeout=60)
+def run_probe(mode, error):
+    return subprocess.run([sys.executable, "-c", SCRIPT, mode, error], capture_output=True, text=True, timeout=60)
 
 
-def test_a_runtime_error_caused_by_sigint_is_a_clean_stop():
-    p = run_probe("signal")
+@pytest.mark.parametrize("error", ["RuntimeError", "ValueError"])
+def test_an_error_raised_after_sigint_is_a_clean_stop(error):
+    p = run_probe("signal", error)
     assert p.returncode == 0, p.stderr
     assert "on_exit ran" in p.stdout
 
 
 def test_a_runtime_error_without_a_signal_is_a_failure():
-    p = run_probe("fault")
+    p = run_probe("fault", "RuntimeError")
     assert p.returncode == 1
     assert "RuntimeError: a real fault" in p.stderr
     assert "on_exit ran" in p.stdout
+
+
+def test_a_value_error_without_a_signal_exits_2_naming_it():
+    p = run_probe("fault", "ValueError")
+    assert p.returncode == 2
+    assert "probe: a real fault" in p.stderr

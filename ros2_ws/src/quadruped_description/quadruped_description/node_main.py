@@ -17,10 +17,10 @@ def run(factory, name: str, args=None, on_exit=None):
 
     from .executor import make_executor
 
-    # SIGINT raises KeyboardInterrupt wherever the main thread is; inside rclpy's C++ message
-    # conversion pybind11 turns it into a RuntimeError ("Unable to convert call argument"),
-    # and the context may not be shut down yet. Remember the signal to tell that from a fault.
-    # (Installed before rclpy.init, so rclpy's own handler chains to it.)
+    # SIGINT raises KeyboardInterrupt wherever the main thread is. Inside rclpy's C++ message
+    # conversion pybind11 turns it into another exception (a RuntimeError: "Unable to convert
+    # call argument"), possibly before the context is shut down. Remember the signal: whatever
+    # is raised after it is a clean stop. (Installed before rclpy.init: rclpy chains to it.)
     interrupted = []
 
     def on_sigint(signum, frame):
@@ -37,13 +37,14 @@ def run(factory, name: str, args=None, on_exit=None):
         rclpy.spin(node, make_executor(batch=getattr(node, "batch_period", 0.0)))
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except (ValueError, FileExistsError) as e:
-        print(f"{name}: {e}", file=sys.stderr)
-        code = 2
-    except RuntimeError:
-        if rclpy.ok() and not interrupted:
+    except Exception as e:
+        if interrupted or not rclpy.ok():
+            pass      # a signal stopped the node in the middle of a take or a publish
+        elif isinstance(e, (ValueError, FileExistsError)):
+            print(f"{name}: {e}", file=sys.stderr)
+            code = 2
+        else:
             raise
-        # a signal arrived while the executor was taking a message: a clean stop
     finally:
         if node is not None:
             if on_exit is not None:
