@@ -25,7 +25,6 @@ def rotate_inverse(q, v):
             v[2] + w * tz + (ux * ty - uy * tx))
 
 
-
 def specific_force(q, acceleration, gravity: float):
     """What an accelerometer fixed to the trunk reads, in the trunk frame (sensor_msgs/Imu convention):
     the world-frame acceleration minus gravity (0, 0, −g); at rest (0, 0, +g) rotated into the trunk."""

@@ -146,6 +146,7 @@ class World:
         self.ff[:] = 0.0
         self.steps = 0
         self.effort[:] = 0.0
+        self._velocity = (0.0, 0.0, 0.0)        # trunk velocity at the end of the last period
         self._acceleration = (0.0, 0.0, 0.0)
         self._push_until = -1.0
 
@@ -179,7 +180,6 @@ class World:
         if self._block is not None:
             self._place_block()
         lim = self.config.torque_limit
-        v0 = pb.getBaseVelocity(self.robot, physicsClientId=c)[0]
         for _ in range(self._substeps):
             js = pb.getJointStates(self.robot, self.joint_index, physicsClientId=c)
             q = np.array([s[0] for s in js])
@@ -195,8 +195,9 @@ class World:
             pb.stepSimulation(physicsClientId=c)
             self.steps += 1
             self.effort = tau
-        v1 = pb.getBaseVelocity(self.robot, physicsClientId=c)[0]
-        self._acceleration = tuple((b - a) / self.config.control_period for a, b in zip(v0, v1))
+        v = pb.getBaseVelocity(self.robot, physicsClientId=c)[0]
+        self._acceleration = tuple((b - a) / self.config.control_period for a, b in zip(self._velocity, v))
+        self._velocity = v
 
     def foot_forces(self) -> np.ndarray:
         """f_n per leg: sum of the normal forces of the sensor sphere's contacts (App. E.2)."""
