@@ -6,7 +6,7 @@
     controllers, coordination, recorder)
 (d) the bare message pattern of (c): one publisher, four echo processes, wait for all four
 (e) the graph of (c) composed: every node still its own node, all in one process on one
-    SingleThreadedExecutor
+    executor
 (f) the bare pattern of (e), in one process
 (d0), (f0) the bare patterns again on rclpy's own SingleThreadedExecutor (the issue's baselines)
 Real-time factor = sim seconds per wall second at the 2 ms control period. Every node spins
@@ -26,7 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-LEGS = ("HL", "FL", "HR", "FR")
+from quadruped_description.model import LEGS
+from quadruped_description.stamps import to_msg, to_ns
+
 H_C_NS = 2_000_000
 
 
@@ -99,7 +101,7 @@ class _Pinger:
         self.rtts = []
 
     def _on(self, leg, msg):
-        if msg.header.stamp.nanosec == (self.k * H_C_NS) % 1_000_000_000:
+        if to_ns(msg.header.stamp) == self.k * H_C_NS:
             self.got.add(leg)
             if len(self.got) == 4:
                 self.rtts.append(time.perf_counter() - self.sent_at)
@@ -110,8 +112,7 @@ class _Pinger:
         self.got = set()
         m = self.JointState(name=[f"j{i}" for i in range(12)], position=[0.0] * 12, velocity=[0.0] * 12,
                             effort=[0.0] * 12)
-        ns = self.k * H_C_NS
-        m.header.stamp.sec, m.header.stamp.nanosec = divmod(ns, 1_000_000_000)
+        m.header.stamp = to_msg(self.k * H_C_NS)
         self.sent_at = time.perf_counter()
         self.pub.publish(m)
 

@@ -59,7 +59,7 @@ class GraphSpec:
 
     def coordination_params(self) -> dict:
         """Eq 5.4 needs the forelegs' T^_sw, beta^ and chi^ (as the in-process runner takes them)."""
-        fore = self.leg_params["FL"]
+        fore = self.leg_params[FORELEGS[0]]
         return {k: fore[k] for k in ("T_sw", "beta", "chi") if k in fore}
 
 
@@ -186,7 +186,7 @@ class Monitor:
                                           qos.COMMAND, event_callbacks=qos.LEAN_SUB) for leg in FORELEGS]
 
     def _on_clock(self, msg):
-        self.sim_time = max(self.sim_time, msg.clock.sec + msg.clock.nanosec * 1e-9)
+        self.sim_time = max(self.sim_time, to_ns(msg.clock) * 1e-9)
 
     def spin(self, seconds: float):
         from quadruped_description.executor import make_executor

@@ -224,7 +224,6 @@ def cmd_bench(a):
     from .bench import main as bench
     bench(a.out, a.seconds, a.executor)
     return 0
-    return 0
 
 
 def main(argv=None):

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from leg_controller import gait_metrics
+from quadruped_description.model import LEGS
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_description.stamps import to_ns
 
@@ -41,7 +42,7 @@ class SeriesBuilder:
     stamp have arrived (roll, pitch, yaw from its quaternion, as /trunk_rpy has them).
     Duplicates (a re-published state) replace.
     """
-    LEGS = ("HL", "FL", "HR", "FR")
+    LEGS = LEGS
     TOPICS = tuple(f"/{leg}/phase_state" for leg in LEGS) + ("/odom",)
 
     def __init__(self):
