@@ -5,7 +5,7 @@ PYTHON ?= python3.11
 VENV := .venv
 STAMP := $(VENV)/.installed
 BUILD_STAMP := ros2_ws/install/.built
-SOURCES := $(shell find ros2_ws/src -name '*.py' -o -name 'package.xml' -o -name 'setup.cfg' -o -name '*.urdf' 2>/dev/null)
+SOURCES := $(shell find src config -name '*.py' -o -name 'package.xml' -o -name 'setup.cfg' -o -name '*.urdf' -o -name '*.yaml' 2>/dev/null)
 RUN := source ./env.sh &&
 
 .PHONY: all build test test-fast walk bench clean

@@ -19,5 +19,4 @@ export PATH="$_qw_root/tools/bin:$PATH"
 if ! command -v ros2 >/dev/null 2>&1; then
   export PATH="$_qw_root/tools/ros2cli:$PATH"
 fi
-export QUADRUPED_ROOT="$_qw_root"
 unset _qw_root

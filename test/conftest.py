@@ -28,7 +28,7 @@ class Graph:
 
     def __init__(self):
         import rclpy
-        from quadruped_description.executor import make_executor
+        from quadruped_runtime.executor import make_executor
 
         self.rclpy = rclpy
         self.context = rclpy.Context()

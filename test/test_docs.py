@@ -3,7 +3,7 @@ from pathlib import Path
 
 from leg_controller.params import PARAMETERS as LEG
 from quadruped_sim.params import PARAMETERS as SIM
-from quadruped_trials.recorder_node import PARAMETERS as REC
+from quadruped_recorder.recorder_node import PARAMETERS as REC
 
 DOC = (Path(__file__).parent.parent / "docs" / "interfaces.md").read_text()
 

@@ -7,7 +7,7 @@ from rclpy.node import Node
 from std_msgs.msg import Int32
 from std_srvs.srv import Trigger
 
-from quadruped_description.executor import LeanExecutor, make_executor
+from quadruped_runtime.executor import LeanExecutor, make_executor
 
 
 def test_the_graph_fixture_runs_on_the_lean_executor(graph):

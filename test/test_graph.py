@@ -30,7 +30,7 @@ def ref_walk(tmp_path_factory):
     """The reference trial through the graph (simulator, 4 leg controllers, recorder; processes)."""
     out = tmp_path_factory.mktemp("ref_walk")
     legs = load([str(Path(CONFIG) / "ref.yaml")])
-    spec = GraphSpec(leg_files=[], leg_params={k: {a: b for a, b in v.items() if a != "leg"} for k, v in legs.items()})
+    spec = GraphSpec(leg_params=legs)
     series, bag, wall = run_graph(spec, out, 20.0)
     return {"out": out, "series": series, "bag": bag, "wall": wall, "legs": legs}
 
@@ -124,7 +124,7 @@ def test_inprocess_runner_matches_the_lockstep_graph(ref_walk):
 def test_graph_with_coordination_matches_the_inprocess_runner(composed, tmp_path):
     from coordination.ascending import AscendingCoordination
     legs = load([str(Path(CONFIG) / "ref.yaml")])
-    spec = GraphSpec(leg_files=[], leg_params={k: {a: b for a, b in v.items() if a != "leg"} for k, v in legs.items()},
+    spec = GraphSpec(leg_params=legs,
                      coordination=True)
     series = (run_composed(spec, tmp_path, 2.0) if composed else run_graph(spec, tmp_path, 2.0))[0]
     f = legs["FL"]
@@ -140,7 +140,7 @@ def test_graph_with_coordination_matches_the_inprocess_runner(composed, tmp_path
 
 def test_second_run_reproduces_the_trajectory(ref_walk, tmp_path):
     legs = ref_walk["legs"]
-    spec = GraphSpec(leg_files=[], leg_params={k: {a: b for a, b in v.items() if a != "leg"} for k, v in legs.items()})
+    spec = GraphSpec(leg_params=legs)
     series, _, _ = run_graph(spec, tmp_path, 4.0)
     a, b = series.arrays(), ref_walk["series"].arrays()
     common, ai, bi = np.intersect1d(a["t"], b["t"], return_indices=True)
@@ -149,7 +149,7 @@ def test_second_run_reproduces_the_trajectory(ref_walk, tmp_path):
 
 def _start_recorder_on_free_sim(processes, out):
     processes.start("quadruped_sim", "simulator", "-p", "mode:=free", name="simulator")
-    rec = processes.start("quadruped_trials", "recorder", "-p", f"out:={out}", "-p", "chunk_size_kib:=16",
+    rec = processes.start("quadruped_recorder", "recorder", "-p", f"out:={out}", "-p", "chunk_size_kib:=16",
                           name="recorder")
     time.sleep(6.0)
     return rec
@@ -196,7 +196,7 @@ def test_killed_leg_controller_is_detected_held_and_replaced(processes, graph):
     from diagnostic_msgs.msg import DiagnosticArray
     from rosgraph_msgs.msg import Clock
 
-    from quadruped_description import qos
+    from quadruped_runtime import qos
 
     ref = str(Path(CONFIG) / "ref.yaml")
     processes.start("quadruped_sim", "simulator", "-p", "lockstep_timeout:=0.5", name="simulator")
@@ -241,7 +241,7 @@ def test_swap_controllers_mid_walk_is_bumpless(tmp_path):
         for k, v in params[leg].items():
             args += ["-p", f"{k}:={ros_value(v)}"]
         extra.append((f"leg_controller_{leg}_b", "leg_controller", "leg_controller", args))
-    spec = GraphSpec(leg_files=[], leg_params=params, extra_nodes=extra)
+    spec = GraphSpec(leg_params=params, extra_nodes=extra)
     plan = [(5.0, [("leg_controller_FL", "leg_controller_FL_b")]),
             (10.0, [("leg_controller_FL_b", "leg_controller_FL")]
              + [(f"leg_controller_{leg}", f"leg_controller_{leg}_b") for leg in ("HL", "HR", "FR")])]

@@ -10,7 +10,7 @@ import pytest
 SCRIPT = textwrap.dedent("""
     import os, signal, sys, time
     from rclpy.node import Node
-    from quadruped_description.node_main import run
+    from quadruped_runtime.node_main import run
 
     SIGNAL = sys.argv[1] == "signal"
     ERROR = {"RuntimeError": RuntimeError, "ValueError": ValueError}[sys.argv[2]]

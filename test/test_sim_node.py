@@ -9,10 +9,11 @@ from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 
-from quadruped_description import interface, model, qos
+from quadruped_description import interface, model
+from quadruped_runtime import qos
 from quadruped_description.kinematics import inverse
 from quadruped_description.orientation import specific_force
-from quadruped_description.stamps import to_ns
+from quadruped_runtime.stamps import to_ns
 from quadruped_sim.simulator_node import Simulator
 
 STAND, _ = inverse((0.0, 0.18), (0.0, 0.0))

@@ -1,0 +1,96 @@
+"""`ros2 run coordination ascending_coordination`: Eq 5.2-5.4 on a live graph.
+
+Translates only: the four phase states of a control period -> AscendingCoordination ->
+the forelegs' /<LEG>/modulation, stamped with that period. The forelegs' controllers then
+wait for it before answering the next state (lock-step stays deterministic); when this
+node stops they fall back to zero modulation (docs/interfaces.md).
+"""
+from __future__ import annotations
+
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from quadruped_description import interface
+from quadruped_runtime import qos
+from quadruped_description.model import LEGS
+from quadruped_runtime.node_main import default_sim_time, run
+from quadruped_runtime.parameters import Param
+from quadruped_runtime.stamps import to_ns
+from quadruped_runtime.ros_parameters import declare
+
+from .ascending import PAIRS, AscendingCoordination
+
+PARAMETERS = (
+    Param("chi_ampl", 15.0, "maximum chi modulation chi_ampl (N), Table 5.1", 0.0, 100.0),
+    Param("lambda", 1.0, "gain lambda of the omega modulation, Eq 5.4, Table 5.1", 0.0, 10.0),
+    Param("phi_s_fraction", 0.55, "Phi_s / phi^_AEP, Table 5.1", 0.0, 1.0),
+    Param("T_sw", 0.15, "the leg controllers' T^_sw (s), for omega^ of Eq 5.4", 0.0, 2.0, open_lo=True),
+    Param("beta", 0.75, "the leg controllers' beta^, for phi^_AEP", 0.0, 0.99, open_lo=True),
+    Param("chi", 10.0, "the forelegs' chi^ (N), Eq 5.4", 0.0, 100.0),
+)
+
+
+class _State:
+    __slots__ = ("stance", "phi", "liftoff", "touchdown", "f_n_lo")
+
+    def __init__(self, d):
+        self.stance, self.phi = d["stance"] > 0.5, d["phi"]
+        self.liftoff, self.touchdown, self.f_n_lo = d["liftoff"] > 0.5, d["touchdown"] > 0.5, d["f_n_lo"]
+
+
+class CoordinationNode(Node):
+    def __init__(self, **kwargs):
+        super().__init__("ascending_coordination", **kwargs)
+        default_sim_time(self)
+        v = declare(self, PARAMETERS, lambda _: self._rebuild())
+        self._rebuild(v)
+        self.pending: dict[int, dict] = {}
+        self._done_ns = -1     # the last period computed: Eq 5.2-5.4 keep state, so each period once
+        # one modulation message per foreleg, holding the last period's values (sent again for a re-sent
+        # phase state)
+        self._out = {fore: JointState(name=list(interface.MODULATION_LABELS)) for _, fore in PAIRS}
+        self.pubs = {fore: self.create_publisher(JointState, interface.modulation_topic(fore), qos.COMMAND,
+                                                 event_callbacks=qos.LEAN_PUB) for _, fore in PAIRS}
+        for leg in LEGS:
+            self.create_subscription(JointState, interface.phase_state_topic(leg),
+                                     lambda m, leg=leg: self._on_phase(leg, m), qos.COMMAND,
+                                     event_callbacks=qos.LEAN_SUB)
+        self.get_logger().info("ascending coordination running (Eq 5.2-5.4)")
+
+    def _rebuild(self, v=None):
+        v = v or {p.name: self.get_parameter(p.name).value for p in PARAMETERS}
+        self.core = AscendingCoordination(v["T_sw"], v["beta"], v["chi"], v["chi_ampl"], v["lambda"],
+                                          v["phi_s_fraction"])
+
+    def _on_phase(self, leg: str, msg: JointState):
+        ns = to_ns(msg.header.stamp)
+        if ns < self._done_ns:
+            if ns != 0:
+                return            # a straggler of a period already computed
+            self._rebuild()       # the simulator was reset: start Eq 5.2-5.4 afresh
+            self._done_ns, self.pending = -1, {}
+        if ns == self._done_ns:   # a leg re-sent its answer to a re-published state: so do we
+            for fore, m in self._out.items():
+                self.pubs[fore].publish(m)
+            return
+        row = self.pending.setdefault(ns, {})
+        row[leg] = _State(dict(zip(msg.name, msg.position)))
+        if len(row) < len(LEGS):
+            return
+        del self.pending[ns]
+        for old in [k for k in self.pending if k < ns]:
+            del self.pending[old]
+        out = self.core.update(row)
+        self._done_ns = ns
+        for fore, m in self._out.items():
+            m.position = list(out[fore])
+            m.header.stamp = msg.header.stamp
+            self.pubs[fore].publish(m)
+
+
+def main(args=None):
+    run(CoordinationNode, "ascending_coordination", args)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,66 @@
+"""`ros2 run perturbation lateral_push --ros-args -p leg:=HL -p force:=10.0`: Sec 5.2.1 on a live graph.
+
+Watches the chosen leg's phase state; at its chosen swing onset it sends the simulator a
+force toward the robot's left at the trunk's centre of mass, ending `duration` later in
+sim time (/trunk_wrench), and records what it applied on /lateral_push/applied.
+"""
+from __future__ import annotations
+
+from geometry_msgs.msg import WrenchStamped
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+
+from quadruped_description import interface
+from quadruped_runtime import qos
+from quadruped_description.model import LEGS
+from quadruped_runtime.node_main import default_sim_time, run
+from quadruped_runtime.parameters import Param
+from quadruped_runtime.stamps import to_msg, to_ns
+from quadruped_runtime.ros_parameters import declare
+
+from .push import LateralPush
+
+PARAMETERS = (
+    Param("leg", "FL", "timing: the onset of the swing phase of this leg", choices=LEGS),
+    Param("force", 5.0, "force toward the left (N)", -200.0, 200.0),
+    Param("duration", 0.1, "how long the force acts (s of sim time)", 0.0, 10.0, open_lo=True),
+    Param("after", 5.0, "count swing onsets only from this sim time (s): steady state", 0.0, 1e6),
+    Param("cycle", 1.0, "push at the cycle-th swing onset after 'after'", 1.0, 1e6),
+)
+
+
+class LateralPushNode(Node):
+    def __init__(self, **kwargs):
+        super().__init__("lateral_push", **kwargs)
+        default_sim_time(self)
+        v = declare(self, PARAMETERS)
+        self.core = LateralPush(v["leg"], v["force"], v["duration"], v["after"], int(v["cycle"]))
+        self.pub = self.create_publisher(WrenchStamped, "/trunk_wrench", qos.COMMAND)
+        self.pub_applied = self.create_publisher(WrenchStamped, "/lateral_push/applied", qos.COMMAND)
+        self.create_subscription(JointState, interface.phase_state_topic(v["leg"]), self._on_phase, qos.COMMAND,
+                                 event_callbacks=qos.LEAN_SUB)
+        self.get_logger().info(f"will push {v['force']} N left for {v['duration']} s at {v['leg']} swing onset "
+                               f"#{int(v['cycle'])} after t = {v['after']} s")
+
+    def _on_phase(self, msg: JointState):
+        d = dict(zip(msg.name, msg.position))
+        ns = to_ns(msg.header.stamp)
+        if not self.core.due(ns * 1e-9, d.get("liftoff", 0.0) > 0.5):
+            return
+        w = WrenchStamped()
+        w.header.frame_id = "world"
+        w.wrench.force.y = float(self.core.force)
+        w.header.stamp = to_msg(ns + round(self.core.duration * 1e9))   # the sim time it ends
+        self.pub.publish(w)
+        w.header.stamp = msg.header.stamp                              # the sim time it starts
+        self.pub_applied.publish(w)
+        self.get_logger().info(f"pushed {self.core.force} N left at t = {ns * 1e-9:.3f} s "
+                               f"({self.core.leg} swing onset) for {self.core.duration} s")
+
+
+def main(args=None):
+    run(LateralPushNode, "lateral_push", args)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,243 @@
+"""rosbag2-compatible MCAP bags, written and read with the `mcap` library (no rclpy).
+
+Layout as rosbag2's MCAP storage writes it (Jazzy, metadata version 9): a bag
+directory holding ``<name>_0.mcap`` and ``metadata.yaml``; MCAP profile ``ros2``,
+schemas ``pkg/msg/Type`` in ``ros2msg`` encoding (the .msg text with its dependencies),
+``cdr`` messages, channel metadata ``offered_qos_profiles`` and ``topic_type_hash``,
+chunked and zstd-compressed. Every write of the MCAP writer (a whole chunk) is flushed
+to the OS at once, so after a SIGKILL every chunk already written stays readable
+(``read_messages`` stops at the torn tail).
+"""
+from __future__ import annotations
+
+import json
+import os
+import struct
+from pathlib import Path
+
+import yaml
+from mcap.exceptions import McapError
+from mcap.stream_reader import StreamReader
+from mcap.records import Channel, Message, Schema
+from mcap.writer import CompressionType, Writer
+
+SEPARATOR = "=" * 80
+PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32",
+              "uint32", "int64", "uint64", "string", "wstring"}
+
+
+def _share_dirs():
+    dirs = [p for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    import sys
+    return [os.path.join(d, "share") for d in dirs] + [os.path.join(sys.prefix, "share")]
+
+
+def _find(pkg: str, kind: str, name: str, ext: str) -> Path:
+    for share in _share_dirs():
+        p = Path(share, pkg, kind, name + ext)
+        if p.is_file():
+            return p
+    raise FileNotFoundError(f"no {pkg}/{kind}/{name}{ext} under {', '.join(_share_dirs())}")
+
+
+def _field_type(line: str, pkg: str) -> str | None:
+    line = line.split("#", 1)[0].strip()
+    if not line:
+        return None
+    parts = line.split()
+    if len(parts) < 2 or "=" in parts[1] or (len(parts) > 2 and parts[2].startswith("=")):
+        return None  # constant
+    t = parts[0].split("[", 1)[0].split("<=", 1)[0]
+    if t in PRIMITIVES:
+        return None
+    if t == "Header":
+        return "std_msgs/msg/Header"
+    if "/" not in t:
+        return f"{pkg}/msg/{t}"
+    a, b = t.split("/", 1)
+    return f"{a}/msg/{b}" if "/" not in b else t
+
+
+def schema_text(type_name: str) -> str:
+    """The ros2msg schema of ``pkg/msg/Type``: its .msg text then each dependency once."""
+    pkg, _, name = type_name.split("/")
+    main = _find(pkg, "msg", name, ".msg").read_text()
+    seen, order = set(), []
+
+    def visit(text, p):
+        for line in text.splitlines():
+            dep = _field_type(line, p)
+            if dep and dep not in seen:
+                seen.add(dep)
+                dpkg, _, dname = dep.split("/")
+                dtext = _find(dpkg, "msg", dname, ".msg").read_text()
+                order.append((dep, dtext))
+                visit(dtext, dpkg)
+
+    visit(main, pkg)
+    out = main.rstrip("\n") + "\n"
+    for dep, text in order:
+        out += f"{SEPARATOR}\nMSG: {dep.replace('/msg/', '/')}\n{text.rstrip(chr(10))}\n"
+    return out
+
+
+def type_hash(type_name: str) -> str:
+    pkg, _, name = type_name.split("/")
+    try:
+        d = json.loads(_find(pkg, "msg", name, ".json").read_text())
+        return next(h["hash_string"] for h in d["type_hashes"] if h["type_name"] == type_name)
+    except (FileNotFoundError, StopIteration, KeyError, ValueError):
+        return ""
+
+
+def qos_yaml(reliable: bool, transient_local: bool, depth: int) -> list:
+    """One offered QoS profile as rosbag2 (metadata version 9) serialises it."""
+    zero = {"sec": 0, "nsec": 0}
+    return [{"history": "keep_last", "depth": depth, "reliability": "reliable" if reliable else "best_effort",
+             "durability": "transient_local" if transient_local else "volatile", "deadline": dict(zero),
+             "lifespan": dict(zero), "liveliness": "automatic", "liveliness_lease_duration": dict(zero),
+             "avoid_ros_namespace_conventions": False}]
+
+
+def stamp_of(data: bytes) -> int | None:
+    """Header/Time stamp (ns) at the start of a little-endian CDR message, for types that begin with one."""
+    if len(data) < 12 or data[1] != 0x01:
+        return None
+    sec, nsec = struct.unpack_from("<iI", data, 4)
+    return sec * 1_000_000_000 + nsec
+
+
+class _FlushedFile:
+    """A buffered file flushed after every write: whole chunks reach the OS as they are made."""
+
+    def __init__(self, path):
+        self._f = open(path, "wb")
+
+    def write(self, data) -> int:
+        n = self._f.write(data)
+        self._f.flush()
+        return n
+
+    def tell(self) -> int:
+        return self._f.tell()
+
+    def close(self):
+        self._f.close()
+
+
+class BagWriter:
+    """Write one rosbag2-style MCAP bag into directory ``path`` (which must not exist or be empty)."""
+
+    def __init__(self, path, compression: str = "zstd", chunk_size: int = 256 * 1024):
+        self.dir = Path(path)
+        if self.dir.exists() and any(self.dir.iterdir()):
+            raise FileExistsError(f"bag directory {self.dir} exists and is not empty; refusing to overwrite it")
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.file_name = f"{self.dir.name}_0.mcap"
+        self._f = _FlushedFile(self.dir / self.file_name)
+        comp = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}[compression]
+        self.compression = compression
+        self._w = Writer(self._f, chunk_size=chunk_size, compression=comp)
+        self._w.start(profile="ros2", library="quadruped_recorder (mcap python)")
+        self._schemas: dict[str, int] = {}
+        self.topics: dict[str, dict] = {}   # topic -> {id, type, qos, count}
+        self.first_ns = self.last_ns = None
+        self.count = 0
+        self.closed = False
+        self.write_metadata()
+
+    def add_topic(self, topic: str, type_name: str, qos: list):
+        if topic in self.topics:
+            return
+        if type_name not in self._schemas:
+            self._schemas[type_name] = self._w.register_schema(
+                name=type_name, encoding="ros2msg", data=schema_text(type_name).encode())
+        cid = self._w.register_channel(topic=topic, message_encoding="cdr", schema_id=self._schemas[type_name],
+                                       metadata={"offered_qos_profiles": yaml.safe_dump(qos, sort_keys=False),
+                                                 "topic_type_hash": type_hash(type_name)})
+        self.topics[topic] = {"id": cid, "type": type_name, "qos": qos, "count": 0}
+
+    def write(self, topic: str, data: bytes, log_ns: int):
+        t = self.topics[topic]
+        t["count"] += 1
+        self.count += 1
+        self._w.add_message(channel_id=t["id"], log_time=log_ns, data=data, publish_time=log_ns,
+                            sequence=t["count"])
+        self.first_ns = log_ns if self.first_ns is None else min(self.first_ns, log_ns)
+        self.last_ns = log_ns if self.last_ns is None else max(self.last_ns, log_ns)
+
+    def write_metadata(self):
+        first = self.first_ns or 0
+        duration = (self.last_ns - first) if self.last_ns is not None else 0
+        topics = [{"topic_metadata": {"name": name, "type": t["type"], "serialization_format": "cdr",
+                                      "offered_qos_profiles": t["qos"], "type_description_hash": type_hash(t["type"])},
+                   "message_count": t["count"]} for name, t in self.topics.items()]
+        info = {"rosbag2_bagfile_information": {
+            "version": 9, "storage_identifier": "mcap", "duration": {"nanoseconds": duration},
+            "starting_time": {"nanoseconds_since_epoch": first}, "message_count": self.count,
+            "topics_with_message_count": topics, "compression_format": "", "compression_mode": "",
+            "relative_file_paths": [self.file_name],
+            "files": [{"path": self.file_name, "starting_time": {"nanoseconds_since_epoch": first},
+                       "duration": {"nanoseconds": duration}, "message_count": self.count}],
+            "custom_data": {"compression_inside_mcap": self.compression}, "ros_distro": "jazzy"}}
+        tmp = self.dir / "metadata.yaml.tmp"
+        tmp.write_text(yaml.safe_dump(info, sort_keys=False))
+        os.replace(tmp, self.dir / "metadata.yaml")
+
+    def close(self):
+        if self.closed:
+            return
+        self.closed = True
+        self._w.finish()
+        self._f.close()
+        self.write_metadata()
+
+
+def mcap_path(bag) -> Path:
+    """The .mcap file of a bag directory (or the file itself)."""
+    p = Path(bag)
+    if p.is_dir():
+        files = sorted(p.glob("*.mcap"))
+        if not files:
+            raise FileNotFoundError(f"no .mcap file in {p}")
+        return files[0]
+    if not p.exists():
+        raise FileNotFoundError(f"no bag at {p}")
+    return p
+
+
+def read_messages(bag, topics=None):
+    """(topic, schema record, log_time_ns, cdr bytes) for every message, in file order.
+
+    Reads the records sequentially, so a bag whose recorder was killed (no summary, a
+    torn last chunk) is read up to its last complete chunk.
+    """
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    with open(mcap_path(bag), "rb") as f:
+        reader = StreamReader(f, skip_magic=False)
+        try:
+            for rec in reader.records:
+                if isinstance(rec, Schema):
+                    schemas[rec.id] = rec
+                elif isinstance(rec, Channel):
+                    channels[rec.id] = rec
+                elif isinstance(rec, Message):
+                    ch = channels[rec.channel_id]
+                    if topics is None or ch.topic in topics:
+                        yield ch.topic, schemas[ch.schema_id], rec.log_time, rec.data
+        except (McapError, EOFError, struct.error, ValueError):
+            return  # torn tail after a kill: everything before it has been yielded
+
+
+def info(bag) -> dict:
+    """Topics with type and count, message count, start and duration (s), from the MCAP records."""
+    topics: dict[str, dict] = {}
+    first = last = None
+    for topic, schema, t, _ in read_messages(bag):
+        d = topics.setdefault(topic, {"type": schema.name, "count": 0})
+        d["count"] += 1
+        first = t if first is None else min(first, t)
+        last = t if last is None else max(last, t)
+    return {"path": str(mcap_path(bag)), "topics": topics, "message_count": sum(d["count"] for d in topics.values()),
+            "start_s": (first or 0) * 1e-9, "duration_s": ((last - first) if first is not None else 0) * 1e-9}

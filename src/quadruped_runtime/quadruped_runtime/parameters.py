@@ -1,0 +1,78 @@
+"""Parameter tables: each node's parameters declared once, with range and description (no rclpy).
+
+A node declares its table as ROS parameters (quadruped_runtime.ros_parameters);
+config files and the in-process runner are validated against the same table.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Param:
+    name: str
+    default: object
+    description: str
+    lo: float | None = None          # inclusive bounds for numbers (every element of an array)
+    hi: float | None = None
+    choices: tuple | None = None
+    length: int | None = None        # arrays: required length
+    open_lo: bool = False            # exclusive lower bound
+    read_only: bool = False          # only settable at start-up
+
+    def check(self, value):
+        """Return the value converted to its type, or raise ValueError naming the parameter."""
+        if isinstance(self.default, bool):
+            if not isinstance(value, bool):
+                raise ValueError(f"{self.name} must be true or false, got {value!r}")
+            return value
+        if isinstance(self.default, str) and self.choices is None:
+            if not isinstance(value, str):
+                raise ValueError(f"{self.name} must be a string, got {value!r}")
+            return value
+        if self.choices is not None and isinstance(self.default, list):
+            if isinstance(value, str) or not all(v in self.choices for v in value):
+                raise ValueError(f"{self.name} = {value!r}: every item must be one of {', '.join(self.choices)}")
+            return list(value)
+        if isinstance(self.default, list) and self.default and isinstance(self.default[0], str) \
+                and self.choices is None:
+            if isinstance(value, str) or not all(isinstance(v, str) for v in value):
+                raise ValueError(f"{self.name} must be a list of strings, got {value!r}")
+            return list(value)
+        if self.choices is not None:
+            if value not in self.choices:
+                raise ValueError(f"{self.name} = {value!r} is not one of {', '.join(map(str, self.choices))}")
+            return value
+        if self.length is not None:
+            if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != self.length:
+                raise ValueError(f"{self.name} must be a list of {self.length} numbers, got {value!r}")
+            return [self._number(v) for v in value]
+        return self._number(value)
+
+    def _number(self, v):
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise ValueError(f"{self.name} must be a number, got {v!r}")
+        v = float(v)
+        if not math.isfinite(v):
+            raise ValueError(f"{self.name} must be finite, got {v}")
+        low_bad = self.lo is not None and ((v <= self.lo) if self.open_lo else (v < self.lo))
+        if low_bad or (self.hi is not None and v > self.hi):
+            lo_b = "(" if self.open_lo else "["
+            raise ValueError(f"{self.name} = {v} is outside {lo_b}{self.lo}, {self.hi}]")
+        return v
+
+
+
+def validate_values(table, values: dict, source: str) -> dict:
+    """Defaults of ``table`` completed by ``values``; ValueError naming ``source`` and the bad key."""
+    by_name = {p.name: p for p in table}
+    out = {p.name: p.default for p in table}
+    for key, value in values.items():
+        if key not in by_name:
+            raise ValueError(f"{source}: unknown parameter {key!r} (known: {', '.join(sorted(by_name))})")
+        try:
+            out[key] = by_name[key].check(value)
+        except ValueError as e:
+            raise ValueError(f"{source}: {e}") from None
+    return out

@@ -1,0 +1,61 @@
+"""Declare a parameter table (quadruped_runtime.parameters) on an rclpy node.
+
+Every parameter gets its description and range in its descriptor; set requests are
+checked against the table and refused with the reason; an override that names no
+declared parameter (a typo in a config file) stops the node at start-up, naming the
+file and the key.
+"""
+from __future__ import annotations
+
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+
+
+def _params_files() -> list[str]:
+    """--params-file arguments of this process (rclpy keeps no copy of the context's arguments)."""
+    import sys
+    args = sys.argv
+    return [args[i + 1] for i, a in enumerate(args[:-1]) if a == "--params-file"]
+
+
+def declare(node, table, on_change=None) -> dict:
+    """Declare ``table`` on ``node``; returns the validated values.
+
+    on_change(name_to_value) is called after a successful run-time change.
+    """
+    values = {}
+    for p in table:
+        desc = ParameterDescriptor(description=p.description, read_only=p.read_only, dynamic_typing=True)
+        if p.lo is not None and p.hi is not None and p.length is None and p.choices is None:
+            desc.floating_point_range = [FloatingPointRange(from_value=float(p.lo), to_value=float(p.hi))]
+        if p.choices is not None:
+            desc.additional_constraints = "one of: " + ", ".join(map(str, p.choices))
+        value = node.declare_parameter(p.name, p.default, desc).value
+        try:
+            values[p.name] = p.check(value)
+        except ValueError as e:
+            raise ValueError(f"{node.get_name()}: {e}") from None
+    unknown = sorted(set(node._parameter_overrides) - set(node._parameters))
+    if unknown:
+        files = _params_files()
+        where = f" in {' or '.join(files)}" if files else ""
+        raise ValueError(f"{node.get_name()}: unknown parameter {unknown[0]!r}{where} "
+                         f"(known: {', '.join(p.name for p in table)})")
+    by_name = {p.name: p for p in table}
+
+    def check(params):
+        for param in params:
+            p = by_name.get(param.name)
+            if p is None:
+                continue
+            try:
+                p.check(param.value)
+            except ValueError as e:
+                node.get_logger().warning(f"refused: {e}")
+                return SetParametersResult(successful=False, reason=str(e))
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(check)
+    if on_change is not None:
+        node.add_post_set_parameters_callback(
+            lambda params: on_change({q.name: by_name[q.name].check(q.value) for q in params if q.name in by_name}))
+    return values

@@ -1,0 +1,21 @@
+from setuptools import setup
+
+package_name = 'quadruped_runtime'
+
+setup(
+    name=package_name,
+    version='0.2.0',
+    packages=[package_name],
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    description='How the project nodes run: executor, main(), QoS profiles, declared parameter tables, stamps, and the lock-step protocol (pure).',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+        ],
+    },
+)

@@ -1,0 +1,63 @@
+"""The simulator's parameters, declared once (see docs/interfaces.md)."""
+from __future__ import annotations
+
+import yaml
+
+from quadruped_description.model import LEGS
+from quadruped_runtime.parameters import Param, validate_values
+
+from . import terrain
+from .world import WorldConfig
+
+PARAMETERS = (
+    Param("mode", "lockstep", "'lockstep': advance one control period when every registered leg controller "
+          "has answered the latest state; 'free': pace to the wall clock with the latest commands",
+          choices=("lockstep", "free")),
+    Param("wait_for_legs", list(LEGS), "lock-step: legs whose controller must have registered before the first "
+          "step (a controller registers by publishing a command)", choices=LEGS),
+    Param("lockstep_timeout", 1.0, "lock-step: wall seconds to wait for a registered controller before "
+          "declaring it lost, holding its last command and stepping without it", 0.0, 60.0, open_lo=True),
+    Param("republish_period", 0.5, "lock-step: while waiting, re-publish the current state every this many "
+          "wall seconds, so that a controller started later gets a state to answer", 0.01, 60.0),
+    Param("start_paused", False, "start paused (resume with the ~/pause service); lets a bring-up connect "
+          "its recorder before the first step", read_only=True),
+    Param("stop_at", 0.0, "hold the world at this sim time (s), still answering services; 0 = run on. "
+          "A trial sets it to its duration so that every recorder sees the same end", 0.0, 1e6),
+    Param("realtime_factor", 1.0, "free mode: sim seconds per wall second", 0.0, 100.0, open_lo=True),
+    Param("physics_step", 0.0005, "physics step h_p (s), App. E.1", 1e-5, 0.01, read_only=True),
+    Param("control_period", 0.002, "control period h_c (s), App. E.1; a multiple of physics_step",
+          1e-4, 0.05, read_only=True),
+    Param("clock_period", 0.01, "sim seconds between /clock messages, rounded to whole control periods "
+          "(Gazebo's habit: the state topics carry every period's stamp, and every node that follows sim "
+          "time handles each /clock message)", 0.0, 1.0, open_lo=True),
+    Param("overview_period", 0.01, "sim seconds between /joint_states, /imu and /trunk_rpy messages, rounded "
+          "to whole control periods (whole-robot views for tools; every period's state is in "
+          "/<LEG>/leg_state and /odom); 0.002 for every period", 0.0, 1.0, open_lo=True),
+    Param("torque_limit", 20.0, "|joint torque| limit of the PD law (N m)", 0.0, 200.0, open_lo=True),
+    Param("contact_stiffness", 3.0e4, "foot sensor contact stiffness (N/m), App. E.2", 1.0, 1e8, read_only=True),
+    Param("contact_damping", 2.0e3, "foot sensor contact damping (N s/m), App. E.2", 0.0, 1e6, read_only=True),
+    Param("friction", 1.0, "Coulomb friction coefficient of feet and ground (not in the thesis)", 0.0, 10.0,
+          read_only=True),
+    Param("body_height", 0.18, "initial hip height above the foot sensor centres (m), App. D", 0.10, 0.24),
+    Param("terrain", "{type: flat}", "terrain as a YAML mapping, e.g. '{type: hind_step, height: 0.01}' "
+          "(types: " + ", ".join(terrain.TYPES) + "; see quadruped_sim/terrain.py)", read_only=True),
+    Param("gui", False, "open the PyBullet GUI (needs a display); headless by default", read_only=True),
+)
+
+
+def validate(values: dict, source: str = "simulator parameters") -> dict:
+    out = validate_values(PARAMETERS, values, source)
+    try:
+        spec = yaml.safe_load(out["terrain"]) if isinstance(out["terrain"], str) else out["terrain"]
+        out["terrain"] = terrain.validate(spec or {"type": "flat"})
+    except (yaml.YAMLError, ValueError) as e:
+        raise ValueError(f"{source}: terrain: {e}") from None
+    return out
+
+
+def world_config(v: dict) -> WorldConfig:
+    """WorldConfig from validated values (see validate)."""
+    return WorldConfig(physics_step=v["physics_step"], control_period=v["control_period"],
+                       torque_limit=v["torque_limit"], contact_stiffness=v["contact_stiffness"],
+                       contact_damping=v["contact_damping"], friction=v["friction"],
+                       body_height=v["body_height"], terrain=v["terrain"], gui=v["gui"])

@@ -1,0 +1,320 @@
+"""`ros2 run quadruped_sim simulator`: the PyBullet world on the ROS graph.
+
+Translates only: parameters -> World, commands -> World.set_command, World.state ->
+messages, and the lock-step bookkeeping (which leg controllers have answered which
+state). Topics, QoS and semantics: docs/interfaces.md.
+"""
+from __future__ import annotations
+
+import collections
+import math
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Vector3Stamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import Imu, JointState
+from std_msgs.msg import String
+from std_srvs.srv import SetBool, Trigger
+
+from quadruped_description import interface, model
+from quadruped_runtime import qos
+from quadruped_runtime.stamps import to_msg as stamp, to_ns as stamp_ns
+from quadruped_runtime.node_main import default_sim_time, run
+from quadruped_description.orientation import roll_pitch_yaw, rotate_inverse, specific_force
+from quadruped_runtime.ros_parameters import declare
+
+from .params import PARAMETERS, validate, world_config
+from .world import World
+
+STATE_QOS, COMMAND_QOS, LATCHED_QOS = qos.STATE, qos.COMMAND, qos.LATCHED
+
+
+class Simulator(Node):
+    def __init__(self, **kwargs):
+        super().__init__("simulator", **kwargs)
+        default_sim_time(self)  # its own /clock for the simulator: logs carry sim time like every node
+        self.values = validate(declare(self, PARAMETERS, self._on_params), self.get_name())
+        self.world = World(world_config(self.values))
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.paused = self.values["start_paused"]
+        # lock-step bookkeeping, per leg
+        self.registered: set[str] = set()
+        self.lost: set[str] = set()
+        self.answered = {leg: -1 for leg in model.LEGS}
+        self.rejected = {leg: {} for leg in model.LEGS}   # reason kind -> count
+        self.last_reason = {leg: "" for leg in model.LEGS}
+        self.steps_published = 0
+        self._last_state_ns = None
+        self.round_trips = collections.deque(maxlen=200_000)   # wall s from a state to its last answer
+
+        self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_joints = self.create_publisher(JointState, "/joint_states", STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_legs = [self.create_publisher(JointState, interface.leg_state_topic(leg), STATE_QOS,
+                                               event_callbacks=qos.LEAN_PUB) for leg in model.LEGS]
+        self.pub_odom = self.create_publisher(Odometry, "/odom", STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_imu = self.create_publisher(Imu, "/imu", STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_rpy = self.create_publisher(Vector3Stamped, "/trunk_rpy", STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", COMMAND_QOS)
+        self.pub_description = self.create_publisher(String, "/robot_description", LATCHED_QOS)
+        self.pub_description.publish(String(data=model.urdf()))
+        for i, leg in enumerate(model.LEGS):
+            self.create_subscription(JointState, interface.command_topic(leg),
+                                     lambda msg, i=i, leg=leg: self._on_command(i, leg, msg), COMMAND_QOS,
+                                     event_callbacks=qos.LEAN_SUB)
+        self.create_subscription(WrenchStamped, "/trunk_wrench", self._on_wrench, COMMAND_QOS)
+        self.create_service(Trigger, "~/reset", self._on_reset)
+        self.create_service(SetBool, "~/pause", self._on_pause)
+
+        self._msg_joints = JointState(name=list(model.JOINT_NAMES))
+        self._msg_legs = [JointState(name=interface.leg_state_labels(leg)) for leg in model.LEGS]
+        self._msg_odom = Odometry()
+        self._msg_odom.header.frame_id = "world"
+        self._msg_odom.child_frame_id = "trunk"
+        self._msg_imu = Imu()
+        self._msg_imu.header.frame_id = "trunk"
+        self._msg_rpy = Vector3Stamped()
+        self._msg_rpy.header.frame_id = "world"
+
+        self.create_timer(0.05, self._watchdog, clock=self._steady)
+        self.create_timer(1.0, self._publish_diagnostics, clock=self._steady)
+        self._free_timer = None
+        self._configure_mode()
+        self._publish_state()
+        self._stepped_at = self._published_at
+        self.get_logger().info(
+            f"simulator ready: mode={self.values['mode']}, h_p={self.world.config.physics_step} s, "
+            f"h_c={self.world.config.control_period} s, terrain={self.values['terrain']['type']}")
+
+    # ---------------------------------------------------------------- parameters
+    def _on_params(self, changed: dict):
+        self.values.update(changed)
+        if "torque_limit" in changed:
+            self.world.config.torque_limit = changed["torque_limit"]
+        if "mode" in changed or "realtime_factor" in changed:
+            self._configure_mode()
+        if "wait_for_legs" in changed:
+            self._try_step()
+
+    def _configure_mode(self):
+        if self._free_timer is not None:
+            self.destroy_timer(self._free_timer)
+            self._free_timer = None
+        if self.values["mode"] == "free":
+            period = self.world.config.control_period / self.values["realtime_factor"]
+            self._free_timer = self.create_timer(period, self._free_step, clock=self._steady)
+
+    # ------------------------------------------------------------------- inputs
+    def _reject(self, leg: str, kind: str, reason: str):
+        counts = self.rejected[leg]
+        first = kind not in counts
+        counts[kind] = counts.get(kind, 0) + 1
+        self.last_reason[leg] = reason
+        if first:
+            self.get_logger().warning(f"rejected a {leg} joint command ({kind}): {reason}; "
+                                      "the previous command stays in force (further ones are counted on /diagnostics)")
+            self._publish_diagnostics()
+
+    def _on_command(self, i: int, leg: str, msg: JointState):
+        if msg.velocity or msg.effort:
+            self._reject(leg, "layout", "velocity/effort arrays must be empty: values go in position, "
+                         "labelled by name (docs/interfaces.md)")
+            return
+        try:
+            q_hat, qd_hat, kp, kd, ff = interface.unpack_command(leg, msg.name, msg.position)
+        except interface.CommandError as e:
+            self._reject(leg, "invalid", str(e))
+            return
+        ns = stamp_ns(msg.header.stamp)
+        now = self.world.time_ns
+        if ns > now:
+            self._reject(leg, "future stamp", f"stamp {ns * 1e-9:.4f} s is ahead of sim time {now * 1e-9:.4f} s")
+            return
+        if leg in self.lost:
+            self.lost.discard(leg)
+            self.get_logger().info(f"{leg} controller is back; lock-step waits for it again")
+            self._publish_diagnostics()
+        if self.values["mode"] == "lockstep" and ns < now:
+            self._reject(leg, "stale stamp", f"answers state {ns * 1e-9:.4f} s, current is {now * 1e-9:.4f} s")
+            self.registered.add(leg)
+            return
+        self.world.set_command(i, q_hat, qd_hat, kp, kd, ff)
+        if leg not in self.registered:
+            self.registered.add(leg)
+            self.get_logger().info(f"{leg} controller registered")
+            self._publish_diagnostics()
+        self.answered[leg] = ns
+        self._try_step()
+
+    def _on_wrench(self, msg: WrenchStamped):
+        f = msg.wrench.force
+        vals = (f.x, f.y, f.z)
+        if not all(math.isfinite(v) for v in vals) or any(abs(v) > 1000 for v in vals):
+            self.get_logger().warning(f"rejected /trunk_wrench {vals}: force must be finite and within 1000 N")
+            return
+        end = stamp_ns(msg.header.stamp)
+        duration = (end - self.world.time_ns) * 1e-9 if end > 0 else math.inf
+        self.world.push(vals, max(duration, 0.0))
+
+    def _on_reset(self, request, response):
+        self.world.reset()
+        self.answered = {leg: -1 for leg in model.LEGS}
+        self._publish_state()
+        response.success = True
+        response.message = "reset to the App. D pose at t = 0; leg controllers restart from App. D when they see time go back"
+        return response
+
+    def _on_pause(self, request, response):
+        self.paused = bool(request.data)
+        response.success = True
+        response.message = "paused" if self.paused else "running"
+        if not self.paused:
+            self._stepped_at = self._steady.now().nanoseconds
+            self._try_step()
+        return response
+
+    # ----------------------------------------------------------------- stepping
+    def _active(self):
+        return self.registered - self.lost
+
+    def _try_step(self):
+        if self.paused or self.values["mode"] != "lockstep":
+            return
+        active = self._active()
+        if not active or not set(self.values["wait_for_legs"]) <= self.registered:
+            return
+        now = self.world.time_ns
+        if all(self.answered[leg] == now for leg in active):
+            self.round_trips.append((self._steady.now().nanoseconds - self._published_at) * 1e-9)
+            self._step()
+
+    def _free_step(self):
+        if not self.paused:
+            self._step()
+
+    def _step(self):
+        stop = self.values["stop_at"]
+        if stop > 0 and self.world.time_ns >= round(stop * 1e9):
+            return
+        self.world.step()
+        self._publish_state()
+        self._stepped_at = self._published_at
+
+    def _watchdog(self):
+        if self.values["mode"] != "lockstep":
+            return
+        now_ns = self._steady.now().nanoseconds
+        if (now_ns - self._published_at) * 1e-9 >= self.values["republish_period"]:
+            self._publish_state()  # same stamp again: for controllers that joined late
+        waited = (now_ns - self._stepped_at) * 1e-9
+        if self.paused or waited < self.values["lockstep_timeout"]:
+            return
+        now = self.world.time_ns
+        late = [leg for leg in self._active() if self.answered[leg] != now]
+        if not late or not set(self.values["wait_for_legs"]) <= self.registered:
+            return
+        for leg in late:
+            self.lost.add(leg)
+            self.get_logger().error(f"{leg} controller lost: no answer for {waited:.2f} s; holding its last command "
+                                    "and stepping without it")
+        self._publish_diagnostics()
+        if self._active():
+            self._try_step()
+        else:
+            self._step()  # nobody left to wait for: keep the world moving on the held commands
+            # (next steps come from the watchdog at its period until a controller returns)
+
+    # ------------------------------------------------------------------ outputs
+    def _publish_state(self):
+        s = self.world.state()
+        t = stamp(s.time_ns)
+        # what the leg controllers wait for goes out first: they compute while the rest is published
+        for i, (pub, msg) in enumerate(zip(self.pub_legs, self._msg_legs)):
+            j = slice(3 * i, 3 * i + 3)
+            msg.header.stamp = t
+            msg.position = interface.pack_leg_state(s.position[j], s.velocity[j], s.effort[j], s.foot_force[i])
+            pub.publish(msg)
+        o = self._msg_odom
+        o.header.stamp = t
+        p = o.pose.pose.position
+        p.x, p.y, p.z = s.base_position
+        q = o.pose.pose.orientation
+        q.x, q.y, q.z, q.w = s.base_orientation
+        lin, ang = o.twist.twist.linear, o.twist.twist.angular
+        lin.x, lin.y, lin.z = s.base_linear_velocity
+        ang.x, ang.y, ang.z = s.base_angular_velocity
+        self.pub_odom.publish(o)
+        if self._due(s.time_ns, "overview_period"):
+            m = self._msg_joints
+            m.header.stamp = t
+            m.position = s.position.tolist()
+            m.velocity = s.velocity.tolist()
+            m.effort = s.effort.tolist()
+            self.pub_joints.publish(m)
+            imu = self._msg_imu
+            imu.header.stamp = t
+            imu.orientation = q
+            w = imu.angular_velocity
+            w.x, w.y, w.z = rotate_inverse(s.base_orientation, s.base_angular_velocity)
+            a = imu.linear_acceleration
+            a.x, a.y, a.z = specific_force(s.base_orientation, s.base_linear_acceleration, model.GRAVITY)
+            self.pub_imu.publish(imu)
+            r = self._msg_rpy
+            r.header.stamp = t
+            r.vector.x, r.vector.y, r.vector.z = roll_pitch_yaw(s.base_orientation)
+            self.pub_rpy.publish(r)
+        if self._due(s.time_ns, "clock_period"):
+            self.pub_clock.publish(ClockMsg(clock=t))
+        self._last_state_ns = s.time_ns
+        self._published_at = self._steady.now().nanoseconds
+        self.steps_published += 1
+
+    def _due(self, ns: int, period: str) -> bool:
+        """Every ``period`` (a parameter), and whenever a state is re-published (the world holds) or at stop_at."""
+        h = round(self.world.config.control_period * 1e9)
+        k = max(1, round(self.values[period] / self.world.config.control_period))
+        stop = self.values["stop_at"]
+        return ns % (k * h) == 0 or ns == self._last_state_ns or (stop > 0 and ns >= round(stop * 1e9))
+
+    def _publish_diagnostics(self):
+        arr = DiagnosticArray()
+        arr.header.stamp = stamp(self.world.time_ns)
+        for leg in model.LEGS:
+            st = DiagnosticStatus(name=f"simulator: {leg} command", hardware_id="quadruped_sim")
+            if leg in self.lost:
+                st.level, st.message = DiagnosticStatus.ERROR, "controller lost; holding its last command"
+            elif self.rejected[leg]:
+                st.level, st.message = DiagnosticStatus.WARN, f"rejected commands: {self.last_reason[leg]}"
+            elif leg in self.registered:
+                st.level, st.message = DiagnosticStatus.OK, "controller registered"
+            else:
+                st.level, st.message = DiagnosticStatus.WARN, "no controller yet"
+            st.values = [KeyValue(key="registered", value=str(leg in self.registered)),
+                         KeyValue(key="lost", value=str(leg in self.lost))]
+            st.values += [KeyValue(key=f"rejected: {k}", value=str(v)) for k, v in self.rejected[leg].items()]
+            arr.status.append(st)
+        st = DiagnosticStatus(name="simulator: lock-step", hardware_id="quadruped_sim",
+                              level=DiagnosticStatus.OK, message=self.values["mode"])
+        st.values = [KeyValue(key="sim_time_s", value=f"{self.world.time:.3f}"),
+                     KeyValue(key="paused", value=str(self.paused))]
+        arr.status.append(st)
+        self.pub_diag.publish(arr)
+
+    def destroy_node(self):
+        if self.round_trips:
+            rt = sorted(self.round_trips)
+            p = lambda q: rt[min(len(rt) - 1, int(q * len(rt)))] * 1e3  # noqa: E731
+            self.get_logger().info(f"lock-step round trip (state -> every answer) over {len(rt)} steps: "
+                                   f"p50 {p(0.5):.3f} ms, p99 {p(0.99):.3f} ms")
+        self.world.close()
+        return super().destroy_node()
+
+
+def main(args=None):
+    run(Simulator, "simulator", args)
+
+
+if __name__ == "__main__":
+    main()

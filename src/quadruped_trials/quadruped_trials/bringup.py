@@ -1,0 +1,357 @@
+"""Bring a walking trial's graph up and down (ros2 launch is not installable here).
+
+Every node is its own `ros2 run` process: simulator (started paused), four leg
+controllers, the recorder, and optionally the coordination and perturbation nodes.
+Once the recorder has subscribed to every topic, the simulator is resumed; a monitor
+node in this process follows /clock for progress and /odom for falls; the trial's Series
+is read back from the finalised bag (the bag is the record of a trial). Every
+process is ended by its pid (SIGINT, then SIGKILL after a grace period), also on Ctrl-C
+or an error, and the recorder last so that the bag is finalised.
+"""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from coordination.ascending import PAIRS
+from leg_controller.gait_metrics import fallen
+from quadruped_description.model import LEGS
+from quadruped_description.orientation import roll_pitch_yaw
+from quadruped_runtime.stamps import to_ns
+
+from .configuration import sim_file, sim_file_values
+from .series import series_from_bag
+
+FORELEGS = tuple(fore for _, fore in PAIRS)   # the legs the ascending coordination modulates
+
+def ros_value(v) -> str:
+    """A Python value as a `-p name:=value` literal."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (list, tuple)):
+        return "[" + ",".join(ros_value(x) for x in v) + "]"
+    return str(v)
+
+
+@dataclass
+class GraphSpec:
+    """What to start: every leg controller's parameters, the simulator's overrides of sim.yaml."""
+    leg_params: dict                      # leg -> {key: value} (validated, complete)
+    sim_params: dict = field(default_factory=dict)
+    coordination: bool = False
+    extra_nodes: list = field(default_factory=list)
+
+    def leg_overrides(self, leg: str) -> dict:
+        """The leg's parameters (its leg is the node's own); with coordination, the forelegs wait
+        for its modulation (lock-step)."""
+        p = {k: v for k, v in self.leg_params[leg].items() if k != "leg"}
+        if self.coordination and leg in FORELEGS:
+            p["wait_for_modulation"] = True
+        return p
+
+    def coordination_params(self) -> dict:
+        """Eq 5.4 needs the forelegs' T^_sw, beta^ and chi^ (as the in-process runner takes them)."""
+        fore = self.leg_params[FORELEGS[0]]
+        return {k: fore[k] for k in ("T_sw", "beta", "chi") if k in fore}
+
+
+class Graph:
+    def __init__(self, spec: GraphSpec, out_dir: Path, duration: float, log_dir: Path | None = None):
+        self.spec = spec
+        self.duration = duration
+        self.out = Path(out_dir)
+        self.log_dir = Path(log_dir or self.out / "logs")
+        self.procs: dict[str, subprocess.Popen] = {}
+        self.env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+
+    # ----------------------------------------------------------------- processes
+    def _start(self, name, package, executable, args):
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+        log = open(self.log_dir / f"{name}.log", "w")
+        p = subprocess.Popen(["ros2", "run", package, executable, "--ros-args", *args],
+                             stdout=log, stderr=subprocess.STDOUT, env=self.env, start_new_session=True)
+        self.procs[name] = p
+        with open(self.log_dir / "pids.txt", "a") as f:   # what this trial started, for the record
+            f.write(f"{p.pid} {name}\n")
+        return p
+
+    def start(self, bag_dir: Path):
+        s = self.spec
+        sim_args = ["--params-file", str(sim_file()), "-p", "start_paused:=true", "-p", f"stop_at:={self.duration}"]
+        for k, v in s.sim_params.items():
+            sim_args += ["-p", f"{k}:={ros_value(v)}"]
+        self._start("simulator", "quadruped_sim", "simulator", sim_args)
+        self._start("recorder", "quadruped_recorder", "recorder", ["-p", f"out:={bag_dir}"])
+        for leg in LEGS:
+            args = ["-p", f"leg:={leg}"]
+            for k, v in s.leg_overrides(leg).items():
+                args += ["-p", f"{k}:={ros_value(v)}"]
+            self._start(f"leg_controller_{leg}", "leg_controller", "leg_controller", args)
+        if s.coordination:
+            self._start("ascending_coordination", "coordination", "ascending_coordination",
+                        [a for k, v in s.coordination_params().items() for a in ("-p", f"{k}:={ros_value(v)}")])
+        for name, package, executable, args in s.extra_nodes:
+            self._start(name, package, executable, args)
+
+    def check_alive(self):
+        for name, p in self.procs.items():
+            if p.poll() is not None:
+                tail = (self.log_dir / f"{name}.log").read_text()[-2000:]
+                raise RuntimeError(f"{name} exited with code {p.returncode}:\n{tail}")
+
+    def stop(self, grace: float = 10.0):
+        """SIGINT every process (recorder last), SIGKILL what has not exited after ``grace`` s."""
+        order = [n for n in self.procs if n != "recorder"] + (["recorder"] if "recorder" in self.procs else [])
+        for batch in (order[:-1], order[-1:]):
+            for n in batch:
+                if self.procs[n].poll() is None:
+                    self.procs[n].send_signal(signal.SIGINT)
+            end = time.monotonic() + grace
+            for n in batch:
+                p = self.procs[n]
+                try:
+                    p.wait(max(0.1, end - time.monotonic()))
+                except subprocess.TimeoutExpired:
+                    p.kill()
+                    p.wait(5)
+
+
+class Monitor:
+    """A node in the trial process: sim time (progress), falls (from /odom), which controllers have
+    registered (/diagnostics), and the simulator's pause service. The trial's data is the bag:
+    the Series comes from it once the recorder has finalised it (series_from_bag)."""
+
+    def __init__(self):
+        import rclpy
+        from diagnostic_msgs.msg import DiagnosticArray
+        from nav_msgs.msg import Odometry
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from rosgraph_msgs.msg import Clock
+        from std_srvs.srv import SetBool
+
+        from quadruped_runtime import qos
+
+        self.rclpy = rclpy
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node("trial_monitor", context=self.context)
+        self.sim_time = 0.0
+        self.odom_ns = -1          # stamp of the last /odom seen
+        self.fallen = False
+        deep = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+        self.node.create_subscription(Clock, "/clock", self._on_clock, deep, event_callbacks=qos.LEAN_SUB)
+        self.node.create_subscription(Odometry, "/odom", self._on_odom, deep, event_callbacks=qos.LEAN_SUB)
+        self.pause = self.node.create_client(SetBool, "/simulator/pause")
+        self.modulated: set[str] = set()   # forelegs whose modulation for the first period was seen
+        self._mod_subs = []
+        self.registered: set[str] = set()
+        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, deep)
+
+    def _on_odom(self, msg):
+        q = msg.pose.pose.orientation
+        roll, pitch, _ = roll_pitch_yaw((q.x, q.y, q.z, q.w))
+        self.fallen = self.fallen or bool(fallen(msg.pose.pose.position.z, roll, pitch))
+        self.odom_ns = to_ns(msg.header.stamp)
+        self.sim_time = max(self.sim_time, self.odom_ns * 1e-9)
+
+    def _on_diagnostics(self, msg):
+        for st in msg.status:
+            if st.name.startswith("simulator: ") and st.name.endswith(" command"):
+                leg = st.name.split()[1]
+                if any(kv.key == "registered" and kv.value == "True" for kv in st.values):
+                    self.registered.add(leg)
+
+    def watch_modulation(self, on: bool):
+        """During bring-up: note when the coordination has answered the first period for each foreleg."""
+        from sensor_msgs.msg import JointState
+
+        from quadruped_runtime import qos
+        for sub in self._mod_subs:
+            self.node.destroy_subscription(sub)
+        self._mod_subs = [] if not on else [
+            self.node.create_subscription(JointState, f"/{leg}/modulation", lambda m, leg=leg: self.modulated.add(leg),
+                                          qos.COMMAND, event_callbacks=qos.LEAN_SUB) for leg in FORELEGS]
+
+    def _on_clock(self, msg):
+        self.sim_time = max(self.sim_time, to_ns(msg.clock) * 1e-9)
+
+    def spin(self, seconds: float):
+        from quadruped_runtime.executor import make_executor
+        if not hasattr(self, "_ex"):
+            self._ex = make_executor(self.context, batch=0.005)   # off the lock-step path
+            self._ex.add_node(self.node)
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self._ex.spin_once(timeout_sec=0.01)
+
+    def subscribed_by(self, node_name: str, topics) -> bool:
+        for t in topics:
+            if not any(i.node_name == node_name for i in self.node.get_subscriptions_info_by_topic(t)):
+                return False
+        return True
+
+    def publishers_on(self, topics) -> bool:
+        return all(self.node.count_publishers(t) > 0 for t in topics)
+
+    def set_paused(self, paused: bool, timeout: float = 10.0):
+        from std_srvs.srv import SetBool
+        if not self.pause.wait_for_service(timeout_sec=timeout):
+            raise RuntimeError("the simulator's pause service did not appear")
+        fut = self.pause.call_async(SetBool.Request(data=paused))
+        end = time.monotonic() + timeout
+        while not fut.done():
+            if time.monotonic() > end:
+                raise RuntimeError("the simulator did not answer the resume request")
+            self.spin(0.05)
+
+    def close(self):
+        if hasattr(self, "_ex"):
+            self._ex.shutdown()
+        self.node.destroy_node()
+        self.rclpy.try_shutdown(context=self.context)
+
+
+def expected_topics(spec: GraphSpec) -> list[str]:
+    t = ["/clock", "/joint_states", "/odom", "/imu", "/trunk_rpy", "/diagnostics"]
+    for leg in LEGS:
+        t += [f"/{leg}/leg_state", f"/{leg}/joint_command", f"/{leg}/phase_state"]
+    if spec.coordination:
+        t += [f"/{leg}/modulation" for leg in FORELEGS]
+    return t
+
+
+def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, bring_up_timeout: float = 60.0,
+              stop_on_fall: bool = True, on_tick=None):
+    """Run one trial through the graph; returns (live Series, bag dir, wall seconds of the walk)."""
+    out_dir = Path(out_dir)
+    bag_dir = out_dir / "bag"
+    graph = Graph(spec, out_dir, duration)
+    monitor = Monitor()
+    try:
+        graph.start(bag_dir)
+        topics = expected_topics(spec)
+        end = time.monotonic() + bring_up_timeout
+        while not (monitor.publishers_on(topics) and monitor.subscribed_by("recorder", topics)):
+            graph.check_alive()
+            if time.monotonic() > end:
+                raise RuntimeError(f"the graph did not come up within {bring_up_timeout} s (logs: {graph.log_dir})")
+            monitor.spin(0.1)
+        wait_registered(monitor, spec, bring_up_timeout, graph.check_alive, graph.log_dir)
+        monitor.set_paused(False)
+        t0 = time.monotonic()
+        last = 0.0
+        while monitor.sim_time < duration:
+            monitor.spin(0.2)
+            graph.check_alive()
+            if on_tick is not None:
+                on_tick(monitor)
+            if progress is not None:
+                progress(monitor.sim_time - last)
+                last = monitor.sim_time
+            if stop_on_fall and monitor.fallen:
+                monitor.set_paused(True)   # the recorder and this monitor then hold the same messages
+                break
+            if time.monotonic() - t0 > 60 + 20 * duration:
+                raise RuntimeError(f"the trial made no progress (sim time {monitor.sim_time:.2f} s)")
+        wall = time.monotonic() - t0
+        # the simulator holds at `duration` (or was paused on a fall): let the last messages arrive
+        end = time.monotonic() + 10.0
+        while not monitor.fallen and monitor.odom_ns < round(duration * 1e9) and time.monotonic() < end:
+            monitor.spin(0.05)
+        monitor.spin(0.5)
+    finally:
+        try:
+            graph.stop()
+        finally:
+            monitor.close()
+    return series_from_bag(bag_dir), bag_dir, wall
+
+
+def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
+    """The same graph with every node in this process on one executor (the ROS 2
+    component-container habit). Returns (Series from the bag, bag dir, wall seconds, round trips)."""
+    from rclpy.parameter import Parameter
+
+    from quadruped_runtime.executor import make_executor
+
+    from coordination.coordination_node import CoordinationNode
+    from leg_controller.leg_controller_node import LegControllerNode
+    from quadruped_sim.simulator_node import Simulator
+
+    from quadruped_recorder.recorder_node import Recorder
+
+    out_dir = Path(out_dir)
+    bag_dir = out_dir / "bag"
+    monitor = Monitor()
+    ctx = monitor.context
+    sim_values = sim_file_values()
+    sim_values.update(spec.sim_params, stop_at=duration, start_paused=True)
+    nodes = []
+    ex = make_executor(ctx)
+    try:
+        nodes.append(Simulator(context=ctx, parameter_overrides=[Parameter(k, value=v) for k, v in sim_values.items()]))
+        nodes.append(Recorder(context=ctx, parameter_overrides=[Parameter("out", value=str(bag_dir))]))
+        for leg in LEGS:
+            nodes.append(LegControllerNode(leg=leg, context=ctx, parameter_overrides=[
+                Parameter(k, value=v) for k, v in spec.leg_overrides(leg).items()]))
+        if spec.coordination:
+            nodes.append(CoordinationNode(context=ctx, parameter_overrides=[
+                Parameter(k, value=v) for k, v in spec.coordination_params().items()]))
+        for n in nodes + [monitor.node]:
+            ex.add_node(n)
+        monitor._ex = ex
+        sim, rec = nodes[0], nodes[1]
+        topics = expected_topics(spec)
+        end = time.monotonic() + 30
+        while not topics_ready(rec, topics):
+            if time.monotonic() > end:
+                raise RuntimeError("composed graph: the recorder did not subscribe to every topic")
+            ex.spin_once(timeout_sec=0.05)
+        wait_registered(monitor, spec, 30)
+        monitor.set_paused(False)
+        t0 = time.monotonic()
+        while sim.world.time < duration - 1e-9:
+            ex.spin_once(timeout_sec=0.5)
+            if time.monotonic() - t0 > 60 + 20 * duration:
+                raise RuntimeError("composed graph made no progress")
+        wall = time.monotonic() - t0
+        monitor.spin(0.5)
+        round_trips = list(sim.round_trips)
+    finally:
+        for n in nodes:
+            if isinstance(n, Recorder):
+                n.close()
+            ex.remove_node(n)
+            n.destroy_node()
+        monitor.close()
+    return series_from_bag(bag_dir), bag_dir, wall, round_trips
+
+
+def wait_registered(monitor, spec: GraphSpec, timeout: float, check_alive=lambda: None, log_dir=None):
+    """Until every leg controller has answered the first (held) state and, with coordination, the
+    coordination node has answered that period for both forelegs; then one re-publish period more,
+    so that a subscriber matched late gets the re-sent answers (lock-step stays deterministic)."""
+    monitor.watch_modulation(spec.coordination)
+    end = time.monotonic() + timeout
+    try:
+        while not (monitor.registered >= set(LEGS) and (not spec.coordination or monitor.modulated >= set(FORELEGS))):
+            check_alive()
+            if time.monotonic() > end:
+                missing = sorted(set(LEGS) - monitor.registered)
+                what = (f"leg controller(s) {', '.join(missing)} did not register with the simulator" if missing
+                        else "the coordination node did not answer the first period")
+                raise RuntimeError(f"{what} within {timeout} s (logs: {log_dir})")
+            monitor.spin(0.1)
+        if spec.coordination:
+            monitor.spin(0.7)
+    finally:
+        monitor.watch_modulation(False)
+
+
+def topics_ready(recorder, topics) -> bool:
+    recorder._discover()
+    return set(topics) <= recorder.recording()

@@ -1,0 +1,234 @@
+"""`quadruped`: walking trials, reports, bag info, experiments and the benchmark.
+
+    quadruped trial --out DIR [--duration S] [--pattern ref|lng|fst] [--config FILE ...] [--set KEY=VALUE ...]
+    quadruped report BAG [--out DIR]
+    quadruped bag info BAG
+    quadruped experiment NAME [--quick] [--out DIR] [--jobs N]
+    quadruped bench [--out FILE]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from .configuration import PATTERNS, resolve
+
+METRIC_KEYS = ("fell", "sim_duration_s", "T_tot_s", "gamma", "beta", "roll_amplitude_rad", "regularity_index",
+               "speed_mps")
+
+
+def _json_default(o):
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    if hasattr(o, "tolist"):
+        return o.tolist()
+    return str(o)
+
+
+def _clean(o):
+    if isinstance(o, float):
+        return o if math.isfinite(o) else None
+    if isinstance(o, dict):
+        return {k: _clean(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_clean(v) for v in o]
+    return o
+
+
+def write_summary(path: Path, summary: dict):
+    path.write_text(json.dumps(_clean(summary), indent=2, default=_json_default) + "\n")
+
+
+def print_summary(s: dict, file=sys.stdout):
+    b = s.get("beta") or {}
+    fmt = lambda v, f="{:.3f}": "n/a" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f.format(v)  # noqa: E731
+    print(f"  fell: {s['fell']}   sim {fmt(s['sim_duration_s'], '{:.2f}')} s", file=file)
+    print(f"  T_tot {fmt(s['T_tot_s'])} s   gamma {fmt(s['gamma'])}   beta "
+          + " ".join(f"{k} {fmt(v)}" for k, v in b.items()), file=file)
+    print(f"  roll amplitude {fmt(s['roll_amplitude_rad'], '{:.4f}')} rad   I_r {fmt(s['regularity_index'], '{:.2f}')}"
+          f"   speed {fmt(s['speed_mps'])} m/s   walk gait: {s.get('walk')}", file=file)
+
+
+def cmd_trial(a):
+    from tqdm import tqdm
+
+    from . import figures
+    from .bringup import GraphSpec, run_composed, run_graph
+
+    try:
+        legs, sim_sets, config = resolve(a.pattern, a.config, a.set)
+    except (ValueError, FileNotFoundError) as e:
+        print(f"quadruped trial: {e}", file=sys.stderr)
+        return 2
+    out = Path(a.out)
+    if (out / "bag").exists():
+        print(f"quadruped trial: {out / 'bag'} already exists; choose another --out (nothing was overwritten)",
+              file=sys.stderr)
+        return 2
+    out.mkdir(parents=True, exist_ok=True)
+    spec = GraphSpec(leg_params=legs, sim_params=sim_sets, coordination=a.coordination)
+    with tqdm(total=a.duration, unit="sim s", bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s "
+              "[{elapsed}<{remaining}]", mininterval=0.5 if sys.stderr.isatty() else 10.0) as bar:
+        try:
+            if a.composed:
+                series, bag_dir, wall, _ = run_composed(spec, out, a.duration)
+                bar.update(a.duration)
+            else:
+                series, bag_dir, wall = run_graph(spec, out, a.duration, progress=lambda d: bar.update(
+                    min(d, a.duration - bar.n)))
+        except KeyboardInterrupt:
+            print("\ninterrupted: every process stopped; the bag was finalised", file=sys.stderr)
+            return 130
+        except RuntimeError as e:
+            print(f"quadruped trial: {e}", file=sys.stderr)
+            return 1
+    summary = series.summary()
+    summary["wall_duration_s"] = wall
+    summary["real_time_factor"] = summary["sim_duration_s"] / wall if wall > 0 else None
+    summary["configuration"] = config
+    write_summary(out / "summary.json", summary)
+    figs = figures.all_figures(series, summary, out)
+    print("Gait summary (steady state, t >= 3 s):")
+    print_summary(summary)
+    print(f"  real-time factor {summary['real_time_factor']:.2f}")
+    print(f"bag:     {bag_dir}\nsummary: {out / 'summary.json'}\nfigures: " + ", ".join(Path(f).name for f in figs))
+    return 0
+
+
+def cmd_report(a):
+    from . import figures
+    from .series import series_from_bag
+
+    bag = Path(a.bag)
+    try:
+        series = series_from_bag(bag)
+    except (FileNotFoundError, ValueError) as e:
+        print(f"quadruped report: {e}", file=sys.stderr)
+        return 2
+    out = Path(a.out) if a.out else (bag.parent if bag.is_dir() else bag.parent)
+    summary = series.summary()
+    old = out / "summary.json"
+    if old.exists():
+        try:
+            prev = json.loads(old.read_text())
+            for k in ("configuration", "wall_duration_s", "real_time_factor"):
+                if k in prev:
+                    summary[k] = prev[k]
+        except ValueError:
+            pass
+    write_summary(out / "summary.json", summary)
+    figs = figures.all_figures(series, summary, out)
+    print(f"Gait summary of {bag}:")
+    print_summary(summary)
+    print(f"summary: {out / 'summary.json'}\nfigures: " + ", ".join(Path(f).name for f in figs))
+    return 0
+
+
+def cmd_bag_info(a):
+    from quadruped_recorder.bag import info
+
+    try:
+        d = info(a.bag)
+    except FileNotFoundError as e:
+        print(f"quadruped bag info: {e}", file=sys.stderr)
+        return 2
+    print(f"Files:     {d['path']}\nDuration:  {d['duration_s']:.3f} s\nStart:     {d['start_s']:.3f} s (sim time)\n"
+          f"Messages:  {d['message_count']}\nTopics:")
+    w = max((len(t) for t in d["topics"]), default=5)
+    for t, v in sorted(d["topics"].items()):
+        print(f"  {t:<{w}}  {v['type']:<32} {v['count']:>8}")
+    return 0
+
+
+def cmd_experiment(a):
+    from .experiments import run
+
+    try:
+        run(a.name, Path(a.out), quick=a.quick, workers=a.jobs)
+    except ValueError as e:
+        print(f"quadruped experiment: {e}", file=sys.stderr)
+        return 2
+    print(f"results: {Path(a.out) / a.name}.csv, .md, .png")
+    return 0
+
+
+def cmd_swap(a):
+    import rclpy
+    from quadruped_runtime.executor import make_executor
+
+    from .swap import Switcher
+
+    pairs = []
+    for item in a.pairs:
+        if ":" not in item:
+            print(f"quadruped swap: {item!r}: expected OLD:NEW node names", file=sys.stderr)
+            return 2
+        pairs.append(tuple(item.split(":", 1)))
+    rclpy.init()
+    node = rclpy.create_node("quadruped_swap")
+    ex = make_executor()
+    ex.add_node(node)
+    try:
+        ok, msg = Switcher(node, lambda s: ex.spin_once(timeout_sec=s)).switch(pairs)
+    except RuntimeError as e:
+        ok, msg = False, str(e)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    print(msg, file=sys.stdout if ok else sys.stderr)
+    return 0 if ok else 1
+
+
+def cmd_bench(a):
+    from .bench import main as bench
+    bench(a.out, a.seconds, a.executor)
+    return 0
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="quadruped", description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    sub = p.add_subparsers(dest="cmd", required=True)
+    t = sub.add_parser("trial", help="run a walking trial through the ROS graph")
+    t.add_argument("--out", required=True, help="output directory (bag/, summary.json, figures)")
+    t.add_argument("--duration", type=float, default=20.0, help="sim seconds (default 20)")
+    t.add_argument("--pattern", default="ref", choices=sorted(PATTERNS), help="walking pattern (Sec 5.4)")
+    t.add_argument("--config", action="append", help="extra leg-controller parameter file(s), applied last")
+    t.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override: KEY (all legs), LEG.KEY (one leg) or sim.KEY (simulator)")
+    t.add_argument("--coordination", action="store_true", help="also run the ascending coordination node")
+    t.add_argument("--composed", action="store_true",
+                   help="every node in this one process on one executor (faster) instead of a process per node")
+    t.set_defaults(fn=cmd_trial)
+    r = sub.add_parser("report", help="recompute summary.json and the figures from a bag")
+    r.add_argument("bag")
+    r.add_argument("--out", help="where to write (default: next to the bag)")
+    r.set_defaults(fn=cmd_report)
+    b = sub.add_parser("bag", help="bag tools")
+    bsub = b.add_subparsers(dest="bagcmd", required=True)
+    bi = bsub.add_parser("info", help="topics, types, counts, duration")
+    bi.add_argument("bag")
+    bi.set_defaults(fn=cmd_bag_info)
+    e = sub.add_parser("experiment", help="reproduce a thesis figure or table (in-process runner, parallel)")
+    e.add_argument("name", help="fig5_4, table5_2, fig4_7, fig4_8, fig4_10, fig4_15")
+    e.add_argument("--quick", action="store_true", help="coarse version (a few minutes)")
+    e.add_argument("--out", default="results", help="where to write NAME.csv/.md/.png")
+    e.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")
+    e.set_defaults(fn=cmd_experiment)
+    sw = sub.add_parser("swap", help="swap leg controllers on a live graph (strict, bumpless)")
+    sw.add_argument("pairs", nargs="+", metavar="OLD:NEW", help="e.g. leg_controller_FL:leg_controller_FL_b")
+    sw.set_defaults(fn=cmd_swap)
+    bn = sub.add_parser("bench", help="real-time factors of the graph and its limits, side by side")
+    bn.add_argument("--out", default="bench.json", help="JSON output (default bench.json)")
+    bn.add_argument("--seconds", type=float, default=5.0, help="sim seconds per measurement")
+    bn.add_argument("--executor", choices=("lean", "stock"), default=None,
+                    help="what every node spins on (default: $QUADRUPED_EXECUTOR, else lean)")
+    bn.set_defaults(fn=cmd_bench)
+    a = p.parse_args(argv)
+    return a.fn(a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

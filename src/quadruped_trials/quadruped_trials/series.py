@@ -1,0 +1,96 @@
+"""The time series a trial produces, and the summary computed from them (no rclpy)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from leg_controller import gait_metrics
+from quadruped_description.model import LEGS
+from quadruped_description.orientation import roll_pitch_yaw
+from quadruped_runtime.stamps import to_ns
+
+
+@dataclass
+class Series:
+    """One row per control period (sim time t)."""
+    t: list = field(default_factory=list)
+    stance: list = field(default_factory=list)     # 4 booleans HL, FL, HR, FR
+    phi: list = field(default_factory=list)        # 4 oscillator phases
+    f_n: list = field(default_factory=list)        # 4 foot forces (N)
+    chi: list = field(default_factory=list)        # 4 thresholds in use (N)
+    base: list = field(default_factory=list)       # x, y, z, roll, pitch, yaw, vx
+    joints: list = field(default_factory=list)     # 12 joint angles
+    ground: list = field(default_factory=list)     # ground height under the trunk (in-process runner only)
+
+    def arrays(self) -> dict:
+        return {k: np.asarray(v) for k, v in self.__dict__.items()}
+
+    def summary(self, t_start: float = 3.0) -> dict:
+        a = self.arrays()
+        if len(a["t"]) == 0:
+            raise ValueError("no samples recorded")
+        return gait_metrics.summarize(a["t"], a["stance"], a["base"][:, 3], a["base"][:, 0], a["base"][:, 2],
+                                      pitch=a["base"][:, 4], t_start=t_start,
+                                      ground_z=a["ground"] if len(a["ground"]) == len(a["t"]) else None)
+
+
+class SeriesBuilder:
+    """Assemble a Series from the graph's messages (live, or read back from a bag).
+
+    Rows are keyed by stamp; a row is complete once the four phase states and /odom of that
+    stamp have arrived (roll, pitch, yaw from its quaternion, as /trunk_rpy has them).
+    Duplicates (a re-published state) replace.
+    """
+    LEGS = LEGS
+    TOPICS = tuple(f"/{leg}/phase_state" for leg in LEGS) + ("/odom",)
+
+    def __init__(self):
+        self.rows: dict[int, dict] = {}
+
+    def add(self, topic: str, msg):
+        ns = to_ns(msg.header.stamp)
+        row = self.rows.setdefault(ns, {})
+        if topic == "/odom":
+            p, q = msg.pose.pose.position, msg.pose.pose.orientation
+            row["odom"] = (p.x, p.y, p.z, msg.twist.twist.linear.x)
+            row["rpy"] = roll_pitch_yaw((q.x, q.y, q.z, q.w))
+        else:
+            leg = topic.split("/")[1]
+            row[leg] = dict(zip(msg.name, msg.position))
+
+    def series(self) -> Series:
+        s = Series()
+        for ns in sorted(self.rows):
+            row = self.rows[ns]
+            if not all(k in row for k in self.LEGS + ("odom", "rpy")):
+                continue
+            x, y, z, vx = row["odom"]
+            roll, pitch, yaw = row["rpy"]
+            s.t.append(ns * 1e-9)
+            s.stance.append([row[leg]["stance"] > 0.5 for leg in self.LEGS])
+            s.phi.append([row[leg]["phi"] for leg in self.LEGS])
+            s.f_n.append([row[leg]["f_n"] for leg in self.LEGS])
+            s.chi.append([row[leg]["chi"] for leg in self.LEGS])
+            s.base.append([x, y, z, roll, pitch, yaw, vx])
+        return s
+
+
+def series_from_bag(bag) -> Series:
+    """The Series of a recorded trial (any bag with the project's topics)."""
+    from mcap_ros2.decoder import DecoderFactory
+
+    from quadruped_recorder.bag import read_messages
+
+    factory = DecoderFactory()
+    decoders = {}
+    b = SeriesBuilder()
+    for topic, schema, _, data in read_messages(bag, set(SeriesBuilder.TOPICS)):
+        dec = decoders.get(schema.name)
+        if dec is None:
+            dec = decoders[schema.name] = factory.decoder_for("cdr", schema)
+        b.add(topic, dec(data))
+    s = b.series()
+    if not s.t:
+        raise ValueError(f"{bag}: no complete samples of {', '.join(SeriesBuilder.TOPICS)}")
+    return s
