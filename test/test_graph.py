@@ -127,9 +127,7 @@ def test_graph_with_coordination_matches_the_inprocess_runner(composed, tmp_path
     spec = GraphSpec(leg_params=legs,
                      coordination=True)
     series = (run_composed(spec, tmp_path, 2.0) if composed else run_graph(spec, tmp_path, 2.0))[0]
-    f = legs["FL"]
-    local = inprocess.run(legs, duration=2.0, coordination=AscendingCoordination(
-        T_sw=f["T_sw"], beta=f["beta"], chi_hat=f["chi"])).arrays()
+    local = inprocess.run(legs, duration=2.0, coordination=AscendingCoordination()).arrays()
     graph = series.arrays()
     common, gi, li = np.intersect1d(graph["t"], local["t"], return_indices=True)
     assert len(common) > 990

@@ -46,13 +46,14 @@ def test_one_leg_answers_every_state(graph):
     sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["HL"])])
     leg = graph.add(LegControllerNode, leg="HL")
     graph.spin_until(lambda: sim.world.time >= 0.2, 60, "0.2 s of lock-step")
-    assert sim.registered == {"HL"} and not sim.rejected["HL"]
-    assert leg._last_ns == sim.world.time_ns or leg._last_ns == sim.world.time_ns - 2_000_000
+    assert sim.lockstep.registered == {"HL"} and not sim.rejected["HL"]
+    assert leg.answerer.last_ns in (sim.world.time_ns, sim.world.time_ns - 2_000_000)
 
 
 def test_lifecycle_deactivate_cleanup_and_back(graph):
-    """Deactivated it stops commanding (the simulator goes on without it); cleanup restarts the
-    controller from App. D; configured and activated again, it commands its leg once more."""
+    """Deactivated it stops commanding (the simulator goes on without it); cleanup releases the
+    controller, its publishers and subscriptions; configured again it starts from App. D, and
+    activated it commands its leg once more."""
     from leg_controller.controller import LegController
     sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["HL"]),
                                                     Parameter("lockstep_timeout", value=0.2)])
@@ -60,19 +61,25 @@ def test_lifecycle_deactivate_cleanup_and_back(graph):
     graph.spin_until(lambda: sim.world.time >= 0.1, 60, "0.1 s of lock-step")
     leg.trigger_deactivate()
     assert leg._state_machine.current_state[1] == "inactive" and not leg.active
-    graph.spin_until(lambda: "HL" in sim.lost, 10, "HL declared lost once it no longer answers")
+    graph.spin_until(lambda: "HL" in sim.lockstep.lost, 10, "HL declared lost once it no longer answers")
     sent = leg._cmd.header.stamp.sec * 10**9 + leg._cmd.header.stamp.nanosec
     graph.spin_for(0.3)
     assert leg._cmd.header.stamp.sec * 10**9 + leg._cmd.header.stamp.nanosec == sent   # nothing new sent
+    topics = {"/HL/joint_command", "/HL/phase_state", "/HL/leg_state", "/HL/modulation"}
+    assert topics <= {t for t, _ in leg.get_publisher_names_and_types_by_node(leg.get_name(), "/")} | \
+        {t for t, _ in leg.get_subscriber_names_and_types_by_node(leg.get_name(), "/")}
     leg.trigger_cleanup()
-    assert leg._state_machine.current_state[1] == "unconfigured"
-    fresh = LegController(leg.values)
+    assert leg._state_machine.current_state[1] == "unconfigured" and leg.controller is None
+    mine = {t for t, _ in leg.get_publisher_names_and_types_by_node(leg.get_name(), "/")} | \
+        {t for t, _ in leg.get_subscriber_names_and_types_by_node(leg.get_name(), "/")}
+    assert not topics & mine                                  # everything of configure released
+    leg.trigger_configure()
+    fresh = LegController(leg.parameters())
     assert (leg.controller.osc.phi, leg.controller.osc.stance) == (fresh.osc.phi, fresh.osc.stance)
     assert leg.controller.r_cmd == fresh.r_cmd
-    leg.trigger_configure()
     leg.trigger_activate()
     assert leg._state_machine.current_state[1] == "active"
-    graph.spin_until(lambda: "HL" not in sim.lost, 10, "HL back in lock-step")
+    graph.spin_until(lambda: "HL" not in sim.lockstep.lost, 10, "HL back in lock-step")
     t = sim.world.time
     graph.spin_until(lambda: sim.world.time >= t + 0.05, 30, "lock-step on with the re-activated controller")
 

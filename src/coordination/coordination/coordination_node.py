@@ -24,18 +24,14 @@ PARAMETERS = (
     Param("chi_ampl", 15.0, "maximum chi modulation chi_ampl (N), Table 5.1", 0.0, 100.0),
     Param("lambda", 1.0, "gain lambda of the omega modulation, Eq 5.4, Table 5.1", 0.0, 10.0),
     Param("phi_s_fraction", 0.55, "Phi_s / phi^_AEP, Table 5.1", 0.0, 1.0),
-    Param("T_sw", 0.15, "the leg controllers' T^_sw (s), for omega^ of Eq 5.4", 0.0, 2.0, open_lo=True),
-    Param("beta", 0.75, "the leg controllers' beta^, for phi^_AEP", 0.0, 0.99, open_lo=True),
-    Param("chi", 10.0, "the forelegs' chi^ (N), Eq 5.4", 0.0, 100.0),
 )
 
 
 class _State:
-    __slots__ = ("stance", "phi", "liftoff", "touchdown", "f_n_lo")
+    """A phase state message as the core reads it: one attribute per label."""
 
-    def __init__(self, d):
-        self.stance, self.phi = d["stance"] > 0.5, d["phi"]
-        self.liftoff, self.touchdown, self.f_n_lo = d["liftoff"] > 0.5, d["touchdown"] > 0.5, d["f_n_lo"]
+    def __init__(self, msg: JointState):
+        self.__dict__.update(zip(msg.name, msg.position))
 
 
 class CoordinationNode(Node):
@@ -59,8 +55,7 @@ class CoordinationNode(Node):
 
     def _rebuild(self, v=None):
         v = v or {p.name: self.get_parameter(p.name).value for p in PARAMETERS}
-        self.core = AscendingCoordination(v["T_sw"], v["beta"], v["chi"], v["chi_ampl"], v["lambda"],
-                                          v["phi_s_fraction"])
+        self.core = AscendingCoordination(v["chi_ampl"], v["lambda"], v["phi_s_fraction"])
 
     def _on_phase(self, leg: str, msg: JointState):
         ns = to_ns(msg.header.stamp)
@@ -74,7 +69,7 @@ class CoordinationNode(Node):
                 self.pubs[fore].publish(m)
             return
         row = self.pending.setdefault(ns, {})
-        row[leg] = _State(dict(zip(msg.name, msg.position)))
+        row[leg] = _State(msg)
         if len(row) < len(LEGS):
             return
         del self.pending[ns]

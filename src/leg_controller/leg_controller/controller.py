@@ -34,6 +34,10 @@ class Output:
     touchdown: bool
     liftoff: bool
     f_n_lo: float
+    f_n: float          # the foot force this step used
+    chi_hat: float      # the nominal values in force (a live change shows here first)
+    omega_hat: float
+    phi_aep: float
 
 
 class _Offset:
@@ -87,12 +91,17 @@ class LegController:
         Gains, chi, c and the stance-exit rule act at once; T_sw, beta, H, L_str,
         dy_aep and the trajectory shapes at the leg's next transition.
         """
-        p = validate({**self.p, **changes})
+        p = validate({**self.params, **changes})   # on top of a change still waiting for its transition
         now = {k: v for k, v in p.items() if k in IMMEDIATE}
         self.p = {**self.p, **now}
         self._derive(self.p)
         if any(self.p[k] != p[k] for k in p):
             self._pending = p
+
+    @property
+    def params(self) -> dict:
+        """Every parameter as it will be after the next transition (what a restart starts from)."""
+        return dict(self._pending or self.p)
 
     def _transition(self):
         if self._pending is not None:
@@ -171,4 +180,5 @@ class LegController:
             kp, kd = self.kp_sw, self.kd_sw
         self.r_cmd, self.v_cmd = r, v
         q, qd = inverse(_reachable(r), v)
-        return Output(q, qd, kp, kd, osc.stance, osc.phi, osc.omega, chi, td, lo, self.f_n_lo)
+        return Output(q, qd, kp, kd, osc.stance, osc.phi, osc.omega, chi, td, lo, self.f_n_lo, f_n,
+                      self.p["chi"], osc.omega_hat, osc.phi_aep)

@@ -10,7 +10,15 @@ import math
 
 import numpy as np
 
-LEGS = ("HL", "FL", "HR", "FR")
+from quadruped_description.model import LEGS
+
+# Sec 4.5.1: the interval of gamma regarded as a walk (a pace has gamma = 0, a trot 0.5)
+WALK_BAND = (0.125, 0.375)
+
+
+def is_walk(gamma: float) -> bool:
+    """gamma inside the walk band (NaN is not a walk)."""
+    return bool(WALK_BAND[0] <= gamma <= WALK_BAND[1])
 
 
 def events(t, flag):
@@ -137,5 +145,5 @@ def summarize(t, stance, roll, x, z, pitch=None, t_start=3.0, ground_z=None):
     else:
         out["speed_mps"] = math.nan
     out["stride_length_m"] = out["speed_mps"] * out["T_tot_s"]
-    out["walk"] = bool(not down and 0.125 <= out["gamma"] <= 0.375) if not math.isnan(out["gamma"]) else False
+    out["walk"] = not down and is_walk(out["gamma"])
     return out

@@ -15,9 +15,10 @@ from .transitions import STANCE_EXITS
 
 
 PARAMETERS = (
-    Param("leg", "HL", "which leg this controller drives", choices=LEGS),
-    Param("autostart", True, "configure and activate at start-up (lifecycle); false: wait, unconfigured, "
-          "for a swap (quadruped swap) to bring it in", read_only=True),
+    Param("leg", "HL", "which leg this controller drives (fixed for the node's life)", choices=LEGS,
+          read_only=True),
+    Param("autostart", True, "activate at start-up (lifecycle); false: configure only and wait, inactive "
+          "but following the leg's state, for a swap (quadruped swap) to bring it in", read_only=True),
     Param("wait_for_modulation", False, "lock-step with the ascending coordination node (forelegs): from the "
           "second period on, answer a state only once the modulation computed from the previous period has "
           "arrived, as the in-process runner does; without it for 0.5 s, go on with zero modulation",

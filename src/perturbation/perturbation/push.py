@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-LEGS = ("HL", "FL", "HR", "FR")
+from quadruped_description.model import LEGS
 
 
 @dataclass

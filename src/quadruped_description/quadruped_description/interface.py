@@ -113,7 +113,8 @@ def unpack_command(leg: str, labels, values):
     return tuple(cols)
 
 
-# ---- phase state: one per leg, published by its leg controller at every control period
+# ---- phase state: one per leg, published by its leg controller at every control period.
+# Each label is also the name of the controller output it carries (leg_controller.controller.Output).
 PHASE_STATE_LABELS = (
     "stance",      # 1 in stance, 0 in swing
     "phi",         # oscillator phase (rad), Eq 4.3 / 4.7
@@ -123,7 +124,15 @@ PHASE_STATE_LABELS = (
     "touchdown",   # 1 on the control period where swing -> stance happened
     "liftoff",     # 1 on the control period where stance -> swing happened
     "f_n_lo",      # f_n at the last lift-off (N), Eq 5.4
+    "chi_hat",     # nominal threshold chi^ in force (N): Eq 5.2, 5.4 follow a live change
+    "omega_hat",   # nominal angular frequency omega^ in force (rad/s), Eq 4.1, 5.4
+    "phi_aep",     # phi^_AEP in force (rad), Eq 4.2; Table 5.1's Phi_s, Phi_e of a hind leg
 )
+
+
+def pack_phase_state(output) -> list[float]:
+    """A controller output's values in the order of PHASE_STATE_LABELS."""
+    return [float(getattr(output, label)) for label in PHASE_STATE_LABELS]
 
 # ---- modulation inputs of a leg controller (Eq 4.3, Sec 4.4.3): zero unless set
 MODULATION_LABELS = ("omega_mod", "chi_mod")

@@ -41,6 +41,12 @@ LEG_LENGTHS = tuple(SEGMENTS[s][0] for s in ("thigh", "shank", "foot"))  # l1, l
 TOTAL_MASS = TRUNK_MASS + 4 * (sum(s[3] for s in SEGMENTS.values()) + SENSOR_MASS)
 GRAVITY = 9.81
 
+# Timing of App. E.1, defined once: the controller level runs every h_c, the PD law of Eq 4.12
+# is evaluated at every physics step h_p (the simulator's parameters default to these).
+PHYSICS_STEP = 0.0005       # h_p (s)
+CONTROL_PERIOD = 0.002      # h_c (s)
+CONTROL_PERIOD_NS = round(CONTROL_PERIOD * 1e9)
+
 # Not in the thesis text (design.md): hips at the trunk's ends, on its axis.
 HIP_X = TRUNK_LENGTH / 2.0
 COM_X = TRUNK_LENGTH / 2.0 - TRUNK_COM_FROM_FRONT * TRUNK_LENGTH  # +0.023 m

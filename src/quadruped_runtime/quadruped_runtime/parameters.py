@@ -32,12 +32,12 @@ class Param:
                 raise ValueError(f"{self.name} must be a string, got {value!r}")
             return value
         if self.choices is not None and isinstance(self.default, list):
-            if isinstance(value, str) or not all(v in self.choices for v in value):
+            if not isinstance(value, (list, tuple)) or not all(v in self.choices for v in value):
                 raise ValueError(f"{self.name} = {value!r}: every item must be one of {', '.join(self.choices)}")
             return list(value)
         if isinstance(self.default, list) and self.default and isinstance(self.default[0], str) \
                 and self.choices is None:
-            if isinstance(value, str) or not all(isinstance(v, str) for v in value):
+            if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) for v in value):
                 raise ValueError(f"{self.name} must be a list of strings, got {value!r}")
             return list(value)
         if self.choices is not None:

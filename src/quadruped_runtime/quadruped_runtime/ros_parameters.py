@@ -17,10 +17,14 @@ def _params_files() -> list[str]:
     return [args[i + 1] for i, a in enumerate(args[:-1]) if a == "--params-file"]
 
 
-def declare(node, table, on_change=None) -> dict:
-    """Declare ``table`` on ``node``; returns the validated values.
+def declare(node, table, apply=None) -> dict:
+    """Declare ``table`` on ``node``; returns the validated start-up values.
 
-    on_change(name_to_value) is called after a successful run-time change.
+    A run-time change is validated once and applied by ``apply(changes)`` (name -> value) inside
+    the set request: it raises ValueError to refuse the whole request, with the reason, and then
+    nothing changes. Without ``apply`` the table checks each value. Read-only parameters are
+    refused by their descriptors before that, atomically (rclpy). No exception from a set
+    request ever reaches the executor: whatever is raised becomes a refusal naming it.
     """
     values = {}
     for p in table:
@@ -42,20 +46,23 @@ def declare(node, table, on_change=None) -> dict:
                          f"(known: {', '.join(p.name for p in table)})")
     by_name = {p.name: p for p in table}
 
-    def check(params):
-        for param in params:
-            p = by_name.get(param.name)
-            if p is None:
-                continue
-            try:
-                p.check(param.value)
-            except ValueError as e:
-                node.get_logger().warning(f"refused: {e}")
-                return SetParametersResult(successful=False, reason=str(e))
-        return SetParametersResult(successful=True)
+    def on_set(params):
+        changes = {q.name: q.value for q in params if q.name in by_name}
+        try:
+            if apply is not None:
+                apply(changes)
+            else:
+                for name, value in changes.items():
+                    by_name[name].check(value)
+        except ValueError as e:
+            reason = str(e)
+        except Exception as e:     # a bug must not kill the node: refuse, and say what broke
+            reason = f"{type(e).__name__}: {e}"
+            node.get_logger().error(f"refused a parameter change that raised {reason}")
+        else:
+            return SetParametersResult(successful=True)
+        node.get_logger().warning(f"refused: {reason}")
+        return SetParametersResult(successful=False, reason=reason)
 
-    node.add_on_set_parameters_callback(check)
-    if on_change is not None:
-        node.add_post_set_parameters_callback(
-            lambda params: on_change({q.name: by_name[q.name].check(q.value) for q in params if q.name in by_name}))
+    node.add_on_set_parameters_callback(on_set)
     return values

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import yaml
 
+from quadruped_description import model
 from quadruped_description.model import LEGS
 from quadruped_runtime.parameters import Param, validate_values
 
@@ -24,15 +25,15 @@ PARAMETERS = (
     Param("stop_at", 0.0, "hold the world at this sim time (s), still answering services; 0 = run on. "
           "A trial sets it to its duration so that every recorder sees the same end", 0.0, 1e6),
     Param("realtime_factor", 1.0, "free mode: sim seconds per wall second", 0.0, 100.0, open_lo=True),
-    Param("physics_step", 0.0005, "physics step h_p (s), App. E.1", 1e-5, 0.01, read_only=True),
-    Param("control_period", 0.002, "control period h_c (s), App. E.1; a multiple of physics_step",
+    Param("physics_step", model.PHYSICS_STEP, "physics step h_p (s), App. E.1", 1e-5, 0.01, read_only=True),
+    Param("control_period", model.CONTROL_PERIOD, "control period h_c (s), App. E.1; a multiple of physics_step",
           1e-4, 0.05, read_only=True),
     Param("clock_period", 0.01, "sim seconds between /clock messages, rounded to whole control periods "
           "(Gazebo's habit: the state topics carry every period's stamp, and every node that follows sim "
           "time handles each /clock message)", 0.0, 1.0, open_lo=True),
     Param("overview_period", 0.01, "sim seconds between /joint_states, /imu and /trunk_rpy messages, rounded "
           "to whole control periods (whole-robot views for tools; every period's state is in "
-          "/<LEG>/leg_state and /odom); 0.002 for every period", 0.0, 1.0, open_lo=True),
+          "/<LEG>/leg_state and /odom); the control period for every period", 0.0, 1.0, open_lo=True),
     Param("torque_limit", 20.0, "|joint torque| limit of the PD law (N m)", 0.0, 200.0, open_lo=True),
     Param("contact_stiffness", 3.0e4, "foot sensor contact stiffness (N/m), App. E.2", 1.0, 1e8, read_only=True),
     Param("contact_damping", 2.0e3, "foot sensor contact damping (N s/m), App. E.2", 0.0, 1e6, read_only=True),

@@ -26,6 +26,8 @@ from quadruped_runtime.node_main import default_sim_time, run
 from quadruped_description.orientation import roll_pitch_yaw, rotate_inverse, specific_force
 from quadruped_runtime.ros_parameters import declare
 
+from quadruped_runtime.lockstep import Stepper, Verdict
+
 from .params import PARAMETERS, validate, world_config
 from .world import World
 
@@ -36,14 +38,11 @@ class Simulator(Node):
     def __init__(self, **kwargs):
         super().__init__("simulator", **kwargs)
         default_sim_time(self)  # its own /clock for the simulator: logs carry sim time like every node
-        self.values = validate(declare(self, PARAMETERS, self._on_params), self.get_name())
+        self.values = validate(declare(self, PARAMETERS, self._on_params), self.get_name())   # the one store
         self.world = World(world_config(self.values))
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.paused = self.values["start_paused"]
-        # lock-step bookkeeping, per leg
-        self.registered: set[str] = set()
-        self.lost: set[str] = set()
-        self.answered = {leg: -1 for leg in model.LEGS}
+        self.lockstep = Stepper(model.LEGS, self.values["wait_for_legs"])   # who has answered what
         self.rejected = {leg: {} for leg in model.LEGS}   # reason kind -> count
         self.last_reason = {leg: "" for leg in model.LEGS}
         self.steps_published = 0
@@ -89,8 +88,11 @@ class Simulator(Node):
             f"h_c={self.world.config.control_period} s, terrain={self.values['terrain']['type']}")
 
     # ---------------------------------------------------------------- parameters
-    def _on_params(self, changed: dict):
-        self.values.update(changed)
+    def _on_params(self, changes: dict):
+        """Validate a set request as a whole and apply it (ValueError refuses it: nothing changes)."""
+        self.values = validate({**self.values, **changes}, self.get_name())
+        changed = {k: self.values[k] for k in changes}
+        self.lockstep.wait_for = set(self.values["wait_for_legs"])
         if "torque_limit" in changed:
             self.world.config.torque_limit = changed["torque_limit"]
         if "mode" in changed or "realtime_factor" in changed:
@@ -129,23 +131,20 @@ class Simulator(Node):
             return
         ns = stamp_ns(msg.header.stamp)
         now = self.world.time_ns
-        if ns > now:
-            self._reject(leg, "future stamp", f"stamp {ns * 1e-9:.4f} s is ahead of sim time {now * 1e-9:.4f} s")
-            return
-        if leg in self.lost:
-            self.lost.discard(leg)
+        receipt = self.lockstep.command(leg, ns, now, self.values["mode"] == "lockstep")
+        if receipt.back:
             self.get_logger().info(f"{leg} controller is back; lock-step waits for it again")
-            self._publish_diagnostics()
-        if self.values["mode"] == "lockstep" and ns < now:
-            self._reject(leg, "stale stamp", f"answers state {ns * 1e-9:.4f} s, current is {now * 1e-9:.4f} s")
-            self.registered.add(leg)
+        if receipt.verdict is Verdict.FUTURE:
+            self._reject(leg, receipt.verdict.value, f"stamp {ns * 1e-9:.4f} s is ahead of sim time {now * 1e-9:.4f} s")
             return
-        self.world.set_command(i, q_hat, qd_hat, kp, kd, ff)
-        if leg not in self.registered:
-            self.registered.add(leg)
+        if receipt.verdict is Verdict.STALE:
+            self._reject(leg, receipt.verdict.value, f"answers state {ns * 1e-9:.4f} s, current is {now * 1e-9:.4f} s")
+        else:
+            self.world.set_command(i, q_hat, qd_hat, kp, kd, ff)
+        if receipt.registered:
             self.get_logger().info(f"{leg} controller registered")
+        if receipt.registered or receipt.back:
             self._publish_diagnostics()
-        self.answered[leg] = ns
         self._try_step()
 
     def _on_wrench(self, msg: WrenchStamped):
@@ -160,7 +159,7 @@ class Simulator(Node):
 
     def _on_reset(self, request, response):
         self.world.reset()
-        self.answered = {leg: -1 for leg in model.LEGS}
+        self.lockstep.reset()
         self._publish_state()
         response.success = True
         response.message = "reset to the App. D pose at t = 0; leg controllers restart from App. D when they see time go back"
@@ -176,17 +175,10 @@ class Simulator(Node):
         return response
 
     # ----------------------------------------------------------------- stepping
-    def _active(self):
-        return self.registered - self.lost
-
     def _try_step(self):
         if self.paused or self.values["mode"] != "lockstep":
             return
-        active = self._active()
-        if not active or not set(self.values["wait_for_legs"]) <= self.registered:
-            return
-        now = self.world.time_ns
-        if all(self.answered[leg] == now for leg in active):
+        if self.lockstep.ready(self.world.time_ns):
             self.round_trips.append((self._steady.now().nanoseconds - self._published_at) * 1e-9)
             self._step()
 
@@ -211,16 +203,15 @@ class Simulator(Node):
         waited = (now_ns - self._stepped_at) * 1e-9
         if self.paused or waited < self.values["lockstep_timeout"]:
             return
-        now = self.world.time_ns
-        late = [leg for leg in self._active() if self.answered[leg] != now]
-        if not late or not set(self.values["wait_for_legs"]) <= self.registered:
+        late = self.lockstep.late(self.world.time_ns)
+        if not late:
             return
+        self.lockstep.lose(late)
         for leg in late:
-            self.lost.add(leg)
             self.get_logger().error(f"{leg} controller lost: no answer for {waited:.2f} s; holding its last command "
                                     "and stepping without it")
         self._publish_diagnostics()
-        if self._active():
+        if self.lockstep.active():
             self._try_step()
         else:
             self._step()  # nobody left to wait for: keep the world moving on the held commands
@@ -283,16 +274,16 @@ class Simulator(Node):
         arr.header.stamp = stamp(self.world.time_ns)
         for leg in model.LEGS:
             st = DiagnosticStatus(name=f"simulator: {leg} command", hardware_id="quadruped_sim")
-            if leg in self.lost:
+            if leg in self.lockstep.lost:
                 st.level, st.message = DiagnosticStatus.ERROR, "controller lost; holding its last command"
             elif self.rejected[leg]:
                 st.level, st.message = DiagnosticStatus.WARN, f"rejected commands: {self.last_reason[leg]}"
-            elif leg in self.registered:
+            elif leg in self.lockstep.registered:
                 st.level, st.message = DiagnosticStatus.OK, "controller registered"
             else:
                 st.level, st.message = DiagnosticStatus.WARN, "no controller yet"
-            st.values = [KeyValue(key="registered", value=str(leg in self.registered)),
-                         KeyValue(key="lost", value=str(leg in self.lost))]
+            st.values = [KeyValue(key="registered", value=str(leg in self.lockstep.registered)),
+                         KeyValue(key="lost", value=str(leg in self.lockstep.lost))]
             st.values += [KeyValue(key=f"rejected: {k}", value=str(v)) for k, v in self.rejected[leg].items()]
             arr.status.append(st)
         st = DiagnosticStatus(name="simulator: lock-step", hardware_id="quadruped_sim",

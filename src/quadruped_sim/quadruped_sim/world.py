@@ -23,8 +23,8 @@ from .terrain import STEP_LEG, build_terrain, right_block
 
 @dataclass
 class WorldConfig:
-    physics_step: float = 0.0005          # h_p (App. E.1)
-    control_period: float = 0.002         # h_c (App. E.1)
+    physics_step: float = model.PHYSICS_STEP        # h_p (App. E.1)
+    control_period: float = model.CONTROL_PERIOD    # h_c (App. E.1)
     torque_limit: float = 20.0            # N m, |Gamma| clip per joint
     contact_stiffness: float = 3.0e4      # N/m (App. E.2)
     contact_damping: float = 2.0e3        # N s/m (App. E.2)

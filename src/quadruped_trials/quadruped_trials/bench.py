@@ -26,10 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-from quadruped_description.model import LEGS
+from quadruped_description.model import CONTROL_PERIOD, CONTROL_PERIOD_NS, LEGS
 from quadruped_runtime.stamps import to_msg, to_ns
 
-H_C_NS = 2_000_000
 
 
 def bench_world(seconds: float) -> float:
@@ -41,12 +40,12 @@ def bench_world(seconds: float) -> float:
         q, _ = inverse((0.0, 0.18), (0.0, 0.0))
         for i in range(4):
             w.set_command(i, q, (0, 0, 0), (40, 20, 10), (0.56, 0.4, 0.28))
-        n = int(seconds / 0.002)
+        n = int(seconds / CONTROL_PERIOD)
         t0 = time.perf_counter()
         for _ in range(n):
             w.step()
             w.state()
-        return n * 0.002 / (time.perf_counter() - t0)
+        return n * CONTROL_PERIOD / (time.perf_counter() - t0)
     finally:
         w.close()
 
@@ -101,7 +100,7 @@ class _Pinger:
         self.rtts = []
 
     def _on(self, leg, msg):
-        if to_ns(msg.header.stamp) == self.k * H_C_NS:
+        if to_ns(msg.header.stamp) == self.k * CONTROL_PERIOD_NS:
             self.got.add(leg)
             if len(self.got) == 4:
                 self.rtts.append(time.perf_counter() - self.sent_at)
@@ -112,7 +111,7 @@ class _Pinger:
         self.got = set()
         m = self.JointState(name=[f"j{i}" for i in range(12)], position=[0.0] * 12, velocity=[0.0] * 12,
                             effort=[0.0] * 12)
-        m.header.stamp = to_msg(self.k * H_C_NS)
+        m.header.stamp = to_msg(self.k * CONTROL_PERIOD_NS)
         self.sent_at = time.perf_counter()
         self.pub.publish(m)
 
@@ -145,7 +144,7 @@ def _drive(context, executor, pinger, steps, subscribers_ready):
         if pinger.k == 0 and time.perf_counter() - t0 > 2 and not pinger.got:
             pinger.send()  # discovery raced the first message
     wall = time.perf_counter() - t0
-    return pinger.k * 0.002 / wall, pinger.rtts
+    return pinger.k * CONTROL_PERIOD / wall, pinger.rtts
 
 
 def bench_bare(steps: int, composed: bool):
@@ -227,7 +226,7 @@ def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = N
 
     kind = kind or os.environ.get("QUADRUPED_EXECUTOR", "lean")
     res, rtt = {"executor": kind}, {}
-    steps = int(seconds / 0.002)
+    steps = int(seconds / CONTROL_PERIOD)
     tmp = Path(tempfile.mkdtemp(prefix="quadruped-bench-"))
     with executor(kind):
         print("measuring (a) PyBullet alone ...", flush=True)

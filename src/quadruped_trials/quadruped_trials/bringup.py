@@ -17,7 +17,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from coordination.ascending import PAIRS
+from coordination.ascending import FORELEGS
 from leg_controller.gait_metrics import fallen
 from quadruped_description.model import LEGS
 from quadruped_description.orientation import roll_pitch_yaw
@@ -25,8 +25,6 @@ from quadruped_runtime.stamps import to_ns
 
 from .configuration import sim_file, sim_file_values
 from .series import series_from_bag
-
-FORELEGS = tuple(fore for _, fore in PAIRS)   # the legs the ascending coordination modulates
 
 def ros_value(v) -> str:
     """A Python value as a `-p name:=value` literal."""
@@ -52,11 +50,6 @@ class GraphSpec:
         if self.coordination and leg in FORELEGS:
             p["wait_for_modulation"] = True
         return p
-
-    def coordination_params(self) -> dict:
-        """Eq 5.4 needs the forelegs' T^_sw, beta^ and chi^ (as the in-process runner takes them)."""
-        fore = self.leg_params[FORELEGS[0]]
-        return {k: fore[k] for k in ("T_sw", "beta", "chi") if k in fore}
 
 
 class Graph:
@@ -92,8 +85,7 @@ class Graph:
                 args += ["-p", f"{k}:={ros_value(v)}"]
             self._start(f"leg_controller_{leg}", "leg_controller", "leg_controller", args)
         if s.coordination:
-            self._start("ascending_coordination", "coordination", "ascending_coordination",
-                        [a for k, v in s.coordination_params().items() for a in ("-p", f"{k}:={ros_value(v)}")])
+            self._start("ascending_coordination", "coordination", "ascending_coordination", [])
         for name, package, executable, args in s.extra_nodes:
             self._start(name, package, executable, args)
 
@@ -299,8 +291,7 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
             nodes.append(LegControllerNode(leg=leg, context=ctx, parameter_overrides=[
                 Parameter(k, value=v) for k, v in spec.leg_overrides(leg).items()]))
         if spec.coordination:
-            nodes.append(CoordinationNode(context=ctx, parameter_overrides=[
-                Parameter(k, value=v) for k, v in spec.coordination_params().items()]))
+            nodes.append(CoordinationNode(context=ctx))
         for n in nodes + [monitor.node]:
             ex.add_node(n)
         monitor._ex = ex

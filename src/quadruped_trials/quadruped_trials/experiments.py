@@ -14,9 +14,11 @@ from pathlib import Path
 
 import numpy as np
 
+from leg_controller.gait_metrics import WALK_BAND, is_walk
+from quadruped_description.model import LEGS
+
 from .configuration import legs_for
 
-LEGS = ("HL", "FL", "HR", "FR")
 PUSH_AFTER = 5.0     # s: push at the first swing onset of the timing leg after this (steady state)
 SETTLE = 2.0         # s after the push before the gait is judged
 JUDGE = 4.0          # s of walking judged
@@ -33,10 +35,7 @@ def run_trial(job: dict) -> dict:
 
     legs = job["legs"]
     push = LateralPush(**job["push"]) if job.get("push") else None
-    coord = None
-    if job.get("coordination"):
-        f = legs["FL"]
-        coord = AscendingCoordination(T_sw=f["T_sw"], beta=f["beta"], chi_hat=f["chi"])
+    coord = AscendingCoordination() if job.get("coordination") else None
     cfg = WorldConfig(terrain=job.get("terrain") or {"type": "flat"})
     series = inprocess.run(legs, cfg, job["duration"], push=push, coordination=coord)
     a = series.arrays()
@@ -55,7 +54,7 @@ def run_trial(job: dict) -> dict:
 
 def walk_persists(series, t0: float) -> bool:
     """The thesis's survival (Sec 5.2.3): no fall, and the walk gait persists after the push:
-    gamma in the walk band [0.125, 0.375] and no permanent roll asymmetry (the mean extrema to
+    gamma in the walk band (gait_metrics.WALK_BAND) and no permanent roll asymmetry (the mean extrema to
     either side within a factor 1.5 of each other)."""
     from leg_controller import gait_metrics as gm
 
@@ -64,7 +63,7 @@ def walk_persists(series, t0: float) -> bool:
     if m.sum() < 100:
         return False
     g = gm.phase_difference(a["t"][m], a["stance"][m, 0], a["stance"][m, 1])
-    if len(g) < 3 or not 0.125 <= float(np.mean(g)) <= 0.375:
+    if len(g) < 3 or not is_walk(float(np.mean(g))):
         return False
     roll = a["base"][m, 3]
     lobes = gm.roll_lobes(roll)
@@ -156,7 +155,7 @@ def fig5_4(out: Path, quick: bool, workers: int):
               "(> 3x the phase exit; 15 N at FR rejected, Fig 5.6)", "load exit + coordination": "HL up to 25 N; others unchanged"}
     md = ["# Fig 5.4: maximum lateral push supported (N, 0.1 s toward the left at the swing onset of each leg)\n",
           f"Survived = no fall and the walk gait persists {SETTLE:.0f}-{SETTLE + JUDGE:.0f} s after the push "
-          f"(gamma in [0.125, 0.375], left/right roll extrema within 1.5x). Forces {res:g} to 40 N in steps of "
+          f"(gamma in [{WALK_BAND[0]}, {WALK_BAND[1]}], left/right roll extrema within 1.5x). Forces {res:g} to 40 N in steps of "
           f"{res:g} N; the value is the largest force below the first failure (0 = failed at {res:g} N). "
           f"phi_cnd = measured phi_tr: " + ", ".join(f"{k} {v:.2f}" for k, v in phi_tr.items())
           + " rad (thesis: 4.42 hind, 4.38 fore).\n",

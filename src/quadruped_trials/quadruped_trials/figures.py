@@ -10,10 +10,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from leg_controller.gait_metrics import roll_extrema  # noqa: E402
+from quadruped_description.model import LEGS  # noqa: E402
 
 from .series import Series  # noqa: E402
 
-LEGS = ("HL", "FL", "HR", "FR")
 COLOURS = {"HL": "tab:orange", "FL": "tab:red", "HR": "tab:blue", "FR": "tab:cyan"}
 
 
@@ -23,12 +23,11 @@ def _title(summary: dict) -> str:
             + ", ".join(f"{leg} {b[leg]:.3f}" for leg in LEGS))
 
 
-def gait_diagram(series: Series, summary: dict, path, window=(None, None)):
+def gait_diagram(series: Series, summary: dict, path):
     """Stance bars per leg over time (like thesis Fig 4.9)."""
     a = series.arrays()
     t = a["t"]
-    t0 = window[0] if window[0] is not None else max(t[0], t[-1] - 2.0)
-    t1 = window[1] if window[1] is not None else t[-1]
+    t0, t1 = max(t[0], t[-1] - 2.0), t[-1]
     m = (t >= t0) & (t <= t1)
     fig, ax = plt.subplots(figsize=(10, 3.2))
     for row, leg in enumerate(LEGS):
@@ -113,7 +112,8 @@ def trunk(series: Series, summary: dict, path):
     ax1.set_ylabel("trunk COM height (m)")
     ax1.grid(alpha=0.3)
     ax2.plot(t, a["base"][:, 6], lw=0.6, alpha=0.6, label="instantaneous")
-    k = max(1, int(round(summary["T_tot_s"] / 0.002))) if np.isfinite(summary["T_tot_s"]) else 1
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0      # the series' sample period
+    k = max(1, int(round(summary["T_tot_s"] / dt))) if np.isfinite(summary["T_tot_s"]) else 1
     if len(t) > k:
         ax2.plot(t[k - 1:], np.convolve(a["base"][:, 6], np.ones(k) / k, mode="valid"), lw=1.2,
                  label="mean over one cycle")

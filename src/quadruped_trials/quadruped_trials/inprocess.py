@@ -1,12 +1,16 @@
 """In-process trial runner: the simulator core and four leg-controller cores, no DDS.
 
 It calls exactly what the nodes call, in the same order, with the same numbers (the
-lock-step graph carries float64 values unchanged), so it reproduces a lock-step graph
+lock-step graph carries float64 values unchanged), and follows the same lock-step protocol
+(quadruped_runtime.lockstep: each leg's Answerer gives its dt and waits for the previous
+period's modulation; the Stepper lets the world advance), so it reproduces a lock-step graph
 trial bit for bit (test_inprocess_matches_graph). Used by the experiments, for speed.
 """
 from __future__ import annotations
 
+from coordination.ascending import FORELEGS
 from quadruped_description.model import LEGS
+from quadruped_runtime.lockstep import Action, Answerer, Stepper
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_sim.world import World, WorldConfig
 from leg_controller.controller import LegController
@@ -16,7 +20,7 @@ from .series import Series
 
 
 def run(leg_params: dict, world_config: WorldConfig | None = None, duration: float = 20.0,
-        push=None, coordination=None, progress=None, stop_on_fall=True) -> Series:
+        push=None, coordination=None, stop_on_fall=True) -> Series:
     """Run one trial; ``leg_params`` maps each leg to its parameter dict.
 
     push: optional object with ``update(t, phase_states, world)`` (the perturbation core).
@@ -27,17 +31,21 @@ def run(leg_params: dict, world_config: WorldConfig | None = None, duration: flo
         ctrls = [LegController(leg_params[leg]) for leg in LEGS]
         h_ns = round(world.config.control_period * 1e9)
         n = round(duration / world.config.control_period)
+        stepper = Stepper(LEGS, LEGS)
+        answerers = [Answerer(h_ns, coordination is not None and leg in FORELEGS) for leg in LEGS]
         series = Series()
         mods = {leg: (0.0, 0.0) for leg in LEGS}
-        prev_ns = None
         state = world.state()
         for k in range(n + 1):
-            dt = h_ns / 1e9 if prev_ns is None else (state.time_ns - prev_ns) / 1e9
-            prev_ns = state.time_ns
+            now = state.time_ns
             outs = []
-            for i, (leg, c) in enumerate(zip(LEGS, ctrls)):
-                o = c.step(dt, state.position[3 * i:3 * i + 3], float(state.foot_force[i]), *mods[leg])
+            for i, (leg, c, answerer) in enumerate(zip(LEGS, ctrls, answerers)):
+                d = answerer.decide(now, active=True)
+                if d.action is not Action.ANSWER:
+                    raise RuntimeError(f"{leg}: lock-step protocol says {d.action.value} in the in-process runner")
+                o = c.step(d.dt, state.position[3 * i:3 * i + 3], float(state.foot_force[i]), *mods[leg])
                 world.set_command(i, o.q_hat, o.qd_hat, o.kp, o.kd)
+                stepper.command(leg, now, now)
                 outs.append(o)
             roll, pitch, yaw = roll_pitch_yaw(state.base_orientation)
             bp = state.base_position
@@ -54,13 +62,16 @@ def run(leg_params: dict, world_config: WorldConfig | None = None, duration: flo
                 break
             if coordination is not None:
                 mods = coordination.update(dict(zip(LEGS, outs)))
+                for leg, answerer in zip(LEGS, answerers):
+                    if answerer.modulation_ns is not None:
+                        answerer.on_modulation(now)      # the modulation computed from this period
             if push is not None:
                 push.update(state.time_ns * 1e-9, dict(zip(LEGS, outs)), world)
             if k < n:
+                if not stepper.ready(now):
+                    raise RuntimeError("lock-step protocol: not every leg answered in the in-process runner")
                 world.step()
                 state = world.state()
-            if progress is not None:
-                progress(1)
         return series
     finally:
         world.close()
