@@ -1,11 +1,9 @@
-# The simulator's parameters (quadruped_sim/params.py): App. E timing and contact.
+# The simulator's parameters (`ros2 run quadruped_sim simulator --ros-args --params-file
+# config/sim.yaml`; installed as share/quadruped_sim/config/sim.yaml). The defaults are the
+# thesis's App. E timing (h_p 0.5 ms, h_c 2 ms) and ground contact (3.0e4 N/m, 2.0e3 N s/m),
+# declared once in quadruped_sim/params.py and listed in docs/interfaces.md; this file sets
+# what a trial chooses.
 simulator:
   ros__parameters:
     mode: lockstep
-    physics_step: 0.0005      # s, h_p
-    control_period: 0.002     # s, h_c
-    torque_limit: 20.0        # N m
-    contact_stiffness: 30000.0  # N/m
-    contact_damping: 2000.0     # N s/m
-    friction: 1.0
     terrain: "{type: flat}"

@@ -66,13 +66,12 @@ def test_lifecycle_deactivate_cleanup_and_back(graph):
     graph.spin_for(0.3)
     assert leg._cmd.header.stamp.sec * 10**9 + leg._cmd.header.stamp.nanosec == sent   # nothing new sent
     topics = {"/HL/joint_command", "/HL/phase_state", "/HL/leg_state", "/HL/modulation"}
-    assert topics <= {t for t, _ in leg.get_publisher_names_and_types_by_node(leg.get_name(), "/")} | \
-        {t for t, _ in leg.get_subscriber_names_and_types_by_node(leg.get_name(), "/")}
+    mine = lambda: {e.topic_name for e in list(leg.publishers) + list(leg.subscriptions)}  # noqa: E731
+    assert topics <= mine()
+    timers = len(list(leg.timers))
     leg.trigger_cleanup()
     assert leg._state_machine.current_state[1] == "unconfigured" and leg.controller is None
-    mine = {t for t, _ in leg.get_publisher_names_and_types_by_node(leg.get_name(), "/")} | \
-        {t for t, _ in leg.get_subscriber_names_and_types_by_node(leg.get_name(), "/")}
-    assert not topics & mine                                  # everything of configure released
+    assert not topics & mine() and len(list(leg.timers)) == timers - 1   # everything of configure released
     leg.trigger_configure()
     fresh = LegController(leg.parameters())
     assert (leg.controller.osc.phi, leg.controller.osc.stance) == (fresh.osc.phi, fresh.osc.stance)

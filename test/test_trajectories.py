@@ -86,4 +86,4 @@ def test_stance_keeps_moving_back_while_phase_is_held():
     _, out = run_stance((0.05, 0.17), extra=0.5)
     _, r_a, v_a = out[-2]
     _, r_b, _ = out[-1]
-    assert v_a[0] < 0 and r_b[0] < r_a[0] and v_a[1] == 0.0           # design.md errata for C.30
+    assert v_a[0] < 0 and r_b[0] < r_a[0] and v_a[1] == 0.0           # docs/thesis.md errata for C.30

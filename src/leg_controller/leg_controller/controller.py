@@ -158,7 +158,7 @@ class LegController:
         chi = self.p["chi"] + chi_mod
         td = lo = False
         if not osc.stance and transitions.touchdown(f_n, osc.phi, osc.phi_aep):
-            r_td = forward(theta)              # r_TD measured from the joint angles (design.md)
+            r_td = forward(theta)              # r_TD measured from the joint angles (docs/thesis.md, choices)
             self._transition()
             osc.start_stance()
             self.traj = self._stance(r_td)
@@ -166,7 +166,7 @@ class LegController:
             td = True
         elif osc.stance and self._stance_exit(f_n, chi):
             self._transition()
-            osc.start_swing()                  # r_LO, v_LO: the command at lift-off (design.md)
+            osc.start_swing()                  # r_LO, v_LO: the command at lift-off (docs/thesis.md, choices)
             self.traj = self._swing()
             self.f_n_lo = f_n
             lo = True

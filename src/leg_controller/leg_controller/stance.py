@@ -1,4 +1,4 @@
-"""Stance foot trajectory (thesis App. C.2, Eq C.19-C.34; errata of design.md applied).
+"""Stance foot trajectory (thesis App. C.2, Eq C.19-C.34; errata of docs/thesis.md applied).
 
 The foot is moved by integrating nu(phi~) * omega from the touchdown position r_TD:
 nu_x ramps up to -b_x (so v_x reaches Eq 4.11), nu_y recovers the height difference
@@ -28,7 +28,7 @@ class StanceTrajectory:
             phi_n = math.sqrt(2.0 * self.phi_td * rx / self.b_x)
         self.phi_m = min(a_m * phi_n, st)                                 # C.25
         self.phi_d = min(max(a_d * phi_n, self.phi_m), st)                # C.26
-        self.log_kappa = math.log(kappa)                                  # natural log (design.md)
+        self.log_kappa = math.log(kappa)                                  # natural log (docs/thesis.md, errata)
         dy = H - self.r[1]                                                # C.31
         # C.32 is dy / integral of the nu_y shape; computed from the (clipped) breakpoints so the
         # profile integrates exactly to dy even when phi_n is outside its nominal range.
@@ -60,7 +60,7 @@ class StanceTrajectory:
         """Position and velocity at phase phi; then integrates nu * omega over dt (C.30, C.34).
 
         omega, not phi_dot: once phi is held at 2 pi the foot keeps its backward speed
-        (Eq 4.11) while the leg waits to unload (design.md errata).
+        (Eq 4.11) while the leg waits to unload (docs/thesis.md, errata).
         """
         nx, ny = self.nu(phi - self.phi_aep)
         r = (self.r[0], self.r[1])

@@ -1,4 +1,4 @@
-"""Swing foot trajectory (thesis App. C.1, Eq C.1-C.18; errata of design.md applied).
+"""Swing foot trajectory (thesis App. C.1, Eq C.1-C.18; errata of docs/thesis.md applied).
 
 A cycloid from the lift-off position r_LO to the AEP, plus a term that carries the
 lift-off velocity v_LO and vanishes by phi_1 = a_1 phi^_AEP, plus a toe-clearance

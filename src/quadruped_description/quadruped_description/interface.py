@@ -1,6 +1,6 @@
 """Topic names and the layout of the project's labelled messages (no rclpy).
 
-Only standard message types are used (design.md). Where a message must carry named
+Only standard message types are used (docs/thesis.md, message types). Where a message must carry named
 values that no standard type has fields for, it is a ``sensor_msgs/JointState`` used
 as a *labelled record*: ``header.stamp`` is the time the record refers to, ``name[i]``
 labels ``position[i]``, and ``velocity`` / ``effort`` are empty. Joint-command labels

@@ -47,7 +47,7 @@ PHYSICS_STEP = 0.0005       # h_p (s)
 CONTROL_PERIOD = 0.002      # h_c (s)
 CONTROL_PERIOD_NS = round(CONTROL_PERIOD * 1e9)
 
-# Not in the thesis text (design.md): hips at the trunk's ends, on its axis.
+# Not in the thesis text (docs/thesis.md, choices): hips at the trunk's ends, on its axis.
 HIP_X = TRUNK_LENGTH / 2.0
 COM_X = TRUNK_LENGTH / 2.0 - TRUNK_COM_FROM_FRONT * TRUNK_LENGTH  # +0.023 m
 

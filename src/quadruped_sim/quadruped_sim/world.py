@@ -2,7 +2,7 @@
 
 Timing of App. E.1: the controller level runs every h_c = 2 ms, the PD torque law of
 Eq 4.12 is evaluated at every physics step h_p = 0.5 ms from the latest command
-(setpoint and gains), see design.md for why. Ground contact of App. E.2: the foot
+(setpoint and gains), see docs/thesis.md (timing) for why. Ground contact of App. E.2: the foot
 sensor spheres have stiffness 3.0e4 N/m and damping 2.0e3 N s/m.
 """
 from __future__ import annotations
@@ -28,7 +28,7 @@ class WorldConfig:
     torque_limit: float = 20.0            # N m, |Gamma| clip per joint
     contact_stiffness: float = 3.0e4      # N/m (App. E.2)
     contact_damping: float = 2.0e3        # N s/m (App. E.2)
-    friction: float = 1.0                 # Coulomb, not given in the thesis (design.md)
+    friction: float = 1.0                 # Coulomb, not given in the thesis (docs/thesis.md, choices)
     body_height: float = 0.18             # H^ of App. D: foot sensor centre 0.18 m below the hips
     terrain: dict = field(default_factory=lambda: {"type": "flat"})
     gui: bool = False
@@ -82,7 +82,7 @@ class World:
             names.setdefault("link:" + info[12].decode(), i)
         self.joint_index = [names[n] for n in model.JOINT_NAMES]
         self.sensor_index = [names[f"link:{leg}_sensor"] for leg in model.LEGS]
-        # PyBullet defaults that the thesis model does not have (design.md)
+        # PyBullet defaults that the thesis model does not have (docs/thesis.md, PyBullet)
         for link in [-1] + list(range(pb.getNumJoints(self.robot, physicsClientId=self.client))):
             pb.changeDynamics(self.robot, link, linearDamping=0.0, angularDamping=0.0,
                               physicsClientId=self.client)
