@@ -17,6 +17,12 @@ from .series import Series  # noqa: E402
 COLOURS = {"HL": "tab:orange", "FL": "tab:red", "HR": "tab:blue", "FR": "tab:cyan"}
 
 
+
+def _save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
 def _title(summary: dict) -> str:
     b = summary["beta"]
     return (f"T_tot = {summary['T_tot_s']:.3f} s, gamma = {summary['gamma']:.3f}, beta = "
@@ -43,9 +49,7 @@ def gait_diagram(series: Series, summary: dict, path):
     ax.set_ylabel("leg (bar = stance)")
     ax.set_title("Gait diagram: " + _title(summary), fontsize=9)
     ax.grid(axis="x", alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def roll(series: Series, summary: dict, path):
@@ -63,9 +67,7 @@ def roll(series: Series, summary: dict, path):
                  f"sigma = {summary['roll_sigma']:.3f}, I_r = {summary['regularity_index']:.2f}", fontsize=9)
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def foot_forces(series: Series, summary: dict, path, last=2.0):
@@ -82,9 +84,7 @@ def foot_forces(series: Series, summary: dict, path, last=2.0):
     axes[0].legend(loc="upper right", fontsize=8, ncol=2)
     axes[0].set_title("Foot normal force and the stance-exit threshold chi", fontsize=9)
     axes[-1].set_xlabel("sim time (s)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def phases(series: Series, summary: dict, path, last=2.0):
@@ -99,9 +99,7 @@ def phases(series: Series, summary: dict, path, last=2.0):
     ax.set_title("Leg controller phases (held at phi_AEP and 2 pi while waiting for a transition)", fontsize=9)
     ax.legend(loc="upper right", fontsize=8, ncol=4)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def trunk(series: Series, summary: dict, path):
@@ -122,9 +120,7 @@ def trunk(series: Series, summary: dict, path):
     ax2.legend(loc="upper right", fontsize=8)
     ax2.grid(alpha=0.3)
     ax1.set_title(f"Trunk: steady speed {summary['speed_mps']:.3f} m/s", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def all_figures(series: Series, summary: dict, out_dir) -> list[str]:
