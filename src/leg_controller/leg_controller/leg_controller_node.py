@@ -79,7 +79,7 @@ class LegControllerNode(LifecycleNode):
                                                          qos.COMMAND, event_callbacks=qos.LEAN_PUB)
         self._subs = [
             self.create_subscription(JointState, interface.leg_state_topic(self.leg), self._on_leg_state,
-                                     qos.STATE, event_callbacks=qos.LEAN_SUB),
+                                     qos.LATEST, event_callbacks=qos.LEAN_SUB),
             self.create_subscription(JointState, interface.modulation_topic(self.leg), self._on_modulation,
                                      qos.COMMAND, event_callbacks=qos.LEAN_SUB)]
         self._timer = self.create_timer(0.1, self._check_modulation, clock=self._steady)

@@ -23,7 +23,8 @@ from enum import Enum
 # ------------------------------------------------------------------ the simulator's half
 class Verdict(Enum):
     ACCEPTED = "accepted"        # the command answers the current state (or, free-running, any past one)
-    STALE = "stale stamp"        # lock-step: it answers an older state; refused, but the leg is registered
+    STALE = "stale stamp"        # lock-step: an older state; free-running: older than the command in force.
+                                 # Refused, but the leg is registered
     FUTURE = "future stamp"      # it claims a state that was never published; refused
 
 
@@ -50,8 +51,8 @@ class Stepper:
         self.lost.discard(leg)
         new = leg not in self.registered
         self.registered.add(leg)
-        if lockstep and stamp_ns < now_ns:
-            return Receipt(Verdict.STALE, new, back)
+        if stamp_ns < (now_ns if lockstep else self.answered[leg]):
+            return Receipt(Verdict.STALE, new, back)     # lock-step: not the current state; free: older than in force
         self.answered[leg] = stamp_ns
         return Receipt(Verdict.ACCEPTED, new, back)
 

@@ -24,7 +24,8 @@ PARAMETERS = (
           "its recorder before the first step", read_only=True),
     Param("stop_at", 0.0, "hold the world at this sim time (s), still answering services; 0 = run on. "
           "A trial sets it to its duration so that every recorder sees the same end", 0.0, 1e6),
-    Param("realtime_factor", 1.0, "free mode: sim seconds per wall second", 0.0, 100.0, open_lo=True),
+    Param("realtime_factor", 1.0, "sim seconds per wall second: free mode, the pace; lock-step, the most it may "
+          "run (never ahead of R x the wall clock), 0 = as fast as the answers come (lock-step only)", 0.0, 100.0),
     Param("physics_step", model.PHYSICS_STEP, "physics step h_p (s), App. E.1", 1e-5, 0.01, read_only=True),
     Param("control_period", model.CONTROL_PERIOD, "control period h_c (s), App. E.1; a multiple of physics_step",
           1e-4, 0.05, read_only=True),
@@ -48,6 +49,8 @@ PARAMETERS = (
 
 def validate(values: dict, source: str = "simulator parameters") -> dict:
     out = validate_values(PARAMETERS, values, source)
+    if out["mode"] == "free" and out["realtime_factor"] <= 0:
+        raise ValueError(f"{source}: mode 'free' paces to the wall clock: realtime_factor must be > 0")
     try:
         spec = yaml.safe_load(out["terrain"]) if isinstance(out["terrain"], str) else out["terrain"]
         out["terrain"] = terrain.validate(spec or {"type": "flat"})

@@ -29,6 +29,7 @@ from quadruped_runtime.ros_parameters import declare
 from quadruped_runtime.lockstep import Stepper, Verdict
 
 from .params import PARAMETERS, validate, world_config
+from .timing import PeriodStats
 from .world import World
 
 STATE_QOS, COMMAND_QOS, LATCHED_QOS = qos.STATE, qos.COMMAND, qos.LATCHED
@@ -48,6 +49,8 @@ class Simulator(Node):
         self.steps_published = 0
         self._last_state_ns = None
         self.round_trips = collections.deque(maxlen=200_000)   # wall s from a state to its last answer
+        self.timing = PeriodStats(model.LEGS)
+        self._h_ns = round(self.world.config.control_period * 1e9)
 
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_joints = self.create_publisher(JointState, "/joint_states", STATE_QOS, event_callbacks=qos.LEAN_PUB)
@@ -79,7 +82,7 @@ class Simulator(Node):
 
         self.create_timer(0.05, self._watchdog, clock=self._steady)
         self.create_timer(1.0, self._publish_diagnostics, clock=self._steady)
-        self._free_timer = None
+        self._pace_timer = None
         self._configure_mode()
         self._publish_state()
         self._stepped_at = self._published_at
@@ -101,12 +104,30 @@ class Simulator(Node):
             self._try_step()
 
     def _configure_mode(self):
-        if self._free_timer is not None:
-            self.destroy_timer(self._free_timer)
-            self._free_timer = None
-        if self.values["mode"] == "free":
-            period = self.world.config.control_period / self.values["realtime_factor"]
-            self._free_timer = self.create_timer(period, self._free_step, clock=self._steady)
+        """The pace: free-running, a step every h_c / R of wall time; in lock-step with R > 0, a
+        step once every leg has answered and no earlier than R x the wall clock allows."""
+        if self._pace_timer is not None:
+            self.destroy_timer(self._pace_timer)
+            self._pace_timer = None
+        self._pace_origin = (self._steady.now().nanoseconds, self.world.time_ns)
+        R = self.values["realtime_factor"]
+        if R > 0:
+            tick = self._free_step if self.values["mode"] == "free" else self._try_step
+            self._pace_timer = self.create_timer(self.world.config.control_period / R, tick, clock=self._steady)
+        self.timing.running(False, self._wall())
+        self.timing.running(not self.paused, self._wall())
+
+    def _wall(self) -> float:
+        return self._steady.now().nanoseconds * 1e-9
+
+    def _paced(self) -> bool:
+        """Lock-step with a real-time cap: the next state may go out now (never ahead of R x wall)."""
+        R = self.values["realtime_factor"]
+        if R <= 0:
+            return True
+        wall0, sim0 = self._pace_origin
+        due = wall0 + (self.world.time_ns + self._h_ns - sim0) / R
+        return self._steady.now().nanoseconds >= due
 
     # ------------------------------------------------------------------- inputs
     def _reject(self, leg: str, kind: str, reason: str):
@@ -141,6 +162,7 @@ class Simulator(Node):
             self._reject(leg, receipt.verdict.value, f"answers state {ns * 1e-9:.4f} s, current is {now * 1e-9:.4f} s")
         else:
             self.world.set_command(i, q_hat, qd_hat, kp, kd, ff)
+            self.timing.answered(leg, ns, self._wall())
         if receipt.registered:
             self.get_logger().info(f"{leg} controller registered")
         if receipt.registered or receipt.back:
@@ -169,8 +191,10 @@ class Simulator(Node):
         self.paused = bool(request.data)
         response.success = True
         response.message = "paused" if self.paused else "running"
+        self.timing.running(not self.paused, self._wall())
         if not self.paused:
             self._stepped_at = self._steady.now().nanoseconds
+            self._pace_origin = (self._stepped_at, self.world.time_ns)
             self._try_step()
         return response
 
@@ -178,28 +202,33 @@ class Simulator(Node):
     def _try_step(self):
         if self.paused or self.values["mode"] != "lockstep":
             return
-        if self.lockstep.ready(self.world.time_ns):
+        if self.lockstep.ready(self.world.time_ns) and self._paced():
             self.round_trips.append((self._steady.now().nanoseconds - self._published_at) * 1e-9)
             self._step()
 
     def _free_step(self):
         if not self.paused:
+            self.timing.before_free_step(self.world.time_ns, self.lockstep.answered, self.lockstep.active())
             self._step()
 
     def _step(self):
         stop = self.values["stop_at"]
         if stop > 0 and self.world.time_ns >= round(stop * 1e9):
+            self.timing.running(False, self._wall())    # the world holds at stop_at
             return
         self.world.step()
+        self.timing.stepped(self._h_ns)
         self._publish_state()
         self._stepped_at = self._published_at
 
     def _watchdog(self):
+        now_ns = self._steady.now().nanoseconds
+        if self.values["mode"] != "lockstep" and not self.paused:
+            return
+        if (now_ns - self._published_at) * 1e-9 >= self.values["republish_period"]:
+            self._publish_state()  # same stamp again, while the world waits: for controllers that joined late
         if self.values["mode"] != "lockstep":
             return
-        now_ns = self._steady.now().nanoseconds
-        if (now_ns - self._published_at) * 1e-9 >= self.values["republish_period"]:
-            self._publish_state()  # same stamp again: for controllers that joined late
         waited = (now_ns - self._stepped_at) * 1e-9
         if self.paused or waited < self.values["lockstep_timeout"]:
             return
@@ -260,6 +289,7 @@ class Simulator(Node):
             self.pub_clock.publish(ClockMsg(clock=t))
         self._last_state_ns = s.time_ns
         self._published_at = self._steady.now().nanoseconds
+        self.timing.published(s.time_ns, self._published_at * 1e-9)
         self.steps_published += 1
 
     def _due(self, ns: int, period: str) -> bool:
@@ -290,6 +320,7 @@ class Simulator(Node):
                               level=DiagnosticStatus.OK, message=self.values["mode"])
         st.values = [KeyValue(key="sim_time_s", value=f"{self.world.time:.3f}"),
                      KeyValue(key="paused", value=str(self.paused))]
+        st.values += [KeyValue(key=k, value=f"{v:.6g}") for k, v in self.timing.summary(self._wall()).items()]
         arr.status.append(st)
         self.pub_diag.publish(arr)
 
@@ -299,6 +330,10 @@ class Simulator(Node):
             p = lambda q: rt[min(len(rt) - 1, int(q * len(rt)))] * 1e3  # noqa: E731
             self.get_logger().info(f"lock-step round trip (state -> every answer) over {len(rt)} steps: "
                                    f"p50 {p(0.5):.3f} ms, p99 {p(0.99):.3f} ms")
+        t = self.timing.summary(self._wall())
+        self.get_logger().info(f"timing: real-time factor {t['realtime_factor_achieved']:.3f}, answer latency p50 "
+                               f"{t['answer_latency_p50_ms']:.3f} ms, p99 {t['answer_latency_p99_ms']:.3f} ms, "
+                               f"late {t['late_pct']:.2f} %, missing {t['missing_pct']:.2f} %")
         self.world.close()
         return super().destroy_node()
 

@@ -107,8 +107,9 @@ class _Pinger:
                 self.k += 1
                 self.send()
 
-    def send(self):
-        self.got = set()
+    def send(self, again: bool = False):
+        if not again:
+            self.got = set()
         m = self.JointState(name=[f"j{i}" for i in range(12)], position=[0.0] * 12, velocity=[0.0] * 12,
                             effort=[0.0] * 12)
         m.header.stamp = to_msg(self.k * CONTROL_PERIOD_NS)
@@ -141,8 +142,11 @@ def _drive(context, executor, pinger, steps, subscribers_ready):
     deadline = time.monotonic() + 120
     while pinger.k < steps and time.monotonic() < deadline:
         executor.spin_once(timeout_sec=0.5)
-        if pinger.k == 0 and time.perf_counter() - t0 > 2 and not pinger.got:
-            pinger.send()  # discovery raced the first message
+        if pinger.k == 0 and time.perf_counter() - pinger.sent_at > 1.0:
+            # discovery raced the first message (some echo nodes matched after it): send it again;
+            # answers already counted stay counted, and the clock starts at the first full answer
+            pinger.send(again=True)
+            t0 = time.perf_counter()
     wall = time.perf_counter() - t0
     return pinger.k * CONTROL_PERIOD / wall, pinger.rtts
 

@@ -39,9 +39,17 @@ def ros_value(v) -> str:
 class GraphSpec:
     """What to start: every leg controller's parameters, the simulator's overrides of sim.yaml."""
     leg_params: dict                      # leg -> {key: value} (validated, complete)
-    sim_params: dict = field(default_factory=dict)
+    sim_params: dict = field(default_factory=dict)   # overrides of sim.yaml
     coordination: bool = False
     extra_nodes: list = field(default_factory=list)
+
+    def sim_overrides(self) -> dict:
+        """The simulator's overrides: a lock-step trial runs as fast as its answers come
+        (realtime_factor 0) unless it asks for a real-time cap."""
+        p = dict(self.sim_params)
+        if p.get("mode", "lockstep") == "lockstep":
+            p.setdefault("realtime_factor", 0.0)
+        return p
 
     def leg_overrides(self, leg: str) -> dict:
         """The leg's parameters (its leg is the node's own); with coordination, the forelegs wait
@@ -75,7 +83,7 @@ class Graph:
     def start(self, bag_dir: Path):
         s = self.spec
         sim_args = ["--params-file", str(sim_file()), "-p", "start_paused:=true", "-p", f"stop_at:={self.duration}"]
-        for k, v in s.sim_params.items():
+        for k, v in s.sim_overrides().items():
             sim_args += ["-p", f"{k}:={ros_value(v)}"]
         self._start("simulator", "quadruped_sim", "simulator", sim_args)
         self._start("recorder", "quadruped_recorder", "recorder", ["-p", f"out:={bag_dir}"])
@@ -94,6 +102,18 @@ class Graph:
             if p.poll() is not None:
                 tail = (self.log_dir / f"{name}.log").read_text()[-2000:]
                 raise RuntimeError(f"{name} exited with code {p.returncode}:\n{tail}")
+
+    def cpu_seconds(self) -> dict:
+        """CPU time (user + system) each process has used so far, from /proc."""
+        tick = os.sysconf("SC_CLK_TCK")
+        out = {}
+        for name, p in self.procs.items():
+            try:
+                fields = Path(f"/proc/{p.pid}/stat").read_text().rsplit(")", 1)[1].split()
+                out[name] = (int(fields[11]) + int(fields[12])) / tick
+            except (OSError, IndexError, ValueError):
+                pass
+        return out
 
     def stop(self, grace: float = 10.0):
         """SIGINT every process (recorder last), SIGKILL what has not exited after ``grace`` s."""
@@ -217,8 +237,10 @@ def expected_topics(spec: GraphSpec) -> list[str]:
 
 
 def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, bring_up_timeout: float = 60.0,
-              stop_on_fall: bool = True, on_tick=None):
-    """Run one trial through the graph; returns (live Series, bag dir, wall seconds of the walk)."""
+              stop_on_fall: bool = True, on_tick=None, cpu=None):
+    """Run one trial through the graph; returns (Series from the bag, bag dir, wall seconds of the walk).
+
+    ``cpu``, a dict, receives each process's CPU seconds spent during the walk."""
     out_dir = Path(out_dir)
     bag_dir = out_dir / "bag"
     graph = Graph(spec, out_dir, duration)
@@ -235,6 +257,7 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
         wait_registered(monitor, spec, bring_up_timeout, graph.check_alive, graph.log_dir)
         monitor.set_paused(False)
         t0 = time.monotonic()
+        cpu0 = graph.cpu_seconds()
         last = 0.0
         while monitor.sim_time < duration:
             monitor.spin(0.2)
@@ -250,6 +273,8 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
             if time.monotonic() - t0 > 60 + 20 * duration:
                 raise RuntimeError(f"the trial made no progress (sim time {monitor.sim_time:.2f} s)")
         wall = time.monotonic() - t0
+        if cpu is not None:
+            cpu.update({k: v - cpu0.get(k, 0.0) for k, v in graph.cpu_seconds().items()})
         # the simulator holds at `duration` (or was paused on a fall): let the last messages arrive
         end = time.monotonic() + 10.0
         while not monitor.fallen and monitor.odom_ns < round(duration * 1e9) and time.monotonic() < end:
@@ -281,7 +306,7 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
     monitor = Monitor()
     ctx = monitor.context
     sim_values = sim_file_values()
-    sim_values.update(spec.sim_params, stop_at=duration, start_paused=True)
+    sim_values.update(spec.sim_overrides(), stop_at=duration, start_paused=True)
     nodes = []
     ex = make_executor(ctx)
     try:

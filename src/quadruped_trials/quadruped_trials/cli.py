@@ -14,7 +14,10 @@ import math
 import sys
 from pathlib import Path
 
+from quadruped_description.model import CONTROL_PERIOD
+
 from .configuration import PATTERNS, resolve
+from .series import timing_from_bag
 
 METRIC_KEYS = ("fell", "sim_duration_s", "T_tot_s", "gamma", "beta", "roll_amplitude_rad", "regularity_index",
                "speed_mps")
@@ -59,7 +62,12 @@ def cmd_trial(a):
     from .bringup import GraphSpec, run_composed, run_graph
 
     try:
-        legs, sim_sets, config = resolve(a.pattern, a.config, a.set)
+        sets = list(a.set or [])
+        if a.mode:
+            sets.append(f"sim.mode={a.mode}")
+        if a.realtime_factor is not None:
+            sets.append(f"sim.realtime_factor={a.realtime_factor}")
+        legs, sim_sets, config = resolve(a.pattern, a.config, sets)
     except (ValueError, FileNotFoundError) as e:
         print(f"quadruped trial: {e}", file=sys.stderr)
         return 2
@@ -70,6 +78,7 @@ def cmd_trial(a):
         return 2
     out.mkdir(parents=True, exist_ok=True)
     spec = GraphSpec(leg_params=legs, sim_params=sim_sets, coordination=a.coordination)
+    cpu = {}
     with tqdm(total=a.duration, unit="sim s", bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s "
               "[{elapsed}<{remaining}]", mininterval=0.5 if sys.stderr.isatty() else 10.0) as bar:
         try:
@@ -77,7 +86,7 @@ def cmd_trial(a):
                 series, bag_dir, wall, _ = run_composed(spec, out, a.duration)
                 bar.update(a.duration)
             else:
-                series, bag_dir, wall = run_graph(spec, out, a.duration, progress=lambda d: bar.update(
+                series, bag_dir, wall = run_graph(spec, out, a.duration, cpu=cpu, progress=lambda d: bar.update(
                     min(d, a.duration - bar.n)))
         except KeyboardInterrupt:
             print("\ninterrupted: every process stopped; the bag was finalised", file=sys.stderr)
@@ -88,14 +97,32 @@ def cmd_trial(a):
     summary = series.summary()
     summary["wall_duration_s"] = wall
     summary["real_time_factor"] = summary["sim_duration_s"] / wall if wall > 0 else None
+    summary["timing"] = timing_from_bag(bag_dir)
+    periods = summary["sim_duration_s"] / CONTROL_PERIOD
+    if cpu and periods > 0:
+        summary["cpu_ms_per_period"] = {k: 1e3 * v / periods for k, v in cpu.items()}
     summary["configuration"] = config
     write_summary(out / "summary.json", summary)
     figs = figures.all_figures(series, summary, out)
     print("Gait summary (steady state, t >= 3 s):")
     print_summary(summary)
-    print(f"  real-time factor {summary['real_time_factor']:.2f}")
+    print_timing(summary)
     print(f"bag:     {bag_dir}\nsummary: {out / 'summary.json'}\nfigures: " + ", ".join(Path(f).name for f in figs))
     return 0
+
+
+def print_timing(s: dict, file=sys.stdout):
+    t = s.get("timing") or {}
+    if "realtime_factor_achieved" in t:
+        print(f"  real-time factor {t['realtime_factor_achieved']:.3f} (simulator)   answer latency p50 "
+              f"{t['answer_latency_p50_ms']:.2f} ms p99 {t['answer_latency_p99_ms']:.2f} ms", file=file)
+        if t.get("leg_periods"):
+            print(f"  free-running periods: on time {t['on_time_pct']:.2f} %, late {t['late_pct']:.2f} %, "
+                  f"missing {t['missing_pct']:.2f} %", file=file)
+    cpu = s.get("cpu_ms_per_period")
+    if cpu:
+        print("  CPU per 2 ms period (ms): " + ", ".join(f"{k} {v:.2f}" for k, v in cpu.items())
+              + f"; total {sum(cpu.values()):.2f}", file=file)
 
 
 def cmd_report(a):
@@ -108,13 +135,15 @@ def cmd_report(a):
     except (FileNotFoundError, ValueError) as e:
         print(f"quadruped report: {e}", file=sys.stderr)
         return 2
-    out = Path(a.out) if a.out else (bag.parent if bag.is_dir() else bag.parent)
+    out = Path(a.out) if a.out else bag.parent
+    out.mkdir(parents=True, exist_ok=True)
     summary = series.summary()
+    summary["timing"] = timing_from_bag(bag)
     old = out / "summary.json"
     if old.exists():
         try:
             prev = json.loads(old.read_text())
-            for k in ("configuration", "wall_duration_s", "real_time_factor"):
+            for k in ("configuration", "wall_duration_s", "real_time_factor", "cpu_ms_per_period"):
                 if k in prev:
                     summary[k] = prev[k]
         except ValueError:
@@ -123,6 +152,7 @@ def cmd_report(a):
     figs = figures.all_figures(series, summary, out)
     print(f"Gait summary of {bag}:")
     print_summary(summary)
+    print_timing(summary)
     print(f"summary: {out / 'summary.json'}\nfigures: " + ", ".join(Path(f).name for f in figs))
     return 0
 
@@ -199,6 +229,12 @@ def main(argv=None):
     t.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override: KEY (all legs), LEG.KEY (one leg) or sim.KEY (simulator)")
     t.add_argument("--coordination", action="store_true", help="also run the ascending coordination node")
+    t.add_argument("--mode", choices=("lockstep", "free"), default=None,
+                   help="lockstep (default: deterministic) or free (the simulator paces to the wall clock, as a "
+                        "robot runs; = --set sim.mode=free)")
+    t.add_argument("--realtime-factor", type=float, default=None, metavar="R",
+                   help="sim seconds per wall second: free mode's pace (default 1); lock-step's cap "
+                        "(default 0 = as fast as possible)")
     t.add_argument("--composed", action="store_true",
                    help="every node in this one process on one executor (faster) instead of a process per node")
     t.set_defaults(fn=cmd_trial)

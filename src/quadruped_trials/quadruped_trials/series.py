@@ -94,3 +94,30 @@ def series_from_bag(bag) -> Series:
     if not s.t:
         raise ValueError(f"{bag}: no complete samples of {', '.join(SeriesBuilder.TOPICS)}")
     return s
+
+
+TIMING_STATUS = "simulator: lock-step"    # the simulator's /diagnostics entry that carries its timing
+
+
+def timing_from_bag(bag) -> dict:
+    """The simulator's last timing report in a bag (achieved real-time factor, answer latency
+    p50/p99, late and missing shares; quadruped_sim.timing), numbers as floats; {} if none."""
+    from mcap_ros2.decoder import DecoderFactory
+
+    from quadruped_recorder.bag import read_messages
+
+    last = None
+    dec = None
+    for _, schema, _, data in read_messages(bag, {"/diagnostics"}):
+        dec = dec or DecoderFactory().decoder_for("cdr", schema)
+        for st in dec(data).status:
+            if st.name == TIMING_STATUS:
+                last = st
+    out = {}
+    for kv in (last.values if last is not None else []):
+        try:
+            out[kv.key] = float(kv.value)
+        except ValueError:
+            pass
+    out.pop("sim_time_s", None)
+    return out
