@@ -19,6 +19,7 @@ setup(
     entry_points={
         'console_scripts': [
             'leg_controller = leg_controller.leg_controller_node:main',
+            'leg_controllers = leg_controller.leg_controller_node:main_container',
         ],
     },
 )

@@ -215,5 +215,22 @@ def main(args=None):
     run(lambda: LegControllerNode(node_name=f"leg_controller_{leg}" if leg else None), "leg_controller", argv)
 
 
+def main_container(args=None):
+    """`ros2 run leg_controller leg_controllers [LEG ...] --ros-args --params-file F`: several leg
+    controllers in one process on one executor (composition by role, as a component container
+    would hold them). Each is the same independent node, `leg_controller_<LEG>`, talking only over
+    topics; parameter-file sections apply per node name. Default: all four legs."""
+    from rclpy.utilities import remove_ros_args
+
+    from quadruped_description.model import LEGS
+
+    argv = sys.argv if args is None else args
+
+    def nodes():
+        legs = remove_ros_args(argv)[1:] or list(LEGS)     # after rclpy.init: the ROS arguments are valid
+        return [LegControllerNode(leg=interface.check_leg(leg)) for leg in legs]
+    run(nodes, "leg_controllers", argv)
+
+
 if __name__ == "__main__":
     main()

@@ -8,12 +8,16 @@ import sys
 def run(factory, name: str, args=None, on_exit=None):
     """Create the node with ``factory()`` and spin it until SIGINT / SIGTERM.
 
-    A ValueError from the factory (bad parameter, unknown key in a config file) is printed
-    and exits with status 2 before anything runs. ``on_exit(node)`` runs before the node is
-    destroyed, on every exit path.
+    ``factory()`` may return several nodes (a container: one process, one executor, the nodes
+    still talking only over topics). A ValueError from the factory (bad parameter, unknown key
+    in a config file) is printed and exits with status 2 before anything runs. ``on_exit(node)``
+    runs before each node is destroyed, on every exit path.
     """
     import rclpy
     from rclpy.executors import ExternalShutdownException
+    from rclpy.impl.implementation_singleton import rclpy_implementation as _impl
+
+    RCLError = _impl.RCLError
 
     from .executor import make_executor
 
@@ -28,13 +32,21 @@ def run(factory, name: str, args=None, on_exit=None):
         raise KeyboardInterrupt
 
     signal.signal(signal.SIGINT, on_sigint)
-    rclpy.init(args=args)
-    node = None
+    try:
+        rclpy.init(args=args)
+    except RCLError as e:        # e.g. a params file that is not valid YAML: one line, no traceback
+        print(f"{name}: {str(e).splitlines()[0]}", file=sys.stderr)
+        sys.exit(2)
+    nodes = []
     code = 0
     try:
-        node = factory()
+        made = factory()
+        nodes = list(made) if isinstance(made, (list, tuple)) else [made]
         # a node off the lock-step path (the recorder) may batch its wake-ups: see make_executor
-        rclpy.spin(node, make_executor(batch=getattr(node, "batch_period", 0.0)))
+        executor = make_executor(batch=max(getattr(n, "batch_period", 0.0) for n in nodes))
+        for n in nodes:
+            executor.add_node(n)
+        executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception as e:
@@ -46,10 +58,10 @@ def run(factory, name: str, args=None, on_exit=None):
         else:
             raise
     finally:
-        if node is not None:
+        for n in nodes:
             if on_exit is not None:
-                on_exit(node)
-            node.destroy_node()
+                on_exit(n)
+            n.destroy_node()
         rclpy.try_shutdown()
     if code:
         sys.exit(code)

@@ -26,6 +26,9 @@ PARAMETERS = (
           "A trial sets it to its duration so that every recorder sees the same end", 0.0, 1e6),
     Param("realtime_factor", 1.0, "sim seconds per wall second: free mode, the pace; lock-step, the most it may "
           "run (never ahead of R x the wall clock), 0 = as fast as the answers come (lock-step only)", 0.0, 100.0),
+    Param("actuation_delay", 1.0, "free mode: control periods from a state to the period its command acts in "
+          "(the command answering period k acts from period k + d; lock-step has none); see quadruped_sim/timing.py",
+          0.0, 50.0),
     Param("physics_step", model.PHYSICS_STEP, "physics step h_p (s), App. E.1", 1e-5, 0.01, read_only=True),
     Param("control_period", model.CONTROL_PERIOD, "control period h_c (s), App. E.1; a multiple of physics_step",
           1e-4, 0.05, read_only=True),
@@ -49,6 +52,8 @@ PARAMETERS = (
 
 def validate(values: dict, source: str = "simulator parameters") -> dict:
     out = validate_values(PARAMETERS, values, source)
+    if out["actuation_delay"] != round(out["actuation_delay"]):
+        raise ValueError(f"{source}: actuation_delay is a whole number of control periods, got {out['actuation_delay']}")
     if out["mode"] == "free" and out["realtime_factor"] <= 0:
         raise ValueError(f"{source}: mode 'free' paces to the wall clock: realtime_factor must be > 0")
     try:

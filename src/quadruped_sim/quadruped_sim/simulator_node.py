@@ -29,7 +29,7 @@ from quadruped_runtime.ros_parameters import declare
 from quadruped_runtime.lockstep import Stepper, Verdict
 
 from .params import PARAMETERS, validate, world_config
-from .timing import PeriodStats
+from .timing import DelayedCommands, PeriodStats
 from .world import World
 
 STATE_QOS, COMMAND_QOS, LATCHED_QOS = qos.STATE, qos.COMMAND, qos.LATCHED
@@ -51,6 +51,7 @@ class Simulator(Node):
         self.round_trips = collections.deque(maxlen=200_000)   # wall s from a state to its last answer
         self.timing = PeriodStats(model.LEGS)
         self._h_ns = round(self.world.config.control_period * 1e9)
+        self.delayed = DelayedCommands(model.LEGS, round(self.values["actuation_delay"]) * self._h_ns)
 
         self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_joints = self.create_publisher(JointState, "/joint_states", STATE_QOS, event_callbacks=qos.LEAN_PUB)
@@ -98,6 +99,8 @@ class Simulator(Node):
         self.lockstep.wait_for = set(self.values["wait_for_legs"])
         if "torque_limit" in changed:
             self.world.config.torque_limit = changed["torque_limit"]
+        if "actuation_delay" in changed:
+            self.delayed.delay_ns = round(self.values["actuation_delay"]) * self._h_ns
         if "mode" in changed or "realtime_factor" in changed:
             self._configure_mode()
         if "wait_for_legs" in changed:
@@ -160,9 +163,12 @@ class Simulator(Node):
             return
         if receipt.verdict is Verdict.STALE:
             self._reject(leg, receipt.verdict.value, f"answers state {ns * 1e-9:.4f} s, current is {now * 1e-9:.4f} s")
-        else:
+        elif self.values["mode"] == "lockstep":
             self.world.set_command(i, q_hat, qd_hat, kp, kd, ff)
             self.timing.answered(leg, ns, self._wall())
+        else:   # free-running: it acts actuation_delay periods after its state (timing.DelayedCommands)
+            late = self.delayed.add(leg, ns, (q_hat, qd_hat, kp, kd, ff), now)
+            self.timing.answered(leg, ns, self._wall(), late)
         if receipt.registered:
             self.get_logger().info(f"{leg} controller registered")
         if receipt.registered or receipt.back:
@@ -207,14 +213,24 @@ class Simulator(Node):
             self._step()
 
     def _free_step(self):
-        if not self.paused:
-            self.timing.before_free_step(self.world.time_ns, self.lockstep.answered, self.lockstep.active())
-            self._step()
+        if self.paused or self._holds():
+            return
+        act, on_time = self.delayed.due(self.world.time_ns)
+        for leg, command in act.items():
+            self.world.set_command(model.LEGS.index(leg), *command)
+        self.timing.period(self.lockstep.registered, on_time)
+        self._step()
 
-    def _step(self):
+    def _holds(self) -> bool:
+        """The world holds at stop_at (its timing stops running there)."""
         stop = self.values["stop_at"]
         if stop > 0 and self.world.time_ns >= round(stop * 1e9):
-            self.timing.running(False, self._wall())    # the world holds at stop_at
+            self.timing.running(False, self._wall())
+            return True
+        return False
+
+    def _step(self):
+        if self._holds():
             return
         self.world.step()
         self.timing.stepped(self._h_ns)

@@ -1,18 +1,19 @@
-"""How well the graph keeps its control period: the simulator's timing statistics (no rclpy).
+"""Free-running actuation and how well the graph keeps its control period (no rclpy).
 
-Measured in wall time on the simulator's steady clock, for both modes:
+Free-running, a command acts a fixed actuation delay after the state it answers: the command
+answering the state of period k acts from period k + d (``actuation_delay`` d, in control
+periods). That is the read -> update -> write cycle of ros2_control with the write landing d
+cycles later, as on a real leg whose bus and drive add a delay; lock-step is d = 0. With a
+fixed d, a free-running trial whose commands all arrive in time is the in-process runner's
+trajectory with the same delay (``inprocess.run(actuation_delay=d)``). A command that misses
+its period (late) acts from the next period it can; meanwhile the leg holds its last command.
 
-* achieved real-time factor: sim time advanced / wall time spent running (pauses excluded);
+``PeriodStats`` measures, in wall time on the simulator's steady clock:
+
+* the achieved real-time factor: sim time advanced / wall time spent running (pauses excluded);
 * answer latency: wall time from publishing a state to receiving a leg's command answering it;
-* free-running only, per leg and control period, what the step that follows a state found:
-  the command answering that state (*on time*), only a command answering an older state
-  (*late*), or no new command since the previous step (*missing*).
-
-In free-running mode a command acts from the first physics step after it arrives: a command
-answering the state of period k arrives during period k and acts from period k + 1, a fixed
-actuation delay of one control period (the read -> update -> write cycle of ros2_control,
-with the write landing at the next cycle). A late command still acts (it is the newest the
-leg has sent); a command older than the one in force is refused (docs/interfaces.md).
+* free-running, per leg and period, whether the command due in that period was there (*on
+  time*), came after it (*late*), or never came (*missing*).
 """
 from __future__ import annotations
 
@@ -21,13 +22,48 @@ import collections
 import numpy as np
 
 
+class DelayedCommands:
+    """Commands waiting for their period: each acts ``delay_ns`` after the state it answers."""
+
+    def __init__(self, legs, delay_ns: int):
+        self.delay_ns = delay_ns
+        self.pending = {leg: collections.deque() for leg in legs}   # (stamp, command), oldest first
+        self.applied = {leg: -1 for leg in legs}                     # stamp of the command in force
+        self.first = {}                                              # stamp of each leg's first command
+
+    def add(self, leg: str, stamp_ns: int, command, now_ns: int) -> bool:
+        """Queue a command; True if its period has already begun (it is late)."""
+        self.pending[leg].append((stamp_ns, command))
+        return stamp_ns + self.delay_ns < now_ns
+
+    def due(self, now_ns: int):
+        """For the period starting at ``now_ns``: ({leg: command to act from now}, legs on time).
+
+        A leg is on time when the command in force is the one due now: the one answering the
+        state ``delay`` periods ago (or, in a leg's first ``delay`` periods, its first command)."""
+        limit = now_ns - self.delay_ns
+        act, on_time = {}, set()
+        for leg, queue in self.pending.items():
+            newest = None
+            if queue and self.applied[leg] < 0:
+                newest = queue.popleft()      # a leg's first command acts at once: nothing to hold before it
+                self.first[leg] = newest[0]
+            while queue and queue[0][0] <= limit:
+                newest = queue.popleft()
+            if newest is not None and newest[0] > self.applied[leg]:
+                self.applied[leg] = newest[0]
+                act[leg] = newest[1]
+            if self.applied[leg] >= 0 and self.applied[leg] == max(limit, self.first[leg]):
+                on_time.add(leg)
+        return act, on_time
+
+
 class PeriodStats:
     def __init__(self, legs, history: int = 200_000):
         self.legs = tuple(legs)
         self.latency = collections.deque(maxlen=history)      # wall s, state published -> its answer
         self._published = collections.OrderedDict()           # stamp -> wall s, the last states
-        self._fresh = {leg: False for leg in self.legs}       # a command arrived since the last step
-        self.counts = {leg: {"on_time": 0, "late": 0, "missing": 0} for leg in self.legs}
+        self.counts = {leg: {"due": 0, "on_time": 0, "late": 0} for leg in self.legs}
         self.run_wall = 0.0          # wall s spent running
         self.run_sim_ns = 0          # sim ns advanced while running
         self._running_since = None
@@ -39,24 +75,20 @@ class PeriodStats:
             while len(self._published) > 256:
                 self._published.popitem(last=False)
 
-    def answered(self, leg: str, stamp_ns: int, wall: float) -> None:
-        """An accepted command of ``leg`` answering the state ``stamp_ns``."""
-        self._fresh[leg] = True
+    def answered(self, leg: str, stamp_ns: int, wall: float, late: bool = False) -> None:
+        """An accepted command of ``leg`` answering the state ``stamp_ns`` (late: after its period began)."""
         sent = self._published.get(stamp_ns)
         if sent is not None:
             self.latency.append(wall - sent)
+        if late:
+            self.counts[leg]["late"] += 1
 
-    def before_free_step(self, current_ns: int, answered: dict, active) -> None:
-        """Free-running: classify each active leg's command for the state ``current_ns``."""
-        for leg in active:
-            if answered.get(leg, -1) == current_ns:
-                kind = "on_time"
-            elif self._fresh[leg]:
-                kind = "late"
-            else:
-                kind = "missing"
-            self.counts[leg][kind] += 1
-            self._fresh[leg] = False
+    def period(self, legs, on_time: set) -> None:
+        """Free-running: a period began; ``legs`` were due a command, ``on_time`` had theirs."""
+        for leg in legs:
+            self.counts[leg]["due"] += 1
+            if leg in on_time:
+                self.counts[leg]["on_time"] += 1
 
     def running(self, on: bool, wall: float) -> None:
         """The world starts (on) or stops (off) advancing with the wall clock."""
@@ -76,8 +108,9 @@ class PeriodStats:
 
     def summary(self, wall: float) -> dict:
         lat = np.asarray(self.latency) * 1e3
-        total = {k: sum(c[k] for c in self.counts.values()) for k in ("on_time", "late", "missing")}
-        n = sum(total.values())
+        total = {k: sum(c[k] for c in self.counts.values()) for k in ("due", "on_time", "late")}
+        n = total["due"]
+        total["missing"] = max(0, n - total["on_time"] - total["late"])
         return {
             "realtime_factor_achieved": self.realtime_factor(wall),
             "answer_latency_p50_ms": float(np.percentile(lat, 50)) if len(lat) else float("nan"),

@@ -17,6 +17,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import yaml
+
 from coordination.ascending import FORELEGS
 from leg_controller.gait_metrics import fallen
 from quadruped_description.model import LEGS
@@ -35,6 +37,13 @@ def ros_value(v) -> str:
     return str(v)
 
 
+class _PlainDumper(yaml.SafeDumper):
+    """rcl's parameter-file parser refuses YAML aliases: write every value out."""
+
+    def ignore_aliases(self, data):
+        return True
+
+
 @dataclass
 class GraphSpec:
     """What to start: every leg controller's parameters, the simulator's overrides of sim.yaml."""
@@ -42,6 +51,7 @@ class GraphSpec:
     sim_params: dict = field(default_factory=dict)   # overrides of sim.yaml
     coordination: bool = False
     extra_nodes: list = field(default_factory=list)
+    layout: str = "nodes"    # "nodes": a process per node; "roles": the four leg controllers in one process
 
     def sim_overrides(self) -> dict:
         """The simulator's overrides: a lock-step trial runs as fast as its answers come
@@ -87,11 +97,18 @@ class Graph:
             sim_args += ["-p", f"{k}:={ros_value(v)}"]
         self._start("simulator", "quadruped_sim", "simulator", sim_args)
         self._start("recorder", "quadruped_recorder", "recorder", ["-p", f"out:={bag_dir}"])
-        for leg in LEGS:
-            args = ["-p", f"leg:={leg}"]
-            for k, v in s.leg_overrides(leg).items():
-                args += ["-p", f"{k}:={ros_value(v)}"]
-            self._start(f"leg_controller_{leg}", "leg_controller", "leg_controller", args)
+        if s.layout == "roles":
+            # one process, four nodes: per-node values through a parameter file, one section each
+            legs_file = self.log_dir / "leg_controllers.yaml"
+            legs_file.write_text(yaml.dump({f"leg_controller_{leg}": {"ros__parameters": {
+                "leg": leg, **s.leg_overrides(leg)}} for leg in LEGS}, Dumper=_PlainDumper))
+            self._start("leg_controllers", "leg_controller", "leg_controllers", ["--params-file", str(legs_file)])
+        else:
+            for leg in LEGS:
+                args = ["-p", f"leg:={leg}"]
+                for k, v in s.leg_overrides(leg).items():
+                    args += ["-p", f"{k}:={ros_value(v)}"]
+                self._start(f"leg_controller_{leg}", "leg_controller", "leg_controller", args)
         if s.coordination:
             self._start("ascending_coordination", "coordination", "ascending_coordination", [])
         for name, package, executable, args in s.extra_nodes:

@@ -45,7 +45,8 @@ def write_summary(path: Path, summary: dict):
     path.write_text(json.dumps(_clean(summary), indent=2, default=_json_default) + "\n")
 
 
-def print_summary(s: dict, file=sys.stdout):
+def print_summary(s: dict, file=None):
+    file = file or sys.stdout
     b = s.get("beta") or {}
     fmt = lambda v, f="{:.3f}": "n/a" if v is None or (isinstance(v, float) and not math.isfinite(v)) else f.format(v)  # noqa: E731
     print(f"  fell: {s['fell']}   sim {fmt(s['sim_duration_s'], '{:.2f}')} s", file=file)
@@ -77,7 +78,7 @@ def cmd_trial(a):
               file=sys.stderr)
         return 2
     out.mkdir(parents=True, exist_ok=True)
-    spec = GraphSpec(leg_params=legs, sim_params=sim_sets, coordination=a.coordination)
+    spec = GraphSpec(leg_params=legs, sim_params=sim_sets, coordination=a.coordination, layout=a.layout)
     cpu = {}
     with tqdm(total=a.duration, unit="sim s", bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s "
               "[{elapsed}<{remaining}]", mininterval=0.5 if sys.stderr.isatty() else 10.0) as bar:
@@ -111,7 +112,8 @@ def cmd_trial(a):
     return 0
 
 
-def print_timing(s: dict, file=sys.stdout):
+def print_timing(s: dict, file=None):
+    file = file or sys.stdout
     t = s.get("timing") or {}
     if "realtime_factor_achieved" in t:
         print(f"  real-time factor {t['realtime_factor_achieved']:.3f} (simulator)   answer latency p50 "
@@ -235,6 +237,9 @@ def main(argv=None):
     t.add_argument("--realtime-factor", type=float, default=None, metavar="R",
                    help="sim seconds per wall second: free mode's pace (default 1); lock-step's cap "
                         "(default 0 = as fast as possible)")
+    t.add_argument("--layout", choices=("nodes", "roles"), default="nodes",
+                   help="nodes: a process per node (default); roles: the four leg controllers in one process "
+                        "(composition by role), the other nodes each in their own")
     t.add_argument("--composed", action="store_true",
                    help="every node in this one process on one executor (faster) instead of a process per node")
     t.set_defaults(fn=cmd_trial)

@@ -8,6 +8,8 @@ trial bit for bit (test_inprocess_matches_graph). Used by the experiments, for s
 """
 from __future__ import annotations
 
+import collections
+
 from coordination.ascending import FORELEGS
 from quadruped_description.model import LEGS
 from quadruped_runtime.lockstep import Action, Answerer, Stepper
@@ -20,8 +22,12 @@ from .series import Series
 
 
 def run(leg_params: dict, world_config: WorldConfig | None = None, duration: float = 20.0,
-        push=None, coordination=None, stop_on_fall=True) -> Series:
+        push=None, coordination=None, stop_on_fall=True, actuation_delay: int = 0) -> Series:
     """Run one trial; ``leg_params`` maps each leg to its parameter dict.
+
+    actuation_delay: control periods from a state to the period its command acts in, as the
+    free-running simulator models it (quadruped_sim.timing; a leg's first command acts at once);
+    0 is lock-step.
 
     push: optional object with ``update(t, phase_states, world)`` (the perturbation core).
     coordination: optional object with ``update(phase_states) -> {leg: (omega_mod, chi_mod)}``.
@@ -32,6 +38,7 @@ def run(leg_params: dict, world_config: WorldConfig | None = None, duration: flo
         h_ns = round(world.config.control_period * 1e9)
         n = round(duration / world.config.control_period)
         stepper = Stepper(LEGS, LEGS)
+        sent = [collections.deque(maxlen=actuation_delay + 1) for _ in LEGS]   # the last d + 1 commands
         answerers = [Answerer(h_ns, coordination is not None and leg in FORELEGS) for leg in LEGS]
         series = Series()
         mods = {leg: (0.0, 0.0) for leg in LEGS}
@@ -44,7 +51,9 @@ def run(leg_params: dict, world_config: WorldConfig | None = None, duration: flo
                 if d.action is not Action.ANSWER:
                     raise RuntimeError(f"{leg}: lock-step protocol says {d.action.value} in the in-process runner")
                 o = c.step(d.dt, state.position[3 * i:3 * i + 3], float(state.foot_force[i]), *mods[leg])
-                world.set_command(i, o.q_hat, o.qd_hat, o.kp, o.kd)
+                sent[i].append(o)
+                a = sent[i][0]               # the command answering the state d periods ago
+                world.set_command(i, a.q_hat, a.qd_hat, a.kp, a.kd)
                 stepper.command(leg, now, now)
                 outs.append(o)
             roll, pitch, yaw = roll_pitch_yaw(state.base_orientation)

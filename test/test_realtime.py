@@ -1,0 +1,100 @@
+"""Real time: free-running trials, the actuation-delay model, the lock-step real-time cap."""
+import json
+import time
+
+import numpy as np
+import pytest
+
+from quadruped_sim.timing import DelayedCommands, PeriodStats
+from quadruped_trials import inprocess
+from quadruped_trials.bringup import GraphSpec, run_composed
+from quadruped_trials.cli import main as cli
+from quadruped_trials.configuration import legs_for
+from quadruped_trials.series import timing_from_bag
+
+H = 2_000_000
+
+
+# ------------------------------------------------------------------------- the pure parts
+def test_a_command_acts_the_delay_after_its_state_and_a_first_one_at_once():
+    d = DelayedCommands(("HL",), delay_ns=H)
+    assert not d.add("HL", 0, "c0", now_ns=0)
+    assert d.due(0) == ({"HL": "c0"}, {"HL"})           # the first acts at once
+    assert not d.add("HL", H, "c1", now_ns=H)
+    assert d.due(H) == ({}, {"HL"})                     # c0 is still the one due; c1 one period after its state
+    assert d.due(2 * H) == ({"HL": "c1"}, {"HL"})
+    assert d.due(3 * H) == ({}, set())                  # c2 has not come: c1 holds, not on time
+    assert d.add("HL", 2 * H, "c2", now_ns=4 * H)       # arrives after its period began: late
+    d.add("HL", 3 * H, "c3", now_ns=4 * H)
+    assert d.due(4 * H) == ({"HL": "c3"}, {"HL"})       # the newest due wins; c2 never acts
+
+
+def test_period_stats_count_on_time_late_and_missing():
+    s = PeriodStats(("HL", "FR"))
+    s.running(True, 0.0)
+    for k in range(4):
+        s.published(k * H, wall=k * 0.002)
+        s.stepped(H)
+    s.answered("HL", 0, wall=0.0005)
+    s.answered("HL", H, wall=0.0052, late=True)
+    s.period({"HL", "FR"}, on_time={"HL"})
+    s.period({"HL", "FR"}, on_time=set())
+    t = s.summary(wall=0.008)
+    assert t["realtime_factor_achieved"] == pytest.approx(1.0)
+    assert t["leg_periods"] == 4 and t["on_time_pct"] == 25.0 and t["late_pct"] == 25.0 and t["missing_pct"] == 50.0
+    assert t["answer_latency_p50_ms"] == pytest.approx((0.5 + 3.2) / 2)
+
+
+# --------------------------------------------------------------------------- the graph
+def test_free_running_that_keeps_up_is_the_inprocess_runner_with_the_delay(tmp_path):
+    """Composed, paced slowly enough that every command is in time: the free-running trajectory is
+    the in-process runner's with actuation_delay 1, bit for bit (and differs from lock-step)."""
+    legs = legs_for()
+    spec = GraphSpec(leg_params=legs, sim_params={"mode": "free", "realtime_factor": 0.25, "actuation_delay": 1})
+    series, bag, _, _ = run_composed(spec, tmp_path, 1.0)
+    timing = timing_from_bag(bag)
+    assert timing["on_time_pct"] >= 99.5 and timing["leg_periods"] >= 4 * 490, timing
+    graph = series.arrays()
+    delayed = inprocess.run(legs, duration=1.0, actuation_delay=1).arrays()
+    lockstep = inprocess.run(legs, duration=1.0).arrays()
+    common, gi, li = np.intersect1d(graph["t"], delayed["t"], return_indices=True)
+    assert len(common) > 490
+    if timing["on_time_pct"] == 100.0:
+        assert np.array_equal(graph["base"][gi], delayed["base"][li])
+    else:   # a command or two missed its period: the same walk, not the same bits
+        assert np.allclose(graph["base"][gi], delayed["base"][li], atol=5e-3)
+    assert not np.array_equal(delayed["base"][li], lockstep["base"][li])
+
+
+@pytest.mark.graph
+def test_free_running_trial_walks_and_reports_its_timing(tmp_path, capsys):
+    """`quadruped trial --mode free` (processes, real time): it walks, and summary.json holds the
+    achieved real-time factor, the answer latency and the late/missing shares."""
+    assert cli(["trial", "--out", str(tmp_path), "--mode", "free", "--realtime-factor", "1.0", "--duration", "6",
+                "--layout", "roles"]) == 0
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert not s["fell"] and s["walk"]
+    t = s["timing"]
+    for k in ("realtime_factor_achieved", "answer_latency_p50_ms", "answer_latency_p99_ms", "late_pct",
+              "missing_pct", "on_time_pct"):
+        assert k in t and t[k] == t[k], k                     # present and not NaN
+    assert 0.5 < t["realtime_factor_achieved"] < 1.05
+    assert t["on_time_pct"] + t["late_pct"] + t["missing_pct"] == pytest.approx(100.0)
+    assert s["cpu_ms_per_period"]["simulator"] > 0
+    assert "answer latency" in capsys.readouterr().out
+
+
+@pytest.mark.graph
+def test_lockstep_with_a_realtime_cap_never_runs_ahead_of_the_wall_clock(tmp_path):
+    legs = legs_for()
+    spec = GraphSpec(leg_params=legs, sim_params={"realtime_factor": 0.5})
+    t0 = time.monotonic()
+    series, bag, wall, _ = run_composed(spec, tmp_path, 1.0)
+    assert wall >= 1.0 / 0.5 * 0.97                          # 1 s of sim took at least ~2 s of wall
+    rtf = timing_from_bag(bag)["realtime_factor_achieved"]
+    assert 0.4 < rtf <= 0.51
+    local = inprocess.run(legs, duration=1.0).arrays()        # and it is still lock-step, bit for bit
+    graph = series.arrays()
+    common, gi, li = np.intersect1d(graph["t"], local["t"], return_indices=True)
+    assert len(common) > 490 and np.array_equal(graph["base"][gi], local["base"][li])
+    assert time.monotonic() - t0 < 60
