@@ -289,12 +289,20 @@ def test_ctrl_c_stops_every_process_and_leaves_a_finalised_bag(tmp_path):
 
 def test_bench_measures_every_figure_side_by_side(tmp_path, capsys):
     out = tmp_path / "bench.json"
-    assert cli(["bench", "--seconds", "0.5", "--out", str(out)]) == 0
+    assert cli(["bench", "--seconds", "0.5", "--free-seconds", "1.0", "--out", str(out)]) == 0
     res = json.loads(out.read_text())
-    for k in ("a_world", "b_inprocess", "c_graph", "d_bare", "e_composed", "f_bare_composed",
+    for k in ("a_world", "b_inprocess", "c_graph", "c_roles", "d_bare", "e_composed", "f_bare_composed",
               "d0_bare_stock", "f0_bare_composed_stock"):
         assert 0 < res[k] < 1000, k
     assert res["ratio_c_d"] == res["c_graph"] / res["d_bare"]
     assert all(v > 0 for v in res["rtt_ms"].values()), res["rtt_ms"]
+    for layout in ("nodes", "roles"):           # the free-running row: every statistic present
+        f = res[f"free_{layout}"]
+        assert 0 < f["rtf"] < 1.1 and f["answer_latency_p99_ms"] >= f["answer_latency_p50_ms"] > 0, f
+        assert f["on_time_pct"] + f["late_pct"] + f["missing_pct"] == pytest.approx(100.0)
+    c = res["graphs"]["c"]
+    assert set(c["cpu_ms_per_period"]) >= {"simulator", "recorder", "leg_controller_FL", "ascending_coordination"}
+    assert c["deliveries_per_period"] > c["publishes_per_period"] > 10
+    assert set(res["targets"]) >= {"c_graph", "e_composed", "ratio_b_a", "free_rtf", "free_on_time_pct"}
     printed = capsys.readouterr().out
-    assert "(c)/(d)" in printed and "(e)/(f)" in printed and "(b)/(a)" in printed
+    assert "(c)/(d)" in printed and "(e)/(f)" in printed and "(b)/(a)" in printed and "free-running" in printed

@@ -62,9 +62,9 @@ def test_lifecycle_deactivate_cleanup_and_back(graph):
     leg.trigger_deactivate()
     assert leg._state_machine.current_state[1] == "inactive" and not leg.active
     graph.spin_until(lambda: "HL" in sim.lockstep.lost, 10, "HL declared lost once it no longer answers")
-    sent = leg._cmd.header.stamp.sec * 10**9 + leg._cmd.header.stamp.nanosec
+    sent = leg.last_answer[0]
     graph.spin_for(0.3)
-    assert leg._cmd.header.stamp.sec * 10**9 + leg._cmd.header.stamp.nanosec == sent   # nothing new sent
+    assert leg.last_answer[0] == sent                         # nothing new sent
     topics = {"/HL/joint_command", "/HL/phase_state", "/HL/leg_state", "/HL/modulation"}
     mine = lambda: {e.topic_name for e in list(leg.publishers) + list(leg.subscriptions)}  # noqa: E731
     assert topics <= mine()
@@ -86,5 +86,6 @@ def test_lifecycle_deactivate_cleanup_and_back(graph):
 def test_a_leg_state_with_wrong_labels_is_ignored(graph):
     from sensor_msgs.msg import JointState
     leg = graph.add(LegControllerNode, leg="FL")
-    leg._on_leg_state(JointState(name=["FL_hip/position"], position=[0.3]))
+    from rclpy.serialization import serialize_message
+    leg._on_leg_state(serialize_message(JointState(name=["FL_hip/position"], position=[0.3])))
     assert leg._js_ns is None and leg._theta is None        # nothing taken, nothing answered

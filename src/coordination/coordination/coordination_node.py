@@ -15,7 +15,7 @@ from quadruped_runtime import qos
 from quadruped_description.model import LEGS
 from quadruped_runtime.node_main import default_sim_time, run
 from quadruped_runtime.parameters import Param
-from quadruped_runtime.stamps import to_ns
+from quadruped_runtime.codec import LabelledCodec
 from quadruped_runtime.ros_parameters import declare
 
 from .ascending import PAIRS, AscendingCoordination
@@ -28,10 +28,10 @@ PARAMETERS = (
 
 
 class _State:
-    """A phase state message as the core reads it: one attribute per label."""
+    """A phase state as the core reads it: one attribute per label."""
 
-    def __init__(self, msg: JointState):
-        self.__dict__.update(zip(msg.name, msg.position))
+    def __init__(self, values):
+        self.__dict__.update(zip(interface.PHASE_STATE_LABELS, values))
 
 
 class CoordinationNode(Node):
@@ -44,21 +44,28 @@ class CoordinationNode(Node):
         self._done_ns = -1     # the last period computed: Eq 5.2-5.4 keep state, so each period once
         # one modulation message per foreleg, holding the last period's values (sent again for a re-sent
         # phase state)
-        self._out = {fore: JointState(name=list(interface.MODULATION_LABELS)) for _, fore in PAIRS}
+        self._out = {fore: b"" for _, fore in PAIRS}
+        self._phase_codec = LabelledCodec(interface.PHASE_STATE_LABELS)     # serialized records (codec)
+        self._mod_codec = LabelledCodec(interface.MODULATION_LABELS)
         self.pubs = {fore: self.create_publisher(JointState, interface.modulation_topic(fore), qos.COMMAND,
                                                  event_callbacks=qos.LEAN_PUB) for _, fore in PAIRS}
         for leg in LEGS:
             self.create_subscription(JointState, interface.phase_state_topic(leg),
-                                     lambda m, leg=leg: self._on_phase(leg, m), qos.COMMAND,
-                                     event_callbacks=qos.LEAN_SUB)
+                                     lambda data, leg=leg: self._on_phase(leg, data), qos.COMMAND,
+                                     raw=True, event_callbacks=qos.LEAN_SUB)
         self.get_logger().info("ascending coordination running (Eq 5.2-5.4)")
 
     def _rebuild(self, v=None):
         v = v or {p.name: self.get_parameter(p.name).value for p in PARAMETERS}
         self.core = AscendingCoordination(v["chi_ampl"], v["lambda"], v["phi_s_fraction"])
 
-    def _on_phase(self, leg: str, msg: JointState):
-        ns = to_ns(msg.header.stamp)
+    def _on_phase(self, leg: str, data: bytes):
+        decoded = self._phase_codec.decode(data)
+        if decoded is None:
+            self.get_logger().warning(f"ignored a {interface.phase_state_topic(leg)} message that is not a phase "
+                                      "state (docs/interfaces.md)", throttle_duration_sec=5.0)
+            return
+        ns, values = decoded
         if ns < self._done_ns:
             if ns != 0:
                 return            # a straggler of a period already computed
@@ -69,7 +76,7 @@ class CoordinationNode(Node):
                 self.pubs[fore].publish(m)
             return
         row = self.pending.setdefault(ns, {})
-        row[leg] = _State(msg)
+        row[leg] = _State(values.tolist())
         if len(row) < len(LEGS):
             return
         del self.pending[ns]
@@ -77,10 +84,9 @@ class CoordinationNode(Node):
             del self.pending[old]
         out = self.core.update(row)
         self._done_ns = ns
-        for fore, m in self._out.items():
-            m.position = list(out[fore])
-            m.header.stamp = msg.header.stamp
-            self.pubs[fore].publish(m)
+        for fore in self._out:
+            self._out[fore] = self._mod_codec.encode(ns, out[fore])
+            self.pubs[fore].publish(self._out[fore])
 
 
 def main(args=None):

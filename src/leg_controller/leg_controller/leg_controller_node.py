@@ -21,15 +21,17 @@ import sys
 from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 from rclpy.parameter import Parameter
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from quadruped_description import interface
 from quadruped_description.model import CONTROL_PERIOD_NS
 from quadruped_runtime import qos
+from quadruped_runtime.codec import LabelledCodec
 from quadruped_runtime.lockstep import Action, Answerer
 from quadruped_runtime.node_main import default_sim_time, run
 from quadruped_runtime.ros_parameters import declare
-from quadruped_runtime.stamps import to_msg, to_ns as _ns
+from quadruped_runtime.stamps import to_ns as _ns
 
 from .controller import LegController
 from .params import PARAMETERS, validate
@@ -49,9 +51,12 @@ class LegControllerNode(LifecycleNode):
         self.leg = interface.check_leg(start["leg"])
         self.controller: LegController | None = None     # exists while configured
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self._cmd = JointState(name=interface.command_labels(self.leg))
-        self._phase = JointState(name=list(interface.PHASE_STATE_LABELS))
-        self._labels = interface.leg_state_labels(self.leg)
+        # the high-rate records go out and come in serialized (quadruped_runtime.codec)
+        self._state_codec = LabelledCodec(interface.leg_state_labels(self.leg))
+        self._cmd_codec = LabelledCodec(interface.command_labels(self.leg))
+        self._phase_codec = LabelledCodec(interface.PHASE_STATE_LABELS)
+        self._mod_codec = LabelledCodec(interface.MODULATION_LABELS)
+        self.last_answer = None      # (stamp, command bytes, phase-state bytes) last sent
         self.trigger_configure()
         if start["autostart"]:
             self.trigger_activate()
@@ -79,9 +84,9 @@ class LegControllerNode(LifecycleNode):
                                                          qos.COMMAND, event_callbacks=qos.LEAN_PUB)
         self._subs = [
             self.create_subscription(JointState, interface.leg_state_topic(self.leg), self._on_leg_state,
-                                     qos.LATEST, event_callbacks=qos.LEAN_SUB),
+                                     qos.LATEST, raw=True, event_callbacks=qos.LEAN_SUB),
             self.create_subscription(JointState, interface.modulation_topic(self.leg), self._on_modulation,
-                                     qos.COMMAND, event_callbacks=qos.LEAN_SUB)]
+                                     qos.COMMAND, raw=True, event_callbacks=qos.LEAN_SUB)]
         self._timer = self.create_timer(0.1, self._check_modulation, clock=self._steady)
         self._tracking = []
         self._track(True)
@@ -146,22 +151,31 @@ class LegControllerNode(LifecycleNode):
             validate({**self.parameters(), **changes}, self.get_name())
 
     # ------------------------------------------------------------------- inputs
-    def _on_leg_state(self, msg: JointState):
-        if msg.name != self._labels or len(msg.position) != len(self._labels):
+    def _on_leg_state(self, data: bytes):
+        decoded = self._state_codec.decode(data)
+        if decoded is None:
+            labels = _labels_of(data)
             self.get_logger().error(f"ignored a {interface.leg_state_topic(self.leg)} message with labels "
-                                    f"{list(msg.name)}: expected {self._labels}", throttle_duration_sec=5.0)
+                                    f"{labels}: expected {self._state_codec.names}", throttle_duration_sec=5.0)
             return
-        self._theta, self._f_n = interface.unpack_leg_state(msg.position)
-        self._js_ns = _ns(msg.header.stamp)
+        self._js_ns, values = decoded
+        self._theta, self._f_n = interface.unpack_leg_state(values.tolist())
         self._answer(resend=True)
 
-    def _on_modulation(self, msg: JointState):
-        vals = dict(zip(msg.name, msg.position))
+    def _on_modulation(self, data: bytes):
+        decoded = self._mod_codec.decode(data)
+        if decoded is None:       # other labels or layout: take what it names
+            msg = _deserialized(data)
+            if msg is None:
+                return
+            ns, vals = _ns(msg.header.stamp), dict(zip(msg.name, msg.position))
+        else:
+            ns, vals = decoded[0], dict(zip(self._mod_codec.names, decoded[1].tolist()))
         om, cm = vals.get("omega_mod", 0.0), vals.get("chi_mod", 0.0)
         if not (math.isfinite(om) and math.isfinite(cm)):
             self.get_logger().warning(f"ignored a non-finite modulation {vals}")
             return
-        if self.answerer.on_modulation(_ns(msg.header.stamp)):
+        if self.answerer.on_modulation(ns):
             self.get_logger().info("coordination is modulating this leg; answers wait for it")
         self.omega_mod, self.chi_mod = om, cm
         self._answer()
@@ -182,9 +196,9 @@ class LegControllerNode(LifecycleNode):
         if d.action is Action.RESEND:
             # the simulator re-published a state it is still waiting on: our answer may have been
             # sent before its (or the coordination's) subscription matched ours, so send it again
-            if resend and self.active and self._cmd.position and _ns(self._cmd.header.stamp) == ns:
-                self.pub_cmd.publish(self._cmd)
-                self.pub_phase.publish(self._phase)
+            if resend and self.active and self.last_answer is not None and self.last_answer[0] == ns:
+                self.pub_cmd.publish(self.last_answer[1])
+                self.pub_phase.publish(self.last_answer[2])
             return
         if d.action is not Action.ANSWER:
             return
@@ -192,14 +206,23 @@ class LegControllerNode(LifecycleNode):
             self.get_logger().info("sim time went back (reset): restarting from the App. D state")
             self.controller = LegController(self.controller.params)
         o = self.controller.step(d.dt, self._theta, self._f_n, self.omega_mod, self.chi_mod)
-        cmd = self._cmd
-        cmd.header.stamp = to_msg(ns)
-        cmd.position = interface.pack_command(o.q_hat, o.qd_hat, o.kp, o.kd)
+        cmd = self._cmd_codec.encode(ns, interface.pack_command(o.q_hat, o.qd_hat, o.kp, o.kd))
+        phase = self._phase_codec.encode(ns, interface.pack_phase_state(o))
+        self.last_answer = (ns, cmd, phase)
         self.pub_cmd.publish(cmd)
-        ph = self._phase
-        ph.header.stamp = cmd.header.stamp
-        ph.position = interface.pack_phase_state(o)
-        self.pub_phase.publish(ph)
+        self.pub_phase.publish(phase)
+
+
+def _deserialized(data: bytes) -> JointState | None:
+    try:
+        return deserialize_message(data, JointState)
+    except Exception:      # noqa: BLE001 - a malformed message is ignored, never a crash
+        return None
+
+
+def _labels_of(data: bytes) -> list:
+    msg = _deserialized(data)
+    return list(msg.name) if msg is not None else ["(undecodable)"]
 
 
 def _leg_from_argv(argv) -> str | None:

@@ -99,9 +99,16 @@ def unpack_command(leg: str, labels, values):
                 "bad labels: " + ", ".join(
                     ([f"unknown {unknown}"] if unknown else []) + ([f"missing {missing}"] if missing else [])
                     + (["duplicated labels"] if not unknown and not missing else [])))
-    for lab, v in zip(expected, values):
+    return check_command(leg, values)
+
+
+def check_command(leg: str, values):
+    """(q_hat, qd_hat, kp, kd, ff) from 15 values in the order of command_labels(); CommandError if
+    a value is not finite or a gain or effort is out of range."""
+    values = [float(v) for v in values]
+    for k, v in enumerate(values):
         if not math.isfinite(v):
-            raise CommandError(f"{lab} is {v}")
+            raise CommandError(f"{command_labels(leg)[k]} is {v}")
     cols = [values[k::5] for k in range(5)]
     for name, col, top in (("stiffness", cols[2], MAX_STIFFNESS), ("damping", cols[3], MAX_DAMPING)):
         for j, v in zip(JOINTS, col):

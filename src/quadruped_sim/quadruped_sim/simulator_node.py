@@ -14,6 +14,7 @@ from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import String
@@ -26,6 +27,7 @@ from quadruped_runtime.node_main import default_sim_time, run
 from quadruped_description.orientation import roll_pitch_yaw, rotate_inverse, specific_force
 from quadruped_runtime.ros_parameters import declare
 
+from quadruped_runtime.codec import LabelledCodec
 from quadruped_runtime.lockstep import Stepper, Verdict
 
 from .params import PARAMETERS, validate, world_config
@@ -63,16 +65,18 @@ class Simulator(Node):
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", COMMAND_QOS)
         self.pub_description = self.create_publisher(String, "/robot_description", LATCHED_QOS)
         self.pub_description.publish(String(data=model.urdf()))
+        # the high-rate labelled records go out and come in serialized (quadruped_runtime.codec)
+        self._state_codecs = [LabelledCodec(interface.leg_state_labels(leg)) for leg in model.LEGS]
+        self._command_codecs = [LabelledCodec(interface.command_labels(leg)) for leg in model.LEGS]
         for i, leg in enumerate(model.LEGS):
             self.create_subscription(JointState, interface.command_topic(leg),
-                                     lambda msg, i=i, leg=leg: self._on_command(i, leg, msg), COMMAND_QOS,
-                                     event_callbacks=qos.LEAN_SUB)
+                                     lambda data, i=i, leg=leg: self._on_command_bytes(i, leg, data), COMMAND_QOS,
+                                     raw=True, event_callbacks=qos.LEAN_SUB)
         self.create_subscription(WrenchStamped, "/trunk_wrench", self._on_wrench, COMMAND_QOS)
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(SetBool, "~/pause", self._on_pause)
 
         self._msg_joints = JointState(name=list(model.JOINT_NAMES))
-        self._msg_legs = [JointState(name=interface.leg_state_labels(leg)) for leg in model.LEGS]
         self._msg_odom = Odometry()
         self._msg_odom.header.frame_id = "world"
         self._msg_odom.child_frame_id = "trunk"
@@ -143,17 +147,41 @@ class Simulator(Node):
                                       "the previous command stays in force (further ones are counted on /diagnostics)")
             self._publish_diagnostics()
 
+    def _on_command_bytes(self, i: int, leg: str, data: bytes):
+        """A command as its controller sends it is decoded here; anything else (other labels or
+        layout, another publisher's message) is deserialized and checked in full."""
+        decoded = self._command_codecs[i].decode(data)
+        if decoded is None:
+            try:
+                msg = deserialize_message(data, JointState)
+            except Exception as e:      # noqa: BLE001 - nothing a publisher sends may stop the simulator
+                self._reject(leg, "undecodable", f"{type(e).__name__}: {e}")
+                return
+            self._on_command(i, leg, msg)
+            return
+        ns, values = decoded
+        try:
+            command = interface.check_command(leg, values)
+        except interface.CommandError as e:
+            self._reject(leg, "invalid", str(e))
+            return
+        self._accept(i, leg, ns, command)
+
     def _on_command(self, i: int, leg: str, msg: JointState):
         if msg.velocity or msg.effort:
             self._reject(leg, "layout", "velocity/effort arrays must be empty: values go in position, "
                          "labelled by name (docs/interfaces.md)")
             return
         try:
-            q_hat, qd_hat, kp, kd, ff = interface.unpack_command(leg, msg.name, msg.position)
+            command = interface.unpack_command(leg, msg.name, msg.position)
         except interface.CommandError as e:
             self._reject(leg, "invalid", str(e))
             return
-        ns = stamp_ns(msg.header.stamp)
+        self._accept(i, leg, stamp_ns(msg.header.stamp), command)
+
+    def _accept(self, i: int, leg: str, ns: int, command):
+        """A well-formed command answering the state ``ns``: the lock-step protocol decides."""
+        q_hat, qd_hat, kp, kd, ff = command
         now = self.world.time_ns
         receipt = self.lockstep.command(leg, ns, now, self.values["mode"] == "lockstep")
         if receipt.back:
@@ -267,11 +295,10 @@ class Simulator(Node):
         s = self.world.state()
         t = stamp(s.time_ns)
         # what the leg controllers wait for goes out first: they compute while the rest is published
-        for i, (pub, msg) in enumerate(zip(self.pub_legs, self._msg_legs)):
+        for i, (pub, codec) in enumerate(zip(self.pub_legs, self._state_codecs)):
             j = slice(3 * i, 3 * i + 3)
-            msg.header.stamp = t
-            msg.position = interface.pack_leg_state(s.position[j], s.velocity[j], s.effort[j], s.foot_force[i])
-            pub.publish(msg)
+            pub.publish(codec.encode(s.time_ns, interface.pack_leg_state(s.position[j], s.velocity[j],
+                                                                         s.effort[j], s.foot_force[i])))
         o = self._msg_odom
         o.header.stamp = t
         p = o.pose.pose.position

@@ -3,12 +3,16 @@
 (a) PyBullet stepping of the model alone (Eq 4.12 at 0.5 ms, standing command)
 (b) the in-process controller loop (same cores as the nodes, no DDS)
 (c) the full graph in lock-step, every node its own process (simulator, 4 leg
-    controllers, coordination, recorder)
+    controllers, coordination, recorder); (c') the same with the four leg controllers in one
+    process (quadruped trial --layout roles); CPU per period per process, publishes and
+    deliveries per period
 (d) the bare message pattern of (c): one publisher, four echo processes, wait for all four
 (e) the graph of (c) composed: every node still its own node, all in one process on one
     executor
 (f) the bare pattern of (e), in one process
 (d0), (f0) the bare patterns again on rclpy's own SingleThreadedExecutor (the issue's baselines)
+free-running: the REF walk against the wall clock at R = 1 (both layouts): achieved real-time
+    factor, answer latency, on-time / late / missing periods, the gait against lock-step's
 Real-time factor = sim seconds per wall second at the 2 ms control period. Every node spins
 on the executor chosen by QUADRUPED_EXECUTOR (quadruped_runtime.executor; default
 'lean'), the bare patterns (d), (f) too, so that each ratio compares like with like.
@@ -191,20 +195,53 @@ def bench_bare(steps: int, composed: bool):
 
 
 # ------------------------------------------------------------- the full graph
-def bench_graph(seconds: float, composed: bool, out: Path):
-    """Real-time factor and the simulator's lock-step round trips (ms: p50, p99)."""
-    from .bringup import GraphSpec, run_graph, run_composed
-    from .configuration import legs_for
+def _deliveries(bag, subscribers: dict, periods: float) -> tuple[float, float]:
+    """(publishes, deliveries) per control period: each message of the bag once per subscriber
+    of its topic (every delivery is a DDS wake-up in another node)."""
+    from quadruped_recorder.bag import info
 
-    legs = legs_for()
-    spec = GraphSpec(leg_params=legs, coordination=True)
+    topics = info(bag)["topics"]
+    pubs = sum(v["count"] for v in topics.values()) / periods
+    dels = sum(v["count"] * subscribers.get(t, 1) for t, v in topics.items()) / periods
+    return pubs, dels
+
+
+def bench_graph(seconds: float, out: Path, composed: bool = False, layout: str = "nodes",
+                coordination: bool = True, sim_params: dict | None = None) -> dict:
+    """One trial of the REF walk through the graph: real-time factor (sim s per wall s), the
+    simulator's answer timing, CPU per period per process, publishes and deliveries per period,
+    and the gait summary."""
+    from .bringup import GraphSpec, run_composed, run_graph
+    from .configuration import legs_for
+    from .series import timing_from_bag
+
+    spec = GraphSpec(leg_params=legs_for(), coordination=coordination, layout=layout, sim_params=sim_params or {})
+    subscribers, cpu = {}, {}
+
+    def count(monitor):
+        if not subscribers:
+            for name, _ in monitor.node.get_topic_names_and_types():
+                # the trial monitor itself follows /clock, /odom and /diagnostics: not part of the graph
+                own = 1 if name in ("/clock", "/odom", "/diagnostics") else 0
+                subscribers[name] = max(0, monitor.node.count_subscribers(name) - own)
+
     if composed:
-        _, _, wall, rtts = run_composed(spec, out, seconds)
-        return seconds / wall, (_pct(rtts, 50), _pct(rtts, 99))
-    _, _, wall = run_graph(spec, out, seconds)
-    # the simulator process logs its round trips when it stops
-    m = re.search(r"round trip .* p50 ([0-9.]+) ms, p99 ([0-9.]+) ms", (out / "logs" / "simulator.log").read_text())
-    return seconds / wall, (float(m.group(1)), float(m.group(2))) if m else (float("nan"),) * 2
+        series, bag, wall, rtts = run_composed(spec, out, seconds)
+        rtt = (_pct(rtts, 50), _pct(rtts, 99))
+    else:
+        series, bag, wall = run_graph(spec, out, seconds, cpu=cpu, on_tick=count)
+        # the simulator process logs its round trips when it stops
+        m = re.search(r"round trip .* p50 ([0-9.]+) ms, p99 ([0-9.]+) ms", (out / "logs" / "simulator.log").read_text())
+        rtt = (float(m.group(1)), float(m.group(2))) if m else (float("nan"),) * 2
+    periods = seconds / CONTROL_PERIOD
+    res = {"rtf": seconds / wall, "rtt_ms": rtt, "timing": timing_from_bag(bag)}
+    if cpu:
+        res["cpu_ms_per_period"] = {k: 1e3 * v / periods for k, v in cpu.items()}
+    if subscribers:
+        res["publishes_per_period"], res["deliveries_per_period"] = _deliveries(bag, subscribers, periods)
+    s = series.summary()
+    res["gait"] = {k: s[k] for k in ("fell", "T_tot_s", "gamma", "regularity_index")}
+    return res
 
 
 @contextlib.contextmanager
@@ -225,11 +262,15 @@ def _pct(x, q):
     return float(np.percentile(np.asarray(x) * 1e3, q)) if x else float("nan")
 
 
-def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = None):
+TARGETS = {"c_graph": ">= 1.0", "c_roles": "", "e_composed": ">= 1.5", "ratio_b_a": ">= 0.9",
+           "free_rtf": ">= 0.98", "free_on_time_pct": ">= 99", "free_gamma_diff": "<= 0.03", "free_I_r": ">= 3"}
+
+
+def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = None, free_seconds: float = 20.0):
     import tempfile
 
     kind = kind or os.environ.get("QUADRUPED_EXECUTOR", "lean")
-    res, rtt = {"executor": kind}, {}
+    res, rtt, graphs = {"executor": kind}, {}, {}
     steps = int(seconds / CONTROL_PERIOD)
     tmp = Path(tempfile.mkdtemp(prefix="quadruped-bench-"))
     with executor(kind):
@@ -237,45 +278,83 @@ def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = N
         res["a_world"] = bench_world(seconds)
         print("measuring (b) in-process controller loop ...", flush=True)
         res["b_inprocess"] = bench_inprocess(seconds)
-        print("measuring (c) full graph, one process per node ...", flush=True)
-        res["c_graph"], rtt["c"] = bench_graph(seconds, False, tmp / "c")
+        print("measuring (c) full graph, lock-step, one process per node ...", flush=True)
+        graphs["c"] = bench_graph(seconds, tmp / "c")
+        print("measuring (c') full graph, lock-step, the leg controllers in one process ...", flush=True)
+        graphs["c_roles"] = bench_graph(seconds, tmp / "c_roles", layout="roles")
         print("measuring (d) bare pattern, processes ...", flush=True)
         res["d_bare"], r = bench_bare(steps, False)
         rtt["d"] = (_pct(r, 50), _pct(r, 99))
         print("measuring (e) full graph composed in one process ...", flush=True)
-        res["e_composed"], rtt["e"] = bench_graph(seconds, True, tmp / "e")
+        graphs["e"] = bench_graph(seconds, tmp / "e", composed=True)
         print("measuring (f) bare pattern, one process ...", flush=True)
         res["f_bare_composed"], r = bench_bare(steps, True)
         rtt["f"] = (_pct(r, 50), _pct(r, 99))
+        for layout in ("nodes", "roles"):
+            print(f"measuring free-running REF at R = 1, {free_seconds:g} s, layout {layout} ...", flush=True)
+            graphs[f"free_{layout}"] = bench_graph(free_seconds, tmp / f"free_{layout}", layout=layout,
+                                                   coordination=False, sim_params={"mode": "free",
+                                                                                   "realtime_factor": 1.0})
     if kind != "stock":
         with executor("stock"):
             print("measuring (d0), (f0) the bare patterns on rclpy's SingleThreadedExecutor ...", flush=True)
             res["d0_bare_stock"], _ = bench_bare(steps, False)
             res["f0_bare_composed_stock"], _ = bench_bare(steps, True)
+    res["c_graph"], res["c_roles"], res["e_composed"] = (graphs[k]["rtf"] for k in ("c", "c_roles", "e"))
+    rtt.update({k: graphs[k]["rtt_ms"] for k in ("c", "c_roles", "e")})
     res["ratio_c_d"] = res["c_graph"] / res["d_bare"]
     res["ratio_e_f"] = res["e_composed"] / res["f_bare_composed"]
     res["ratio_b_a"] = res["b_inprocess"] / res["a_world"]
     res["rtt_ms"] = {f"{k}_{q}": v[i] for k, v in rtt.items() for i, q in enumerate(("p50", "p99"))}
-    targets = {"c_graph": ">= 1.0", "ratio_c_d": ">= 0.8", "e_composed": ">= 1.5", "ratio_e_f": ">= 0.7",
-               "b_inprocess": ">= 15"}
-    rows = [("(a) PyBullet stepping alone", "a_world"),
-            ("(b) in-process controller loop", "b_inprocess"),
-            ("(c) graph, a process per node, lock-step", "c_graph"),
-            ("(d) bare pattern, processes", "d_bare"),
-            ("(e) graph composed, one process", "e_composed"),
-            ("(f) bare pattern, one process", "f_bare_composed"),
-            ("(c)/(d)", "ratio_c_d"), ("(e)/(f)", "ratio_e_f"), ("(b)/(a)", "ratio_b_a"),
-            ("(d0) bare pattern, processes, rclpy executor", "d0_bare_stock"),
-            ("(f0) bare pattern, one process, rclpy executor", "f0_bare_composed_stock")]
+    from . import inprocess
+    from .configuration import legs_for
+    lockstep_gamma = inprocess.run(legs_for(), duration=free_seconds).summary()["gamma"]
+    for layout in ("nodes", "roles"):
+        g = graphs[f"free_{layout}"]
+        res[f"free_{layout}"] = {"rtf": g["timing"].get("realtime_factor_achieved"),
+                                 "answer_latency_p50_ms": g["timing"].get("answer_latency_p50_ms"),
+                                 "answer_latency_p99_ms": g["timing"].get("answer_latency_p99_ms"),
+                                 "on_time_pct": g["timing"].get("on_time_pct"), "late_pct": g["timing"].get("late_pct"),
+                                 "missing_pct": g["timing"].get("missing_pct"), "fell": g["gait"]["fell"],
+                                 "gamma": g["gait"]["gamma"], "gamma_diff": abs(g["gait"]["gamma"] - lockstep_gamma),
+                                 "I_r": g["gait"]["regularity_index"]}
+    res["lockstep_gamma"] = lockstep_gamma
+    res["graphs"] = graphs
+    res["targets"] = TARGETS
+    rows = [("(a) PyBullet stepping alone", "a_world", ""),
+            ("(b) in-process controller loop", "b_inprocess", ""),
+            ("(c) graph, a process per node, lock-step", "c_graph", TARGETS["c_graph"]),
+            ("(c') graph, leg controllers in one process", "c_roles", ""),
+            ("(d) bare pattern, processes", "d_bare", ""),
+            ("(e) graph composed, one process", "e_composed", TARGETS["e_composed"]),
+            ("(f) bare pattern, one process", "f_bare_composed", ""),
+            ("(c)/(d)", "ratio_c_d", ""), ("(e)/(f)", "ratio_e_f", ""), ("(b)/(a)", "ratio_b_a", TARGETS["ratio_b_a"]),
+            ("(d0) bare pattern, processes, rclpy executor", "d0_bare_stock", ""),
+            ("(f0) bare pattern, one process, rclpy executor", "f0_bare_composed_stock", "")]
     print(f"\nexecutor: {kind}\n{'measurement':<48} {'real-time factor':>16}  target")
-    for name, key in rows:
+    for name, key, target in rows:
         if key in res:
-            print(f"{name:<48} {res[key]:>16.2f}  {targets.get(key, '')}")
+            print(f"{name:<48} {res[key]:>16.2f}  {target}")
     print("\nlock-step round trip, state -> every answer (ms): " + "; ".join(
         f"({k}) p50 {v[0]:.2f} p99 {v[1]:.2f}" for k, v in rtt.items()))
+    for key in ("c", "c_roles"):
+        g = graphs[key]
+        if "cpu_ms_per_period" in g:
+            print(f"({key}) CPU per 2 ms period (ms): " + ", ".join(f"{k} {v:.2f}" for k, v in g["cpu_ms_per_period"].items())
+                  + f"; total {sum(g['cpu_ms_per_period'].values()):.2f}; publishes {g['publishes_per_period']:.1f}, "
+                  f"deliveries {g['deliveries_per_period']:.1f} per period")
+    print(f"\nfree-running REF, R = 1, {free_seconds:g} s (lock-step gamma {lockstep_gamma:.3f}); targets: RTF "
+          f"{TARGETS['free_rtf']}, on time {TARGETS['free_on_time_pct']} %, |d gamma| {TARGETS['free_gamma_diff']}, "
+          f"I_r {TARGETS['free_I_r']}, no fall")
+    for layout in ("nodes", "roles"):
+        f = res[f"free_{layout}"]
+        print(f"  layout {layout:<5}: RTF {f['rtf']:.3f}, latency p50 {f['answer_latency_p50_ms']:.2f} ms p99 "
+              f"{f['answer_latency_p99_ms']:.2f} ms, on time {f['on_time_pct']:.2f} %, late {f['late_pct']:.2f} %, "
+              f"missing {f['missing_pct']:.2f} %, gamma {f['gamma']:.3f} (|d| {f['gamma_diff']:.3f}), "
+              f"I_r {f['I_r']:.2f}, fell {f['fell']}")
     res["machine"] = {"cpus": os.cpu_count()}
     path = Path(out_file) if out_file else Path("bench.json")
-    path.write_text(json.dumps(res, indent=2) + "\n")
+    path.write_text(json.dumps(res, indent=2, default=float) + "\n")
     print(f"\nwritten: {path}")
     return res
 
