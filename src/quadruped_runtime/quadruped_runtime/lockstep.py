@@ -16,8 +16,8 @@ implementation, tested on its own (test/test_lockstep.py):
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from enum import Enum
+from typing import NamedTuple
 
 
 # ------------------------------------------------------------------ the simulator's half
@@ -28,8 +28,7 @@ class Verdict(Enum):
     FUTURE = "future stamp"      # it claims a state that was never published; refused
 
 
-@dataclass(frozen=True)
-class Receipt:
+class Receipt(NamedTuple):
     verdict: Verdict
     registered: bool = False     # this command registered the leg
     back: bool = False           # the leg had been lost and is back
@@ -90,8 +89,7 @@ class Action(Enum):
     WAIT = "wait"         # the modulation of the previous period has not arrived yet
 
 
-@dataclass(frozen=True)
-class Decision:
+class Decision(NamedTuple):
     action: Action
     dt: float = 0.0       # seconds since the last state answered (ANSWER)
     reset: bool = False   # the world was reset: start the controller afresh (ANSWER)

@@ -8,6 +8,7 @@ file and the key.
 from __future__ import annotations
 
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
 
 def _params_files() -> list[str]:
@@ -15,6 +16,14 @@ def _params_files() -> list[str]:
     import sys
     args = sys.argv
     return [args[i + 1] for i, a in enumerate(args[:-1]) if a == "--params-file"]
+
+
+def _where(node, name: str) -> str:
+    """' (from FILE)' when the value of ``name`` came from a parameter file of this process."""
+    if name not in node._parameter_overrides:
+        return ""
+    files = _params_files()
+    return f" (from {' or '.join(files)})" if files else " (from the command line)"
 
 
 def declare(node, table, apply=None) -> dict:
@@ -33,11 +42,21 @@ def declare(node, table, apply=None) -> dict:
             desc.floating_point_range = [FloatingPointRange(from_value=float(p.lo), to_value=float(p.hi))]
         if p.choices is not None:
             desc.additional_constraints = "one of: " + ", ".join(map(str, p.choices))
-        value = node.declare_parameter(p.name, p.default, desc).value
+        where = _where(node, p.name)
+        try:
+            value = node.declare_parameter(p.name, p.default, desc).value
+        except (InvalidParameterValueException, InvalidParameterTypeException) as e:
+            # an override outside the descriptor's range (a file's `c: -1.0`): the table says why
+            value = node._parameter_overrides[p.name].value if p.name in node._parameter_overrides else None
+            try:
+                p.check(value)
+            except ValueError as why:
+                raise ValueError(f"{node.get_name()}: {why}{where}") from None
+            raise ValueError(f"{node.get_name()}: {p.name}: {e}{where}") from None
         try:
             values[p.name] = p.check(value)
         except ValueError as e:
-            raise ValueError(f"{node.get_name()}: {e}") from None
+            raise ValueError(f"{node.get_name()}: {e}{where}") from None
     unknown = sorted(set(node._parameter_overrides) - set(node._parameters))
     if unknown:
         files = _params_files()

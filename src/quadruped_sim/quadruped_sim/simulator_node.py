@@ -48,6 +48,7 @@ class Simulator(Node):
         self.lockstep = Stepper(model.LEGS, self.values["wait_for_legs"])   # who has answered what
         self.rejected = {leg: {} for leg in model.LEGS}   # reason kind -> count
         self.last_reason = {leg: "" for leg in model.LEGS}
+        self._logged_reasons = {leg: set() for leg in model.LEGS}
         self.steps_published = 0
         self._last_state_ns = None
         self.round_trips = collections.deque(maxlen=200_000)   # wall s from a state to its last answer
@@ -98,7 +99,8 @@ class Simulator(Node):
     # ---------------------------------------------------------------- parameters
     def _on_params(self, changes: dict):
         """Validate a set request as a whole and apply it (ValueError refuses it: nothing changes)."""
-        self.values = validate({**self.values, **changes}, self.get_name())
+        raw = {p.name: self.get_parameter(p.name).value for p in PARAMETERS}   # as the ROS store holds them
+        self.values = validate({**raw, **changes}, self.get_name())
         changed = {k: self.values[k] for k in changes}
         self.lockstep.wait_for = set(self.values["wait_for_legs"])
         if "torque_limit" in changed:
@@ -137,15 +139,24 @@ class Simulator(Node):
         return self._steady.now().nanoseconds >= due
 
     # ------------------------------------------------------------------- inputs
+    MAX_LOGGED_REASONS = 50    # distinct rejection reasons logged per leg; every rejection is counted
+
     def _reject(self, leg: str, kind: str, reason: str):
+        """Refuse a command: count it by kind (on /diagnostics), log each distinct reason once."""
         counts = self.rejected[leg]
-        first = kind not in counts
         counts[kind] = counts.get(kind, 0) + 1
         self.last_reason[leg] = reason
-        if first:
+        logged = self._logged_reasons[leg]
+        if reason in logged or len(logged) > self.MAX_LOGGED_REASONS:
+            return
+        logged.add(reason)
+        if len(logged) > self.MAX_LOGGED_REASONS:
+            self.get_logger().warning(f"more than {self.MAX_LOGGED_REASONS} distinct reasons to reject {leg} commands: "
+                                      "further ones are only counted on /diagnostics")
+        else:
             self.get_logger().warning(f"rejected a {leg} joint command ({kind}): {reason}; "
-                                      "the previous command stays in force (further ones are counted on /diagnostics)")
-            self._publish_diagnostics()
+                                      "the previous command stays in force (repeats are counted on /diagnostics)")
+        self._publish_diagnostics()
 
     def _on_command_bytes(self, i: int, leg: str, data: bytes):
         """A command as its controller sends it is decoded here; anything else (other labels or
