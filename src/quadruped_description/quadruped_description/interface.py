@@ -143,3 +143,18 @@ def pack_phase_state(output) -> list[float]:
 
 # ---- modulation inputs of a leg controller (Eq 4.3, Sec 4.4.3): zero unless set
 MODULATION_LABELS = ("omega_mod", "chi_mod")
+
+
+def graph_topics(modulated=()) -> dict:
+    """{topic: type} the graph publishes (docs/interfaces.md); ``modulated``: the legs the
+    coordination modulates, if it runs. A recorder is told these types (a topic published with
+    another type as well is recorded as its own)."""
+    joint_state = "sensor_msgs/msg/JointState"
+    t = {"/clock": "rosgraph_msgs/msg/Clock", "/joint_states": joint_state, "/odom": "nav_msgs/msg/Odometry",
+         "/imu": "sensor_msgs/msg/Imu", "/trunk_rpy": "geometry_msgs/msg/Vector3Stamped",
+         "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray"}
+    for leg in LEGS:
+        t.update({leg_state_topic(leg): joint_state, command_topic(leg): joint_state,
+                  phase_state_topic(leg): joint_state})
+    t.update({modulation_topic(leg): joint_state for leg in modulated})
+    return t

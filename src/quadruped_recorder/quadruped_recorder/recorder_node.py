@@ -11,6 +11,7 @@ from __future__ import annotations
 import importlib
 import sys
 
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -25,6 +26,9 @@ from .bag import BagWriter, qos_yaml, schema_text, stamp_of
 PARAMETERS = (
     Param("out", "", "bag directory to create (must not exist or be empty)", read_only=True),
     Param("topics", [""], "topics to record; [''] = every topic", read_only=True),
+    Param("types", [""], "the type each topic must be recorded as, 'TOPIC=pkg/msg/Type' (a topic published "
+          "with several types is recorded as its declared one; without a declaration it is not recorded, as "
+          "rosbag2 does); [''] = none declared", read_only=True),
     Param("compression", "zstd", "chunk compression", choices=("zstd", "lz4", "none")),
     Param("chunk_size_kib", 256.0, "uncompressed chunk size (KiB): at most this much is lost to a SIGKILL",
           16.0, 65536.0, read_only=True),
@@ -61,25 +65,64 @@ class Recorder(Node):
             raise ValueError("recorder: parameter 'out' (the bag directory) is required")
         self.batch_period = v["batch_period"]   # read by node_main.run (the executor)
         self.wanted = {t for t in v["topics"] if t}
+        try:
+            self.declared = dict(item.split("=", 1) for item in v["types"] if item)
+        except ValueError:
+            raise ValueError(f"recorder: types {v['types']!r}: each item must be TOPIC=pkg/msg/Type") from None
+        self._warned = set()          # (topic, types) already reported
+        self.problems = {}            # topic -> what is wrong with it (on /diagnostics)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.bag = BagWriter(v["out"], v["compression"], int(v["chunk_size_kib"] * 1024))
         self._subs = {}
+        self._types = {}              # topic -> the type it is recorded as
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(v["discovery_period"], self._discover, clock=steady)
         self.create_timer(2.0, self.bag.write_metadata, clock=steady)
+        self.create_timer(1.0, self._publish_diagnostics, clock=steady)
         self._discover()
         self.get_logger().info(f"recording {'every topic' if not self.wanted else sorted(self.wanted)} "
                                f"to {self.bag.dir}")
 
+    def _type_of(self, name: str, types) -> str | None:
+        """The type to record ``name`` as, or None (yet): its declared type once a publisher of it
+        is there; else its only type. Several types, none declared: not recorded (rosbag2)."""
+        want = self.declared.get(name)
+        if want is not None:
+            others = sorted(set(types) - {want})
+            if others:
+                self._problem(name, types, f"also published as {', '.join(others)}: recording only {want}, "
+                                           "the declared type")
+            return want if want in types else None
+        if len(types) != 1:
+            self._problem(name, types, f"published with several types ({', '.join(types)}) and none declared: "
+                                       "not recorded")
+            return None
+        return types[0]
+
+    def _problem(self, name: str, types, what: str):
+        key = (name, tuple(sorted(types)))
+        if key not in self._warned:
+            self._warned.add(key)
+            self.problems[name] = what
+            self.get_logger().warning(f"{name}: {what}")
+            self._publish_diagnostics()
+
     def _discover(self):
         for name, types in self.get_topic_names_and_types():
-            if name in self._subs or (self.wanted and name not in self.wanted) or len(types) != 1:
+            if self.wanted and name not in self.wanted:
                 continue
-            pubs = self.get_publishers_info_by_topic(name)
+            if name in self._subs:
+                if self._subs[name] is not None and len(types) > 1:
+                    self._type_of(name, types)       # a second type appeared later: say so
+                continue
+            type_name = self._type_of(name, types)
+            if type_name is None:
+                continue
+            pubs = [p for p in self.get_publishers_info_by_topic(name) if p.topic_type == type_name]
             if not pubs:
                 continue
             reliable = all(p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in pubs)
             latched = all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in pubs)
-            type_name = types[0]
             try:
                 cls = _message_class(type_name)
                 stamped = _sim_stamped(type_name)
@@ -91,6 +134,7 @@ class Recorder(Node):
             qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                              reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+            self._types[name] = type_name
             self._subs[name] = self.create_subscription(
                 cls, name, lambda data, n=name, s=stamped: self._write(n, s, data), qos, raw=True,
                 event_callbacks=LEAN_SUB)   # its QoS follows the publishers' offers: nothing to warn about
@@ -103,6 +147,27 @@ class Recorder(Node):
 
     def recording(self) -> set[str]:
         return {n for n, s in self._subs.items() if s is not None}
+
+    def matched(self) -> bool:
+        """Every recorded topic's subscription has matched every publisher of its type in the graph."""
+        for name, sub in self._subs.items():
+            if sub is None:
+                continue
+            pubs = [p for p in self.get_publishers_info_by_topic(name) if p.topic_type == self._types[name]]
+            if sub.get_publisher_count() < len(pubs):
+                return False
+        return True
+
+    def _publish_diagnostics(self):
+        st = DiagnosticStatus(name="recorder", hardware_id="quadruped_recorder",
+                              level=DiagnosticStatus.WARN if self.problems else DiagnosticStatus.OK,
+                              message="; ".join(f"{t}: {w}" for t, w in sorted(self.problems.items())) or "recording")
+        st.values = [KeyValue(key="topics", value=str(len(self.recording()))),
+                     KeyValue(key="matched", value=str(self.matched())),
+                     KeyValue(key="messages", value=str(self.bag.count))]
+        arr = DiagnosticArray(status=[st])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(arr)
 
     def close(self):
         self.bag.close()

@@ -21,6 +21,7 @@ import yaml
 
 from coordination.ascending import FORELEGS
 from leg_controller.gait_metrics import fallen
+from quadruped_description import interface
 from quadruped_description.model import LEGS
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_runtime.stamps import to_ns
@@ -96,7 +97,8 @@ class Graph:
         for k, v in s.sim_overrides().items():
             sim_args += ["-p", f"{k}:={ros_value(v)}"]
         self._start("simulator", "quadruped_sim", "simulator", sim_args)
-        self._start("recorder", "quadruped_recorder", "recorder", ["-p", f"out:={bag_dir}"])
+        self._start("recorder", "quadruped_recorder", "recorder", ["-p", f"out:={bag_dir}", "-p", "types:=" + ros_value(
+            [f"{t}={ty}" for t, ty in expected_topics(s).items()])])
         if s.layout == "roles":
             # one process, four nodes: per-node values through a parameter file, one section each
             legs_file = self.log_dir / "leg_controllers.yaml"
@@ -178,6 +180,7 @@ class Monitor:
         self.modulated: set[str] = set()   # forelegs whose modulation for the first period was seen
         self._mod_subs = []
         self.registered: set[str] = set()
+        self.recorder_matched = False     # the recorder's subscriptions have matched every publisher
         self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, deep)
 
     def _on_odom(self, msg):
@@ -189,6 +192,8 @@ class Monitor:
 
     def _on_diagnostics(self, msg):
         for st in msg.status:
+            if st.name == "recorder":
+                self.recorder_matched = any(kv.key == "matched" and kv.value == "True" for kv in st.values)
             if st.name.startswith("simulator: ") and st.name.endswith(" command"):
                 leg = st.name.split()[1]
                 if any(kv.key == "registered" and kv.value == "True" for kv in st.values):
@@ -244,13 +249,9 @@ class Monitor:
         self.rclpy.try_shutdown(context=self.context)
 
 
-def expected_topics(spec: GraphSpec) -> list[str]:
-    t = ["/clock", "/joint_states", "/odom", "/imu", "/trunk_rpy", "/diagnostics"]
-    for leg in LEGS:
-        t += [f"/{leg}/leg_state", f"/{leg}/joint_command", f"/{leg}/phase_state"]
-    if spec.coordination:
-        t += [f"/{leg}/modulation" for leg in FORELEGS]
-    return t
+def expected_topics(spec: GraphSpec) -> dict:
+    """{topic: type} of the trial's graph."""
+    return interface.graph_topics(FORELEGS if spec.coordination else ())
 
 
 def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, bring_up_timeout: float = 60.0,
@@ -266,7 +267,8 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
         graph.start(bag_dir)
         topics = expected_topics(spec)
         end = time.monotonic() + bring_up_timeout
-        while not (monitor.publishers_on(topics) and monitor.subscribed_by("recorder", topics)):
+        while not (monitor.publishers_on(topics) and monitor.subscribed_by("recorder", topics)
+                   and monitor.recorder_matched):
             graph.check_alive()
             if time.monotonic() > end:
                 raise RuntimeError(f"the graph did not come up within {bring_up_timeout} s (logs: {graph.log_dir})")
@@ -328,7 +330,8 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
     ex = make_executor(ctx)
     try:
         nodes.append(Simulator(context=ctx, parameter_overrides=[Parameter(k, value=v) for k, v in sim_values.items()]))
-        nodes.append(Recorder(context=ctx, parameter_overrides=[Parameter("out", value=str(bag_dir))]))
+        nodes.append(Recorder(context=ctx, parameter_overrides=[Parameter("out", value=str(bag_dir)), Parameter(
+            "types", value=[f"{t}={ty}" for t, ty in expected_topics(spec).items()])]))
         for leg in LEGS:
             nodes.append(LegControllerNode(leg=leg, context=ctx, parameter_overrides=[
                 Parameter(k, value=v) for k, v in spec.leg_overrides(leg).items()]))
@@ -387,4 +390,4 @@ def wait_registered(monitor, spec: GraphSpec, timeout: float, check_alive=lambda
 
 def topics_ready(recorder, topics) -> bool:
     recorder._discover()
-    return set(topics) <= recorder.recording()
+    return set(topics) <= recorder.recording() and recorder.matched()

@@ -1,0 +1,68 @@
+"""The recorder in-process: a topic published with two types, and matching before a trial starts."""
+import pytest
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from quadruped_recorder.bag import info
+from quadruped_recorder.recorder_node import Recorder
+from quadruped_runtime import qos
+
+
+@pytest.fixture
+def other():
+    """A second participant (its own context): Fast DDS refuses two types on one topic in one."""
+    from conftest import Graph
+    g = Graph()
+    try:
+        yield g
+    finally:
+        g.close()
+
+
+def _publisher_node(graph, name, msg_type):
+    from rclpy.node import Node
+
+    class P(Node):
+        def __init__(self, **kw):
+            super().__init__(name, **kw)
+            self.pub = self.create_publisher(msg_type, "/FL/joint_command", qos.COMMAND)
+    return graph.add(P)
+
+
+def test_an_intruder_type_does_not_take_the_topic_from_the_declared_one(graph, other, tmp_path):
+    """A std_msgs/String publisher on /FL/joint_command, present before the recorder starts and before
+    the real publisher: the bag records the declared JointState, every one of them, and says why."""
+    intruder = _publisher_node(other, "intruder", String)
+    graph.spin_for(0.3)
+    rec = graph.add(Recorder, parameter_overrides=[
+        Parameter("out", value=str(tmp_path / "bag")),
+        Parameter("types", value=["/FL/joint_command=sensor_msgs/msg/JointState"])])
+    graph.spin_for(0.3)
+    assert "/FL/joint_command" not in rec.recording()          # only the intruder's type so far: wait
+    real = _publisher_node(graph, "leg_controller_FL", JointState)
+    graph.spin_until(lambda: (rec._discover() or True) and "/FL/joint_command" in rec.recording() and rec.matched(),
+                     10, "the recorder subscribed to the declared type and matched its publisher")
+    for k in range(20):
+        intruder.pub.publish(String(data=f"noise {k}"))
+        m = JointState(name=["a"], position=[float(k)])
+        m.header.stamp.sec = k + 1
+        real.pub.publish(m)
+    graph.spin_until(lambda: rec.bag.count >= 20, 10, "20 commands recorded")
+    graph.spin_for(0.2)
+    assert "/FL/joint_command" in rec.problems and "std_msgs/msg/String" in rec.problems["/FL/joint_command"]
+    rec.close()
+    topics = info(tmp_path / "bag")["topics"]
+    assert topics["/FL/joint_command"]["type"] == "sensor_msgs/msg/JointState"
+    assert topics["/FL/joint_command"]["count"] == 20
+
+
+def test_without_a_declared_type_a_topic_with_two_types_is_not_recorded(graph, other, tmp_path):
+    _publisher_node(other, "intruder", String)
+    _publisher_node(graph, "leg_controller_FL", JointState)
+    graph.spin_for(0.3)
+    rec = graph.add(Recorder, parameter_overrides=[Parameter("out", value=str(tmp_path / "bag"))])
+    graph.spin_until(lambda: (rec._discover() or True) and "/FL/joint_command" in rec.problems, 10,
+                     "the conflict reported")
+    assert "/FL/joint_command" not in rec.recording() and "not recorded" in rec.problems["/FL/joint_command"]
+    rec.close()
