@@ -94,3 +94,18 @@ def test_a_malformed_yaml_file_exits_2_with_one_line(processes, tmp_path):
     assert p.wait(30) == 2
     log = processes.log(p)
     assert "Traceback" not in log and "broken.yaml" in log, log
+
+
+def test_a_lost_leg_is_held_in_the_app_d_posture(graph):
+    import numpy as np
+    from quadruped_description import model
+    from quadruped_description.kinematics import inverse
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["HL"]),
+                                                    Parameter("lockstep_timeout", value=0.2)])
+    leg = graph.add(LegControllerNode, leg="HL")
+    graph.spin_until(lambda: sim.world.time >= 0.1, 60, "0.1 s of lock-step")
+    leg.trigger_deactivate()
+    graph.spin_until(lambda: "HL" in sim.lockstep.lost, 10, "HL declared lost")
+    q, _ = inverse((0.0, 0.18), (0.0, 0.0))
+    assert np.allclose(sim.world.q_hat[:3], q) and np.all(sim.world.qd_hat[:3] == 0)
+    assert tuple(sim.world.kp[:3]) == model.STANCE_KP and tuple(sim.world.kd[:3]) == model.STANCE_KD

@@ -90,3 +90,14 @@ def test_take_over_answers_a_state_nobody_answered_one_period_on():
     b.decide(4 * H, False)
     b.take_over(4 * H, answered_by_other=True)
     assert b.decide(4 * H, True).action is Action.RESEND                       # wait for the next state
+
+
+def test_after_a_long_gap_a_leg_steps_at_most_the_limit():
+    from quadruped_runtime.lockstep import MAX_STEP_PERIODS
+    a = Answerer(H)
+    a.decide(0, True)
+    assert a.decide(3 * H, True).dt == 3 * H / 1e9                          # short gaps are real time steps
+    assert a.decide(500 * H, True).dt == MAX_STEP_PERIODS * H / 1e9         # a frozen controller resumes
+    b = Answerer(H, max_step_ns=None)                                        # the first round's rule
+    b.decide(0, True)
+    assert b.decide(500 * H, True).dt == 500 * H / 1e9

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from quadruped_description.model import LEGS
+from quadruped_description.model import LEGS, STANCE_KD, STANCE_KP
 from quadruped_runtime.parameters import Param, validate_values
 
 from .transitions import STANCE_EXITS
@@ -29,8 +29,8 @@ PARAMETERS = (
     Param("L_str", 0.10, "nominal stride length L^_str (m), Eq 4.5, 4.9, 4.11", 0.0, 0.20),
     Param("dy_aep", 0.0, "AEP vertical offset Delta y_AEP (m), Eq 4.6 (Table 4.3: 0 hind, 0.01 fore)", -0.05, 0.05),
     Param("chi", 10.0, "stance-exit force threshold chi^ (N), Sec 4.4.3", 0.0, 100.0),
-    Param("kp_stance", [40.0, 20.0, 10.0], "stance K_P hip, knee, ankle (N m/rad), Table 4.3", 0.0, 1000.0, length=3),
-    Param("kd_stance", [0.56, 0.40, 0.28], "stance K_D hip, knee, ankle (N m s/rad), Table 4.3", 0.0, 20.0, length=3),
+    Param("kp_stance", list(STANCE_KP), "stance K_P hip, knee, ankle (N m/rad), Table 4.3", 0.0, 1000.0, length=3),
+    Param("kd_stance", list(STANCE_KD), "stance K_D hip, knee, ankle (N m s/rad), Table 4.3", 0.0, 20.0, length=3),
     Param("kp_swing", [20.0, 10.0, 5.0], "swing K_P hip, knee, ankle (N m/rad), Table 4.3", 0.0, 1000.0, length=3),
     Param("kd_swing", [0.40, 0.28, 0.20], "swing K_D hip, knee, ankle (N m s/rad), Table 4.3", 0.0, 20.0, length=3),
     Param("c", 1.0, "knee/ankle stance stiffness coefficient c, Eq 4.17-4.18", 0.05, 10.0),

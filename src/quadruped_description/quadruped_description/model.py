@@ -47,6 +47,11 @@ PHYSICS_STEP = 0.0005       # h_p (s)
 CONTROL_PERIOD = 0.002      # h_c (s)
 CONTROL_PERIOD_NS = round(CONTROL_PERIOD * 1e9)
 
+# Table 4.3's stance gains (hip, knee, ankle), defined once: the leg controller's defaults, and
+# what the simulator holds a lost leg's App. D posture with.
+STANCE_KP = (40.0, 20.0, 10.0)      # N m / rad
+STANCE_KD = (0.56, 0.40, 0.28)      # N m s / rad
+
 # Not in the thesis text (docs/thesis.md, choices): hips at the trunk's ends, on its axis.
 HIP_X = TRUNK_LENGTH / 2.0
 COM_X = TRUNK_LENGTH / 2.0 - TRUNK_COM_FROM_FRONT * TRUNK_LENGTH  # +0.023 m

@@ -95,9 +95,18 @@ class Decision(NamedTuple):
     reset: bool = False   # the world was reset: start the controller afresh (ANSWER)
 
 
+# After a gap longer than this many periods (the controller was stopped or frozen) a leg controller
+# steps this many, not the gap: jumping the oscillator over a 1 s freeze made 8 of 32 frozen walks
+# fall, 0 of 32 with the limit (`quadruped experiment freeze`, docs/interfaces.md). Lock-step never
+# has a gap; free-running rarely one this long.
+MAX_STEP_PERIODS = 5
+
+
 class Answerer:
-    def __init__(self, period_ns: int, wait_for_modulation: bool = False):
+    def __init__(self, period_ns: int, wait_for_modulation: bool = False, max_step_ns: int | None = -1):
         self.period_ns = period_ns       # dt of the first answer (no previous state)
+        # the longest step (default MAX_STEP_PERIODS periods; None: no limit, the first round's rule)
+        self.max_step_ns = MAX_STEP_PERIODS * period_ns if max_step_ns == -1 else max_step_ns
         self.last_ns = None              # the last state answered (or passed while inactive)
         # stamp of the last modulation: None = no coordination running; -1 = expected, none yet
         self.modulation_ns = -1 if wait_for_modulation else None
@@ -117,7 +126,10 @@ class Answerer:
             return Decision(Action.WAIT)
         self.waiting_since = None
         reset = last is not None and stamp_ns < last
-        dt = (self.period_ns if last is None or reset else stamp_ns - last) / 1e9
+        gap = self.period_ns if last is None or reset else stamp_ns - last
+        if self.max_step_ns is not None and gap > self.max_step_ns:
+            gap = self.max_step_ns
+        dt = gap / 1e9
         self.last_ns = stamp_ns
         return Decision(Action.ANSWER, dt, reset)
 

@@ -18,6 +18,9 @@ PARAMETERS = (
           "step (a controller registers by publishing a command)", choices=LEGS),
     Param("lockstep_timeout", 1.0, "lock-step: wall seconds to wait for a registered controller before "
           "declaring it lost, holding its last command and stepping without it", 0.0, 60.0, open_lo=True),
+    Param("lost_leg", "stand", "lock-step: what a lost controller's leg gets: 'stand', the App. D posture with "
+          "Table 4.3's stance gains (fewest falls over frozen controllers: docs/interfaces.md), or 'hold', its last "
+          "command", choices=("stand", "hold")),
     Param("republish_period", 0.5, "lock-step: while waiting, re-publish the current state every this many "
           "wall seconds, so that a controller started later gets a state to answer", 0.01, 60.0),
     Param("start_paused", False, "start paused (resume with the ~/pause service); lets a bring-up connect "

@@ -292,8 +292,10 @@ class Simulator(Node):
             return
         self.lockstep.lose(late)
         for leg in late:
-            self.get_logger().error(f"{leg} controller lost: no answer for {waited:.2f} s; holding its last command "
-                                    "and stepping without it")
+            if self.values["lost_leg"] == "stand":
+                self.world.stand(model.LEGS.index(leg))
+            held = "holding it in the App. D posture" if self.values["lost_leg"] == "stand" else "holding its last command"
+            self.get_logger().error(f"{leg} controller lost: no answer for {waited:.2f} s; {held} and stepping without it")
         self._publish_diagnostics()
         if self.lockstep.active():
             self._try_step()

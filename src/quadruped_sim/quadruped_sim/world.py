@@ -159,6 +159,12 @@ class World:
         self.kd[s] = kd
         self.ff[s] = ff
 
+    def stand(self, leg_index: int):
+        """Hold one leg in the App. D posture (foot at r = (0, H^) under its hip, at rest) with Table 4.3's
+        stance gains: what the simulator commands a leg whose controller is lost."""
+        q, _ = inverse((0.0, self.config.body_height), (0.0, 0.0))
+        self.set_command(leg_index, q, (0.0, 0.0, 0.0), model.STANCE_KP, model.STANCE_KD)
+
     def push(self, force, duration: float):
         """External force (N, world frame) at the trunk's centre of mass for ``duration`` s (Sec 5.2.1)."""
         self._push_force = np.asarray(force, dtype=float)

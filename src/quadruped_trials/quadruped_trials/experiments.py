@@ -305,7 +305,56 @@ def fig4_15(out, quick, workers):
                   "adjustments (0.08-0.72 m/s over all T_sw). Here without the adjustments.")
 
 
-EXPERIMENTS = {"fig5_4": fig5_4, "table5_2": table5_2, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10,
+# ------------------------------------------------------------------ frozen controllers (not in the thesis)
+FREEZE_VARIANTS = {   # name: (what the simulator gives the lost leg, the controller's step limit)
+    "hold, no step limit (first round)": ("hold", None),
+    "hold, step limit": ("hold", -1),
+    "App. D posture, no step limit": ("stand", None),
+    "App. D posture, step limit (now)": ("stand", -1),
+}
+
+
+def freeze_trial(job) -> bool:
+    """One leg's controller frozen for a while in the REF walk (8 s): did the robot fall?"""
+    from . import inprocess
+    leg, start, duration, lost_leg, max_step = job
+    series = inprocess.run(legs_for(), duration=8.0, freeze=(leg, start, duration), lost_leg=lost_leg,
+                           max_step_ns=max_step)
+    return bool(series.summary()["fell"] or series.t[-1] < 8.0 - 1e-6)
+
+
+def freeze(out: Path, quick: bool, workers: int):
+    """A leg controller that stops answering (SIGSTOP) for 0.5 or 1 s, at 8 onsets a cycle apart per leg:
+    fall rate for what the simulator does with the lost leg and whether the controller limits its step
+    when it resumes."""
+    from tqdm import tqdm
+    onsets = [4.0 + 0.049 * m for m in range(4 if quick else 8)]
+    durations = (0.5, 1.0)
+    jobs = [(leg, t, d, *v) for v in FREEZE_VARIANTS.values() for d in durations for leg in LEGS for t in onsets]
+    with ProcessPoolExecutor(max_workers=workers) as ex:
+        fell = list(tqdm(ex.map(freeze_trial, jobs), total=len(jobs), desc="freeze trials", unit="trial"))
+    per = len(LEGS) * len(onsets)
+    rows, k = [], 0
+    for name in FREEZE_VARIANTS:
+        counts = []
+        for _ in durations:
+            counts.append(sum(fell[k:k + per]))
+            k += per
+        rows.append([name] + counts + [sum(counts)])
+    md = ["# Frozen leg controller: falls of the REF walk (in-process, lock-step)\n",
+          f"One leg's controller answers nothing for 0.5 s or 1 s of sim time from one of {len(onsets)} onsets "
+          f"({onsets[0]:g} s on, 49 ms apart, i.e. spread over a cycle) on each of the 4 legs: {per} freezes per "
+          "duration. The simulator gives the lost leg its last command ('hold') or the App. D posture with Table 4.3's "
+          "stance gains; when the controller answers again it steps either the whole gap at once (no step limit, the "
+          "first round) or at most 5 control periods (lockstep.MAX_STEP_PERIODS).\n",
+          "| simulator / controller | falls, 0.5 s | falls, 1 s | all |", "|---|---|---|---|"]
+    md += [f"| {r[0]} | {r[1]} / {per} | {r[2]} / {per} | {r[3]} / {2 * per} |" for r in rows]
+    _write(out, "freeze", ["variant", "falls_0.5s", "falls_1s", "falls"], rows, "\n".join(md) + "\n")
+    _bar_plot(out / "freeze.png", [[r[0]] + r[1:3] for r in rows], [f"{d:g} s freeze" for d in durations],
+              f"falls (of {per})", "Frozen leg controller: falls of the REF walk")
+
+
+EXPERIMENTS = {"freeze": freeze, "fig5_4": fig5_4, "table5_2": table5_2, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10,
                "fig4_15": fig4_15}
 
 

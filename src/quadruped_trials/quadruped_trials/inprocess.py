@@ -22,12 +22,19 @@ from .series import Series
 
 
 def run(leg_params: dict, world_config: WorldConfig | None = None, duration: float = 20.0,
-        push=None, coordination=None, stop_on_fall=True, actuation_delay: int = 0) -> Series:
+        push=None, coordination=None, stop_on_fall=True, actuation_delay: int = 0, freeze=None,
+        lost_leg: str = "stand", max_step_ns: int | None = -1) -> Series:
     """Run one trial; ``leg_params`` maps each leg to its parameter dict.
 
     actuation_delay: control periods from a state to the period its command acts in, as the
     free-running simulator models it (quadruped_sim.timing; a leg's first command acts at once);
     0 is lock-step.
+
+    freeze: (leg, start s, duration s): that leg's controller stops answering meanwhile, as a frozen
+    process would; the simulator then gives its leg ``lost_leg`` ('stand': the App. D posture,
+    'hold': the last command), and the controller resumes with the Answerer's step limit
+    (``max_step_ns``: default, or None for none). Lock-step's wait before declaring it lost
+    takes no sim time, so the freeze starts at once.
 
     push: optional object with ``update(t, phase_states, world)`` (the perturbation core).
     coordination: optional object with ``update(phase_states) -> {leg: (omega_mod, chi_mod)}``.
@@ -39,14 +46,23 @@ def run(leg_params: dict, world_config: WorldConfig | None = None, duration: flo
         n = round(duration / world.config.control_period)
         stepper = Stepper(LEGS, LEGS)
         sent = [collections.deque(maxlen=actuation_delay + 1) for _ in LEGS]   # the last d + 1 commands
-        answerers = [Answerer(h_ns, coordination is not None and leg in FORELEGS) for leg in LEGS]
+        answerers = [Answerer(h_ns, coordination is not None and leg in FORELEGS, max_step_ns) for leg in LEGS]
+        frozen = (LEGS.index(freeze[0]), round(freeze[1] * 1e9), round((freeze[1] + freeze[2]) * 1e9)) \
+            if freeze else None
         series = Series()
         mods = {leg: (0.0, 0.0) for leg in LEGS}
         state = world.state()
+        outs_last = None
         for k in range(n + 1):
             now = state.time_ns
             outs = []
             for i, (leg, c, answerer) in enumerate(zip(LEGS, ctrls, answerers)):
+                if frozen is not None and i == frozen[0] and frozen[1] <= now < frozen[2]:
+                    if now == frozen[1] and lost_leg == "stand":
+                        world.stand(i)
+                    outs.append(outs_last[i])
+                    stepper.lose([leg])                  # the simulator steps on without it
+                    continue
                 d = answerer.decide(now, active=True)
                 if d.action is not Action.ANSWER:
                     raise RuntimeError(f"{leg}: lock-step protocol says {d.action.value} in the in-process runner")
@@ -56,6 +72,7 @@ def run(leg_params: dict, world_config: WorldConfig | None = None, duration: flo
                 world.set_command(i, a.q_hat, a.qd_hat, a.kp, a.kd)
                 stepper.command(leg, now, now)
                 outs.append(o)
+            outs_last = outs
             roll, pitch, yaw = roll_pitch_yaw(state.base_orientation)
             bp = state.base_position
             series.t.append(state.time_ns * 1e-9)
