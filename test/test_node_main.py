@@ -55,3 +55,10 @@ def test_a_value_error_without_a_signal_exits_2_naming_it():
     p = run_probe("fault", "ValueError")
     assert p.returncode == 2
     assert "probe: a real fault" in p.stderr
+
+
+def test_executables_keep_dds_on_loopback_unless_told_otherwise():
+    from quadruped_runtime.node_main import loopback_defaults
+    assert loopback_defaults({}) == {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+    assert loopback_defaults({"ROS_AUTOMATIC_DISCOVERY_RANGE": ""}) == {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+    assert loopback_defaults({"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}) == {}     # a graph across machines

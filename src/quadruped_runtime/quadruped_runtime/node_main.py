@@ -1,8 +1,19 @@
 """The `main()` every node executable shares: init, spin, clean shutdown; needs rclpy."""
 from __future__ import annotations
 
+import os
 import signal
 import sys
+
+# DDS stays on this machine unless the user chose otherwise: what env.sh sets, for executables
+# started without it (`ros2 run` from a plain `source install/setup.bash`).
+LOOPBACK_DEFAULTS = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+
+
+def loopback_defaults(environ) -> dict:
+    """The variables of LOOPBACK_DEFAULTS that ``environ`` does not set (an explicit choice, even
+    SUBNET for a graph that spans machines, is kept)."""
+    return {k: v for k, v in LOOPBACK_DEFAULTS.items() if not environ.get(k)}
 
 
 def run(factory, name: str, args=None, on_exit=None):
@@ -32,6 +43,7 @@ def run(factory, name: str, args=None, on_exit=None):
         raise KeyboardInterrupt
 
     signal.signal(signal.SIGINT, on_sigint)
+    os.environ.update(loopback_defaults(os.environ))     # before rclpy.init reads it
     try:
         rclpy.init(args=args)
     except RCLError as e:        # e.g. a params file that is not valid YAML: one line, no traceback
