@@ -110,6 +110,16 @@ def test_bag_has_every_topic_with_its_schema_plain_mcap(ref_walk):
     assert (Path(ref_walk["bag"]) / "metadata.yaml").exists()
 
 
+def test_a_bag_read_in_file_order_goes_forward_in_time_and_holds_its_metadata(ref_walk):
+    from mcap.reader import make_reader
+    from quadruped_recorder.bag import read_messages
+    times = [t for _, _, t, _ in read_messages(ref_walk["bag"])]
+    assert len(times) > 10_000 and all(b >= a for a, b in zip(times, times[1:]))
+    with open(next(Path(ref_walk["bag"]).glob("*.mcap")), "rb") as f:
+        meta = {m.name: m.metadata for m in make_reader(f).iter_metadata()}
+    assert "rosbag2_bagfile_information" in meta["rosbag2"]["serialized_metadata"]
+
+
 def test_inprocess_runner_matches_the_lockstep_graph(ref_walk):
     graph = ref_walk["series"].arrays()
     local = inprocess.run(ref_walk["legs"], duration=20.0).arrays()

@@ -46,24 +46,37 @@ def test_period_stats_count_on_time_late_and_missing():
 
 
 # --------------------------------------------------------------------------- the graph
-def test_free_running_that_keeps_up_is_the_inprocess_runner_with_the_delay(tmp_path):
-    """Composed, paced slowly enough that every command is in time: the free-running trajectory is
-    the in-process runner's with actuation_delay 1, bit for bit (and differs from lock-step)."""
+def test_free_running_that_keeps_up_is_the_inprocess_runner_with_the_delay(graph):
+    """The free-running simulator node with four leg-controller nodes, its ticks given by hand once
+    every leg has answered (a graph that keeps up): the trajectory is the in-process runner's with
+    actuation_delay 1, bit for bit, and not lock-step's."""
+    from rclpy.parameter import Parameter
+
+    from leg_controller.leg_controller_node import LegControllerNode
+    from quadruped_description import model
+    from quadruped_sim.simulator_node import Simulator
+
     legs = legs_for()
-    spec = GraphSpec(leg_params=legs, sim_params={"mode": "free", "realtime_factor": 0.25, "actuation_delay": 1})
-    series, bag, _, _ = run_composed(spec, tmp_path, 1.0)
-    timing = timing_from_bag(bag)
-    assert timing["on_time_pct"] >= 99.5 and timing["leg_periods"] >= 4 * 490, timing
-    graph = series.arrays()
-    delayed = inprocess.run(legs, duration=1.0, actuation_delay=1).arrays()
-    lockstep = inprocess.run(legs, duration=1.0).arrays()
-    common, gi, li = np.intersect1d(graph["t"], delayed["t"], return_indices=True)
-    assert len(common) > 490
-    if timing["on_time_pct"] == 100.0:
-        assert np.array_equal(graph["base"][gi], delayed["base"][li])
-    else:   # a command or two missed its period: the same walk, not the same bits
-        assert np.allclose(graph["base"][gi], delayed["base"][li], atol=5e-3)
-    assert not np.array_equal(delayed["base"][li], lockstep["base"][li])
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("mode", value="free"), Parameter("start_paused", value=True),
+                                                    Parameter("realtime_factor", value=1e-3)])  # no tick of its own
+    for leg in model.LEGS:
+        graph.add(LegControllerNode, leg=leg, parameter_overrides=[
+            Parameter(k, value=v) for k, v in legs[leg].items() if k != "leg"])
+    n = 300
+    base = []
+    graph.spin_until(lambda: all(sim.lockstep.answered[leg] == 0 for leg in model.LEGS), 30, "the first answers")
+    sim.paused = False        # (the bring-up's resume, without its timing bookkeeping)
+    for _ in range(n):
+        now = sim.world.time_ns
+        graph.spin_until(lambda: all(sim.lockstep.answered[leg] == now for leg in model.LEGS), 10, "every answer")
+        base.append(sim.world.state().base_position)
+        sim._free_step()
+    t = sim.timing.summary(0.0)
+    assert t["on_time_pct"] == 100.0 and t["leg_periods"] == 4 * n
+    delayed = inprocess.run(legs, duration=(n - 1) * 0.002, actuation_delay=1).arrays()["base"][:, :3]
+    lockstep = inprocess.run(legs, duration=(n - 1) * 0.002).arrays()["base"][:, :3]
+    assert np.array_equal(np.array(base), delayed)
+    assert not np.array_equal(delayed, lockstep)
 
 
 @pytest.mark.graph

@@ -48,7 +48,7 @@ def test_an_intruder_type_does_not_take_the_topic_from_the_declared_one(graph, o
         m = JointState(name=["a"], position=[float(k)])
         m.header.stamp.sec = k + 1
         real.pub.publish(m)
-    graph.spin_until(lambda: rec.bag.count >= 20, 10, "20 commands recorded")
+    graph.spin_until(lambda: rec.bag.received >= 20, 10, "20 commands recorded")
     graph.spin_for(0.2)
     assert "/FL/joint_command" in rec.problems and "std_msgs/msg/String" in rec.problems["/FL/joint_command"]
     rec.close()

@@ -10,6 +10,7 @@ to the OS at once, so after a SIGKILL every chunk already written stays readable
 """
 from __future__ import annotations
 
+import heapq
 import json
 import os
 import struct
@@ -126,9 +127,17 @@ class _FlushedFile:
 
 
 class BagWriter:
-    """Write one rosbag2-style MCAP bag into directory ``path`` (which must not exist or be empty)."""
+    """Write one rosbag2-style MCAP bag into directory ``path`` (which must not exist or be empty).
 
-    def __init__(self, path, compression: str = "zstd", chunk_size: int = 256 * 1024):
+    Messages are written in log-time order: each waits in a reorder buffer until a message
+    ``reorder_window_ns`` of log time later has come (messages arrive in the order their
+    publishers' processes send them, not in sim-time order), so chunks follow one another in
+    time and a reader in file order sees time go forward. One that comes later than the window
+    is written at once (counted in ``late``). ``close`` writes what is left.
+    """
+
+    def __init__(self, path, compression: str = "zstd", chunk_size: int = 256 * 1024,
+                 reorder_window_ns: int = 200_000_000):
         self.dir = Path(path)
         if self.dir.exists() and any(self.dir.iterdir()):
             raise FileExistsError(f"bag directory {self.dir} exists and is not empty; refusing to overwrite it")
@@ -144,6 +153,12 @@ class BagWriter:
         self.first_ns = self.last_ns = None
         self.count = 0
         self.closed = False
+        self.window = reorder_window_ns
+        self._buffer = []            # heap of (log_ns, arrival, topic, data)
+        self._arrivals = 0
+        self._written_ns = -1        # log time of the last message written
+        self._newest_ns = -1         # the latest log time that has come
+        self.late = 0
         self.write_metadata()
 
     def add_topic(self, topic: str, type_name: str, qos: list):
@@ -158,15 +173,45 @@ class BagWriter:
         self.topics[topic] = {"id": cid, "type": type_name, "qos": qos, "count": 0}
 
     def write(self, topic: str, data: bytes, log_ns: int):
+        if log_ns < self._written_ns:      # later than the window: out of order, but not lost
+            self.late += 1
+            self._emit(topic, data, log_ns)
+            return
+        self._arrivals += 1
+        heapq.heappush(self._buffer, (log_ns, self._arrivals, topic, data))
+        self._newest_ns = max(self._newest_ns, log_ns)
+        while self._buffer and self._buffer[0][0] <= self._newest_ns - self.window:
+            t, _, tp, d = heapq.heappop(self._buffer)
+            self._emit(tp, d, t)
+
+    @property
+    def received(self) -> int:
+        """Messages handed to the writer: written, or waiting in the reorder buffer."""
+        return self.count + len(self._buffer)
+
+    def _flush(self):
+        while self._buffer:
+            t, _, tp, d = heapq.heappop(self._buffer)
+            self._emit(tp, d, t)
+
+    def _emit(self, topic: str, data: bytes, log_ns: int):
         t = self.topics[topic]
         t["count"] += 1
         self.count += 1
         self._w.add_message(channel_id=t["id"], log_time=log_ns, data=data, publish_time=log_ns,
                             sequence=t["count"])
+        self._written_ns = max(self._written_ns, log_ns)
         self.first_ns = log_ns if self.first_ns is None else min(self.first_ns, log_ns)
         self.last_ns = log_ns if self.last_ns is None else max(self.last_ns, log_ns)
 
     def write_metadata(self):
+        text = self.metadata_yaml()
+        tmp = self.dir / "metadata.yaml.tmp"
+        tmp.write_text(text)
+        os.replace(tmp, self.dir / "metadata.yaml")
+
+    def metadata_yaml(self) -> str:
+        """rosbag2's metadata.yaml (version 9) for what has been written so far."""
         first = self.first_ns or 0
         duration = (self.last_ns - first) if self.last_ns is not None else 0
         topics = [{"topic_metadata": {"name": name, "type": t["type"], "serialization_format": "cdr",
@@ -180,14 +225,15 @@ class BagWriter:
             "files": [{"path": self.file_name, "starting_time": {"nanoseconds_since_epoch": first},
                        "duration": {"nanoseconds": duration}, "message_count": self.count}],
             "custom_data": {"compression_inside_mcap": self.compression}, "ros_distro": "jazzy"}}
-        tmp = self.dir / "metadata.yaml.tmp"
-        tmp.write_text(yaml.safe_dump(info, sort_keys=False))
-        os.replace(tmp, self.dir / "metadata.yaml")
+        return yaml.safe_dump(info, sort_keys=False)
 
     def close(self):
         if self.closed:
             return
         self.closed = True
+        self._flush()
+        # rosbag2's MCAP storage keeps the bag's metadata inside the file too, so the file alone opens with it
+        self._w.add_metadata("rosbag2", {"serialized_metadata": self.metadata_yaml()})
         self._w.finish()
         self._f.close()
         self.write_metadata()
@@ -206,11 +252,12 @@ def mcap_path(bag) -> Path:
     return p
 
 
-def read_messages(bag, topics=None):
+def read_messages(bag, topics=None, channels_out: dict | None = None):
     """(topic, schema record, log_time_ns, cdr bytes) for every message, in file order.
 
     Reads the records sequentially, so a bag whose recorder was killed (no summary, a
-    torn last chunk) is read up to its last complete chunk.
+    torn last chunk) is read up to its last complete chunk. ``channels_out`` (a dict) receives
+    every channel's topic -> type, those without messages too.
     """
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
@@ -222,6 +269,8 @@ def read_messages(bag, topics=None):
                     schemas[rec.id] = rec
                 elif isinstance(rec, Channel):
                     channels[rec.id] = rec
+                    if channels_out is not None:
+                        channels_out[rec.topic] = schemas[rec.schema_id].name if rec.schema_id in schemas else ""
                 elif isinstance(rec, Message):
                     ch = channels[rec.channel_id]
                     if topics is None or ch.topic in topics:
@@ -233,11 +282,14 @@ def read_messages(bag, topics=None):
 def info(bag) -> dict:
     """Topics with type and count, message count, start and duration (s), from the MCAP records."""
     topics: dict[str, dict] = {}
+    channels: dict[str, str] = {}
     first = last = None
-    for topic, schema, t, _ in read_messages(bag):
+    for topic, schema, t, _ in read_messages(bag, channels_out=channels):
         d = topics.setdefault(topic, {"type": schema.name, "count": 0})
         d["count"] += 1
         first = t if first is None else min(first, t)
         last = t if last is None else max(last, t)
+    for topic, type_name in channels.items():       # topics recorded but never published on
+        topics.setdefault(topic, {"type": type_name, "count": 0})
     return {"path": str(mcap_path(bag)), "topics": topics, "message_count": sum(d["count"] for d in topics.values()),
             "start_s": (first or 0) * 1e-9, "duration_s": ((last - first) if first is not None else 0) * 1e-9}

@@ -164,7 +164,8 @@ class Recorder(Node):
                               message="; ".join(f"{t}: {w}" for t, w in sorted(self.problems.items())) or "recording")
         st.values = [KeyValue(key="topics", value=str(len(self.recording()))),
                      KeyValue(key="matched", value=str(self.matched())),
-                     KeyValue(key="messages", value=str(self.bag.count))]
+                     KeyValue(key="messages", value=str(self.bag.received)),
+                     KeyValue(key="written out of time order", value=str(self.bag.late))]
         arr = DiagnosticArray(status=[st])
         arr.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(arr)
@@ -175,7 +176,8 @@ class Recorder(Node):
 
 def _finalise(node):
     node.close()
-    print(f"recorder: bag finalised: {node.bag.dir} ({node.bag.count} messages)", file=sys.stderr)
+    print(f"recorder: bag finalised: {node.bag.dir} ({node.bag.count} messages, {node.bag.late} of them later "
+          "than the reorder window)", file=sys.stderr)
 
 
 def main(args=None):

@@ -52,6 +52,7 @@ class GraphSpec:
     sim_params: dict = field(default_factory=dict)   # overrides of sim.yaml
     coordination: bool = False
     extra_nodes: list = field(default_factory=list)
+    push: dict | None = None     # lateral_push parameters (leg, force, cycle, ...), or None
     layout: str = "nodes"    # "nodes": a process per node; "roles": the four leg controllers in one process
 
     def sim_overrides(self) -> dict:
@@ -113,6 +114,9 @@ class Graph:
                 self._start(f"leg_controller_{leg}", "leg_controller", "leg_controller", args)
         if s.coordination:
             self._start("ascending_coordination", "coordination", "ascending_coordination", [])
+        if s.push:
+            self._start("lateral_push", "perturbation", "lateral_push",
+                        [a for k, v in s.push.items() for a in ("-p", f"{k}:={ros_value(v)}")])
         for name, package, executable, args in s.extra_nodes:
             self._start(name, package, executable, args)
 
@@ -251,7 +255,11 @@ class Monitor:
 
 def expected_topics(spec: GraphSpec) -> dict:
     """{topic: type} of the trial's graph."""
-    return interface.graph_topics(FORELEGS if spec.coordination else ())
+    t = interface.graph_topics(FORELEGS if spec.coordination else ())
+    if spec.push:
+        t.update({"/trunk_wrench": "geometry_msgs/msg/WrenchStamped",
+                  "/lateral_push/applied": "geometry_msgs/msg/WrenchStamped"})
+    return t
 
 
 def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, bring_up_timeout: float = 60.0,

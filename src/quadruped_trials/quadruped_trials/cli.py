@@ -78,7 +78,12 @@ def cmd_trial(a):
               file=sys.stderr)
         return 2
     out.mkdir(parents=True, exist_ok=True)
-    spec = GraphSpec(leg_params=legs, sim_params=sim_sets, coordination=a.coordination, layout=a.layout)
+    try:
+        push = parse_push(a.push)
+    except ValueError as e:
+        print(f"quadruped trial: {e}", file=sys.stderr)
+        return 2
+    spec = GraphSpec(leg_params=legs, sim_params=sim_sets, coordination=a.coordination, layout=a.layout, push=push)
     cpu = {}
     with tqdm(total=a.duration, unit="sim s", bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s "
               "[{elapsed}<{remaining}]", mininterval=0.5 if sys.stderr.isatty() else 10.0) as bar:
@@ -99,6 +104,8 @@ def cmd_trial(a):
     summary["wall_duration_s"] = wall
     summary["real_time_factor"] = summary["sim_duration_s"] / wall if wall > 0 else None
     summary["timing"] = timing_from_bag(bag_dir)
+    if push:
+        summary["push"] = push_outcome(series, bag_dir, push)
     periods = summary["sim_duration_s"] / CONTROL_PERIOD
     if cpu and periods > 0:
         summary["cpu_ms_per_period"] = {k: 1e3 * v / periods for k, v in cpu.items()}
@@ -108,8 +115,49 @@ def cmd_trial(a):
     print("Gait summary (steady state, t >= 3 s):")
     print_summary(summary)
     print_timing(summary)
+    if push:
+        p = summary["push"]
+        print(f"  push {p['force']} N left at {p['leg']} swing onset #{p['cycle']}: " + (
+            f"applied at t = {p['applied_at_s']:.3f} s, walk survived: {p['survived']}" if p["applied_at_s"] is not None
+            else "never applied (no such swing onset in the trial)"))
     print(f"bag:     {bag_dir}\nsummary: {out / 'summary.json'}\nfigures: " + ", ".join(Path(f).name for f in figs))
     return 0
+
+
+def parse_push(text):
+    """--push LEG:FORCE[:CYCLE] -> lateral_push parameters (None without --push)."""
+    if not text:
+        return None
+    parts = text.split(":")
+    if len(parts) not in (2, 3):
+        raise ValueError(f"--push {text!r}: expected LEG:FORCE[:CYCLE], e.g. HL:10 or FR:8:2")
+    from quadruped_description.interface import check_leg
+    try:
+        force = float(parts[1])
+        cycle = int(parts[2]) if len(parts) == 3 else 1
+    except ValueError:
+        raise ValueError(f"--push {text!r}: FORCE is a number of newtons, CYCLE a whole number") from None
+    if cycle < 1:
+        raise ValueError(f"--push {text!r}: CYCLE counts swing onsets from 1")
+    return {"leg": check_leg(parts[0]), "force": force, "cycle": float(cycle)}
+
+
+def push_outcome(series, bag, push: dict) -> dict:
+    """When the push was applied (from the bag) and whether the walk survived it, judged as the
+    experiments judge Fig 5.4 (Sec 5.2.3: no fall, and the walk persists 2 s after the push on)."""
+    from mcap_ros2.decoder import DecoderFactory
+
+    from quadruped_recorder.bag import read_messages
+    from quadruped_runtime.stamps import to_ns
+
+    from .experiments import SETTLE, walk_persists
+    applied = None
+    for _, schema, _, data in read_messages(bag, {"/lateral_push/applied"}):
+        applied = to_ns(DecoderFactory().decoder_for("cdr", schema)(data).header.stamp) * 1e-9
+    fell = series.summary()["fell"]
+    survived = applied is not None and not fell and walk_persists(series, applied + SETTLE)
+    return {"leg": push["leg"], "force": push["force"], "cycle": int(push["cycle"]), "applied_at_s": applied,
+            "fell": fell, "survived": bool(survived)}
 
 
 def print_timing(s: dict, file=None):
@@ -170,8 +218,10 @@ def cmd_bag_info(a):
     print(f"Files:     {d['path']}\nDuration:  {d['duration_s']:.3f} s\nStart:     {d['start_s']:.3f} s (sim time)\n"
           f"Messages:  {d['message_count']}\nTopics:")
     w = max((len(t) for t in d["topics"]), default=5)
+    wt = max((len(v["type"]) for v in d["topics"].values()), default=4)
+    print(f"  {'topic':<{w}}  {'type':<{wt}}  {'count':>8}")
     for t, v in sorted(d["topics"].items()):
-        print(f"  {t:<{w}}  {v['type']:<32} {v['count']:>8}")
+        print(f"  {t:<{w}}  {v['type']:<{wt}}  {v['count']:>8}")
     return 0
 
 
@@ -231,6 +281,9 @@ def main(argv=None):
     t.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override: KEY (all legs), LEG.KEY (one leg) or sim.KEY (simulator)")
     t.add_argument("--coordination", action="store_true", help="also run the ascending coordination node")
+    t.add_argument("--push", metavar="LEG:FORCE[:CYCLE]", default=None,
+                   help="push the trunk FORCE newtons toward the left for 0.1 s at the CYCLE-th swing onset of LEG "
+                        "after 5 s (Sec 5.2.1; starts the lateral_push node); the summary says whether the walk survived")
     t.add_argument("--mode", choices=("lockstep", "free"), default=None,
                    help="lockstep (default: deterministic) or free (the simulator paces to the wall clock, as a "
                         "robot runs; = --set sim.mode=free)")
