@@ -120,6 +120,51 @@ def test_a_bag_read_in_file_order_goes_forward_in_time_and_holds_its_metadata(re
     assert "rosbag2_bagfile_information" in meta["rosbag2"]["serialized_metadata"]
 
 
+def test_tf_in_the_bag_places_every_link_and_rosbags_reads_every_message(ref_walk, tmp_path):
+    """A trial's bag gets /tf (tf2_msgs/TFMessage); rosbags, a reader that is not ours, decodes every
+    message of it; each /tf is odom -> base_link from /odom, then the joints' transforms from the
+    recorded joint angles; the rewritten file is still in log-time order."""
+    import shutil
+
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+
+    from quadruped_description import frames
+    from quadruped_recorder.bag import info, read_messages
+    from quadruped_trials.transforms import add_tf
+
+    bag = tmp_path / "bag"
+    shutil.copytree(ref_walk["bag"], bag)
+    n_tf = add_tf(bag)
+    assert n_tf > 1900
+    decoded, odom, joints, tfs = 0, {}, {}, []
+    with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as r:
+        for conn, _, raw in r.messages():
+            m = r.deserialize(raw, conn.msgtype)
+            decoded += 1
+            if conn.topic == "/odom":
+                odom[(m.header.stamp.sec, m.header.stamp.nanosec)] = m
+            elif conn.topic == "/joint_states":
+                joints[(m.header.stamp.sec, m.header.stamp.nanosec)] = list(m.position)
+            elif conn.topic == "/tf":
+                tfs.append(m)
+    assert decoded == sum(v["count"] for v in info(bag)["topics"].values())
+    assert len(tfs) == n_tf
+    for m in tfs[::100]:
+        key = (m.transforms[0].header.stamp.sec, m.transforms[0].header.stamp.nanosec)
+        base = m.transforms[0]
+        assert (base.header.frame_id, base.child_frame_id) == ("odom", "base_link")
+        assert base.transform.translation.z == odom[key].pose.pose.position.z
+        expected = frames.joint_transforms(joints[key])
+        assert [(t.header.frame_id, t.child_frame_id) for t in m.transforms[1:]] == [(p, c) for p, c, _, _ in expected]
+        for t, (_, _, xyz, quat) in zip(m.transforms[1:], expected):
+            r = t.transform.rotation
+            assert (r.x, r.y, r.z, r.w) == pytest.approx(quat, abs=1e-12)
+            assert t.transform.translation.x == pytest.approx(xyz[0], abs=1e-12)
+    times = [t for _, _, t, _ in read_messages(bag)]
+    assert all(b >= a for a, b in zip(times, times[1:]))
+
+
 def test_inprocess_runner_matches_the_lockstep_graph(ref_walk):
     graph = ref_walk["series"].arrays()
     local = inprocess.run(ref_walk["legs"], duration=20.0).arrays()

@@ -12,7 +12,7 @@ from sensor_msgs.msg import Imu, JointState
 from quadruped_description import interface, model
 from quadruped_runtime import qos
 from quadruped_description.kinematics import inverse
-from quadruped_description.orientation import specific_force
+from quadruped_description.orientation import rotate, specific_force
 from quadruped_runtime.stamps import to_ns
 from quadruped_sim.simulator_node import Simulator
 
@@ -80,7 +80,8 @@ def test_publishes_state_topics(graph):
     assert list(leg[0:9]) == [v for i in fl for v in (j.position[i], j.velocity[i], j.effort[i])]
     assert leg[9] >= 0.0                                   # f_n, the foot's normal force
     assert sim.world.time > 0  # free mode steps on its own
-    assert got["/imu"].header.frame_id == "trunk" and got["/imu"].linear_acceleration_covariance[0] == 0.0
+    assert got["/imu"].header.frame_id == "base_link" and got["/imu"].linear_acceleration_covariance[0] == 0.0
+    assert (got["/odom"].header.frame_id, got["/odom"].child_frame_id) == ("odom", "base_link")     # REP-105
 
 
 def test_imu_reads_the_trunk_acceleration_minus_gravity_in_the_trunk_frame(graph):
@@ -92,9 +93,19 @@ def test_imu_reads_the_trunk_acceleration_minus_gravity_in_the_trunk_frame(graph
     probe.create_subscription(Imu, "/imu", lambda m: imu.setdefault(to_ns(m.header.stamp), m), qos.STATE)
     both = lambda: [ns for ns in imu if ns - 2_000_000 in odom and ns in odom]   # noqa: E731
     graph.spin_until(lambda: len(both()) >= 20, 20, "/imu with /odom of this period and the one before")
+    def com_velocity(m):
+        """The centre of mass's velocity in odom, from /odom's base_link twist (REP-105: in base_link)."""
+        q = m.pose.pose.orientation
+        quat = (q.x, q.y, q.z, q.w)
+        lin, ang = m.twist.twist.linear, m.twist.twist.angular
+        v = rotate(quat, (lin.x, lin.y, lin.z))
+        w = rotate(quat, (ang.x, ang.y, ang.z))
+        r = rotate(quat, (model.COM_X, 0.0, 0.0))
+        return (v[0] + w[1] * r[2] - w[2] * r[1], v[1] + w[2] * r[0] - w[0] * r[2], v[2] + w[0] * r[1] - w[1] * r[0])
+
     for ns in both():        # the trunk falls (zero gains), then lands: the readings vary
-        v0, v1 = (odom[t].twist.twist.linear for t in (ns - 2_000_000, ns))
-        a = [(b - c) / 0.002 for c, b in zip((v0.x, v0.y, v0.z), (v1.x, v1.y, v1.z))]
+        v0, v1 = (com_velocity(odom[t]) for t in (ns - 2_000_000, ns))
+        a = [(b - c) / 0.002 for c, b in zip(v0, v1)]
         q = odom[ns].pose.pose.orientation
         expected = specific_force((q.x, q.y, q.z, q.w), a, model.GRAVITY)
         got = imu[ns].linear_acceleration

@@ -10,7 +10,7 @@ from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from quadruped_description import interface
+from quadruped_description import frames, interface
 from quadruped_runtime import qos
 from quadruped_description.model import LEGS
 from quadruped_runtime.node_main import default_sim_time, run
@@ -48,7 +48,7 @@ class LateralPushNode(Node):
         if not self.core.due(ns * 1e-9, d.get("liftoff", 0.0) > 0.5):
             return
         w = WrenchStamped()
-        w.header.frame_id = "world"
+        w.header.frame_id = frames.ODOM      # the world-fixed frame (REP-105)
         w.wrench.force.y = float(self.core.force)
         w.header.stamp = to_msg(ns + round(self.core.duration * 1e9))   # the sim time it ends
         self.pub.publish(w)

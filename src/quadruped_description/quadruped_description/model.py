@@ -101,6 +101,24 @@ def _joint(name, parent, child, xyz, pitch, axis_y, lower, upper):
     )
 
 
+BASE_LINK = "base_link"   # the trunk (REP-105's base_link)
+
+
+def leg_joints(leg: str):
+    """The leg's joints as the URDF defines them: (name, parent link, child link, origin xyz,
+    origin pitch, axis y sign); the last is the fixed sensor mount (axis 0)."""
+    l1, l2, l3 = LEG_LENGTHS
+    return (
+        # hip: thigh angle from straight down, positive forward = rotation about -y
+        (f"{leg}_hip", BASE_LINK, f"{leg}_thigh", hip_position(leg), 0.0, -1),
+        # knee: shank relative to thigh is theta_2 - pi (forward-positive), so origin pitch pi, axis -y
+        (f"{leg}_knee", f"{leg}_thigh", f"{leg}_shank", (0.0, 0.0, -l1), math.pi, -1),
+        # ankle: foot relative to shank is pi - theta_3, so origin pitch pi, axis +y
+        (f"{leg}_ankle", f"{leg}_shank", f"{leg}_foot", (0.0, 0.0, -l2), math.pi, 1),
+        (f"{leg}_sensor_mount", f"{leg}_foot", f"{leg}_sensor", (0.0, 0.0, -l3), 0.0, 0),
+    )
+
+
 def urdf() -> str:
     """The URDF of the model (Table 4.2)."""
     ixx = 0.5 * TRUNK_MASS * TRUNK_RADIUS**2
@@ -114,25 +132,22 @@ def urdf() -> str:
         '  <material name="left"><color rgba="0.85 0.45 0.2 1"/></material>\n',
         '  <material name="right"><color rgba="0.2 0.5 0.85 1"/></material>\n',
         '  <material name="sensor"><color rgba="0.15 0.15 0.15 1"/></material>\n',
-        '  <link name="trunk">\n',
+        f'  <link name="{BASE_LINK}">\n',
         # uniform cylinder inertia about the shifted centre of mass (Sec 4.3: COM at 40 % from the front)
         _inertial(TRUNK_MASS, (COM_X, 0, 0), ixx, iyy, iyy),
         f'    <visual><origin rpy="0 {math.pi / 2:.9g} 0"/>{cyl}<material name="trunk"/></visual>\n',
         f'    <collision><origin rpy="0 {math.pi / 2:.9g} 0"/>{cyl}</collision>\n',
         "  </link>\n",
     ]
-    l1, l2, l3 = LEG_LENGTHS
+    l3 = LEG_LENGTHS[2]
     for leg in LEGS:
         colour = "left" if leg[1] == "L" else "right"
         for seg in ("thigh", "shank", "foot"):
             length, width, height, mass = SEGMENTS[seg]
             out.append(_segment_link(f"{leg}_{seg}", length, width, height, mass, colour))
-        # hip: thigh angle from straight down, positive forward = rotation about -y
-        out.append(_joint(f"{leg}_hip", "trunk", f"{leg}_thigh", hip_position(leg), 0.0, -1, -math.pi, math.pi))
-        # knee: shank relative to thigh is theta_2 - pi (forward-positive), so origin pitch pi, axis -y
-        out.append(_joint(f"{leg}_knee", f"{leg}_thigh", f"{leg}_shank", (0, 0, -l1), math.pi, -1, 0.0, math.pi))
-        # ankle: foot relative to shank is pi - theta_3, so origin pitch pi, axis +y
-        out.append(_joint(f"{leg}_ankle", f"{leg}_shank", f"{leg}_foot", (0, 0, -l2), math.pi, 1, 0.0, math.pi))
+        for (name, parent, child, xyz, pitch, axis), (lower, upper) in zip(
+                leg_joints(leg)[:3], ((-math.pi, math.pi), (0.0, math.pi), (0.0, math.pi))):
+            out.append(_joint(name, parent, child, xyz, pitch, axis, lower, upper))
         i = 2.0 / 5.0 * SENSOR_MASS * SENSOR_RADIUS**2
         sphere = f'<geometry><sphere radius="{SENSOR_RADIUS}"/></geometry>'
         out.append(

@@ -13,6 +13,16 @@ def roll_pitch_yaw(quaternion) -> tuple[float, float, float]:
     return roll, pitch, yaw
 
 
+def rotate(q, v):
+    """v, given in the frame of orientation q (x, y, z, w), expressed in the world frame."""
+    x, y, z, w = q
+    tx = 2 * (y * v[2] - z * v[1])
+    ty = 2 * (z * v[0] - x * v[2])
+    tz = 2 * (x * v[1] - y * v[0])
+    return (v[0] + w * tx + (y * tz - z * ty), v[1] + w * ty + (z * tx - x * tz),
+            v[2] + w * tz + (x * ty - y * tx))
+
+
 def rotate_inverse(q, v):
     """v expressed in the frame of orientation q (x, y, z, w)."""
     x, y, z, w = q

@@ -5,7 +5,7 @@
   <material name="left"><color rgba="0.85 0.45 0.2 1"/></material>
   <material name="right"><color rgba="0.2 0.5 0.85 1"/></material>
   <material name="sensor"><color rgba="0.15 0.15 0.15 1"/></material>
-  <link name="trunk">
+  <link name="base_link">
     <inertial><origin xyz="0.023 0 0"/><mass value="3"/><inertia ixx="0.00135" ixy="0" ixz="0" iyy="0.0139" iyz="0" izz="0.0139"/></inertial>
     <visual><origin rpy="0 1.57079633 0"/><geometry><cylinder radius="0.03" length="0.23"/></geometry><material name="trunk"/></visual>
     <collision><origin rpy="0 1.57079633 0"/><geometry><cylinder radius="0.03" length="0.23"/></geometry></collision>
@@ -26,7 +26,7 @@
     <collision><origin xyz="0 0 -0.03"/><geometry><box size="0.02 0.02 0.06"/></geometry></collision>
   </link>
   <joint name="HL_hip" type="revolute">
-    <parent link="trunk"/><child link="HL_thigh"/>
+    <parent link="base_link"/><child link="HL_thigh"/>
     <origin xyz="-0.115 0.06 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
     <limit lower="-3.14159" upper="3.14159" effort="100" velocity="100"/>
@@ -68,7 +68,7 @@
     <collision><origin xyz="0 0 -0.03"/><geometry><box size="0.02 0.02 0.06"/></geometry></collision>
   </link>
   <joint name="FL_hip" type="revolute">
-    <parent link="trunk"/><child link="FL_thigh"/>
+    <parent link="base_link"/><child link="FL_thigh"/>
     <origin xyz="0.115 0.06 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
     <limit lower="-3.14159" upper="3.14159" effort="100" velocity="100"/>
@@ -110,7 +110,7 @@
     <collision><origin xyz="0 0 -0.03"/><geometry><box size="0.02 0.02 0.06"/></geometry></collision>
   </link>
   <joint name="HR_hip" type="revolute">
-    <parent link="trunk"/><child link="HR_thigh"/>
+    <parent link="base_link"/><child link="HR_thigh"/>
     <origin xyz="-0.115 -0.06 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
     <limit lower="-3.14159" upper="3.14159" effort="100" velocity="100"/>
@@ -152,7 +152,7 @@
     <collision><origin xyz="0 0 -0.03"/><geometry><box size="0.02 0.02 0.06"/></geometry></collision>
   </link>
   <joint name="FR_hip" type="revolute">
-    <parent link="trunk"/><child link="FR_thigh"/>
+    <parent link="base_link"/><child link="FR_thigh"/>
     <origin xyz="0.115 -0.06 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
     <limit lower="-3.14159" upper="3.14159" effort="100" velocity="100"/>

@@ -59,10 +59,44 @@ def _field_type(line: str, pkg: str) -> str | None:
     return f"{a}/msg/{b}" if "/" not in b else t
 
 
+# Standard definitions of types a bag may hold although their package is not installed here
+# (tf2_msgs is not on PyPI): the .msg text as the package ships it.
+STANDARD_DEFINITIONS = {"tf2_msgs/msg/TFMessage": "geometry_msgs/TransformStamped[] transforms\n"}
+# their fields for the type hash: (name, REP-2011 type id, nested type); 145 = unbounded sequence of a message
+_STANDARD_FIELDS = {"tf2_msgs/msg/TFMessage": [("transforms", 145, "geometry_msgs/msg/TransformStamped")]}
+
+
+def _rihs01(description: dict) -> str:
+    """REP-2011's type hash of a type description (what rosidl computes: no default values, this JSON)."""
+    import copy
+    import hashlib
+    d = copy.deepcopy(description)
+    for t in [d["type_description"]] + d["referenced_type_descriptions"]:
+        for f in t["fields"]:
+            f.pop("default_value", None)
+    text = json.dumps(d, skipkeys=False, ensure_ascii=True, check_circular=True, allow_nan=False, indent=None,
+                      separators=(", ", ": "), sort_keys=False)
+    return "RIHS01_" + hashlib.sha256(text.encode()).hexdigest()
+
+
+def _standard_hash(type_name: str) -> str:
+    """The type hash of a STANDARD_DEFINITIONS type, from the installed descriptions of its fields' types."""
+    fields, refs = [], {}
+    for name, type_id, nested in _STANDARD_FIELDS[type_name]:
+        fields.append({"name": name, "type": {"type_id": type_id, "capacity": 0, "string_capacity": 0,
+                                              "nested_type_name": nested}, "default_value": ""})
+        pkg, _, n = nested.split("/")
+        tdm = json.loads(_find(pkg, "msg", n, ".json").read_text())["type_description_msg"]
+        refs[nested] = tdm["type_description"]
+        refs.update({r["type_name"]: r for r in tdm["referenced_type_descriptions"]})
+    return _rihs01({"type_description": {"type_name": type_name, "fields": fields},
+                    "referenced_type_descriptions": [refs[k] for k in sorted(refs)]})
+
+
 def schema_text(type_name: str) -> str:
     """The ros2msg schema of ``pkg/msg/Type``: its .msg text then each dependency once."""
     pkg, _, name = type_name.split("/")
-    main = _find(pkg, "msg", name, ".msg").read_text()
+    main = STANDARD_DEFINITIONS.get(type_name) or _find(pkg, "msg", name, ".msg").read_text()
     seen, order = set(), []
 
     def visit(text, p):
@@ -83,6 +117,11 @@ def schema_text(type_name: str) -> str:
 
 
 def type_hash(type_name: str) -> str:
+    if type_name in _STANDARD_FIELDS:
+        try:
+            return _standard_hash(type_name)
+        except (FileNotFoundError, KeyError, ValueError):
+            return ""
     pkg, _, name = type_name.split("/")
     try:
         d = json.loads(_find(pkg, "msg", name, ".json").read_text())
@@ -237,6 +276,34 @@ class BagWriter:
         self._w.finish()
         self._f.close()
         self.write_metadata()
+
+
+def add_messages(bag, topic: str, type_name: str, messages, qos: list | None = None):
+    """Rewrite a finalised bag with one more topic: ``messages`` are (log_ns, cdr bytes) in time
+    order, merged with the bag's own by log time; metadata.yaml and the MCAP's metadata follow."""
+    import heapq as _heapq
+    import shutil
+    import tempfile
+
+    bag = Path(bag)
+    src = mcap_path(bag)
+    with open(src, "rb") as f:
+        from mcap.reader import make_reader
+        summary = make_reader(f).get_summary()
+    tmp = Path(tempfile.mkdtemp(prefix="bag-", dir=bag.parent)) / bag.name
+    w = BagWriter(tmp, reorder_window_ns=0)
+    for ch in sorted(summary.channels.values(), key=lambda c: c.id):      # every topic, in its order
+        w.add_topic(ch.topic, summary.schemas[ch.schema_id].name,
+                    yaml.safe_load(ch.metadata.get("offered_qos_profiles", "[]")) or [])
+    own = ((t, topic, schema.name, data) for topic, schema, t, data in read_messages(bag))
+    w.add_topic(topic, type_name, qos or qos_yaml(True, False, 100))
+    extra = ((t, topic, type_name, data) for t, data in messages)
+    for t, name, _, data in _heapq.merge(own, extra, key=lambda m: m[0]):
+        w.write(name, data, t)
+    w.close()
+    for f in tmp.iterdir():                                  # the same file names: <bag>_0.mcap, metadata.yaml
+        os.replace(f, bag / f.name)
+    shutil.rmtree(tmp.parent)
 
 
 def mcap_path(bag) -> Path:

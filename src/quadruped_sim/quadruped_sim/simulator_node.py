@@ -20,7 +20,7 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import String
 from std_srvs.srv import SetBool, Trigger
 
-from quadruped_description import interface, model
+from quadruped_description import frames, interface, model
 from quadruped_runtime import qos
 from quadruped_runtime.stamps import to_msg as stamp, to_ns as stamp_ns
 from quadruped_runtime.node_main import default_sim_time, run
@@ -79,12 +79,12 @@ class Simulator(Node):
 
         self._msg_joints = JointState(name=list(model.JOINT_NAMES))
         self._msg_odom = Odometry()
-        self._msg_odom.header.frame_id = "world"
-        self._msg_odom.child_frame_id = "trunk"
+        self._msg_odom.header.frame_id = frames.ODOM
+        self._msg_odom.child_frame_id = frames.BASE
         self._msg_imu = Imu()
-        self._msg_imu.header.frame_id = "trunk"
+        self._msg_imu.header.frame_id = frames.BASE
         self._msg_rpy = Vector3Stamped()
-        self._msg_rpy.header.frame_id = "world"
+        self._msg_rpy.header.frame_id = frames.ODOM
 
         self.create_timer(0.05, self._watchdog, clock=self._steady)
         self.create_timer(1.0, self._publish_diagnostics, clock=self._steady)
@@ -314,13 +314,13 @@ class Simulator(Node):
                                                                          s.effort[j], s.foot_force[i])))
         o = self._msg_odom
         o.header.stamp = t
-        p = o.pose.pose.position
-        p.x, p.y, p.z = s.base_position
+        p = o.pose.pose.position        # REP-105: base_link in odom; its twist in base_link
+        p.x, p.y, p.z = frames.base_link_position(s.base_position, s.base_orientation)
         q = o.pose.pose.orientation
         q.x, q.y, q.z, q.w = s.base_orientation
         lin, ang = o.twist.twist.linear, o.twist.twist.angular
-        lin.x, lin.y, lin.z = s.base_linear_velocity
-        ang.x, ang.y, ang.z = s.base_angular_velocity
+        (lin.x, lin.y, lin.z), (ang.x, ang.y, ang.z) = frames.base_link_twist(
+            s.base_orientation, s.base_linear_velocity, s.base_angular_velocity)
         self.pub_odom.publish(o)
         if self._due(s.time_ns, "overview_period"):
             m = self._msg_joints

@@ -100,6 +100,8 @@ def cmd_trial(a):
         except RuntimeError as e:
             print(f"quadruped trial: {e}", file=sys.stderr)
             return 1
+    from .transforms import add_tf
+    add_tf(bag_dir)                       # /tf for 3D viewers (no tf2_msgs here: computed from the bag)
     summary = series.summary()
     summary["wall_duration_s"] = wall
     summary["real_time_factor"] = summary["sim_duration_s"] / wall if wall > 0 else None

@@ -11,6 +11,7 @@ from __future__ import annotations
 import collections
 
 from coordination.ascending import FORELEGS
+from quadruped_description import frames
 from quadruped_description.model import LEGS
 from quadruped_runtime.lockstep import Action, Answerer, Stepper
 from quadruped_description.orientation import roll_pitch_yaw
@@ -74,13 +75,16 @@ def run(leg_params: dict, world_config: WorldConfig | None = None, duration: flo
                 outs.append(o)
             outs_last = outs
             roll, pitch, yaw = roll_pitch_yaw(state.base_orientation)
-            bp = state.base_position
+            q = state.base_orientation                    # what /odom carries, as the Series reads it
+            bp = frames.base_link_position(state.base_position, q)
+            vx = frames.world_velocity(q, frames.base_link_twist(q, state.base_linear_velocity,
+                                                                 state.base_angular_velocity)[0])[0]
             series.t.append(state.time_ns * 1e-9)
             series.stance.append([o.stance for o in outs])
             series.phi.append([o.phi for o in outs])
             series.f_n.append(list(state.foot_force))
             series.chi.append([o.chi for o in outs])
-            series.base.append([bp[0], bp[1], bp[2], roll, pitch, yaw, state.base_linear_velocity[0]])
+            series.base.append([bp[0], bp[1], bp[2], roll, pitch, yaw, vx])
             series.joints.append(list(state.position))
             ground = world.ground.height_at(bp[0])
             series.ground.append(ground)

@@ -7,6 +7,7 @@ import numpy as np
 
 from leg_controller import gait_metrics
 from quadruped_description.model import LEGS
+from quadruped_description.frames import world_velocity
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_runtime.stamps import to_ns
 
@@ -53,8 +54,10 @@ class SeriesBuilder:
         row = self.rows.setdefault(ns, {})
         if topic == "/odom":
             p, q = msg.pose.pose.position, msg.pose.pose.orientation
-            row["odom"] = (p.x, p.y, p.z, msg.twist.twist.linear.x)
-            row["rpy"] = roll_pitch_yaw((q.x, q.y, q.z, q.w))
+            lin = msg.twist.twist.linear                  # in base_link (REP-105): the forward speed in odom
+            quat = (q.x, q.y, q.z, q.w)
+            row["odom"] = (p.x, p.y, p.z, world_velocity(quat, (lin.x, lin.y, lin.z))[0])
+            row["rpy"] = roll_pitch_yaw(quat)
         else:
             leg = topic.split("/")[1]
             row[leg] = dict(zip(msg.name, msg.position))
