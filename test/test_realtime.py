@@ -53,7 +53,7 @@ def test_free_running_that_keeps_up_is_the_inprocess_runner_with_the_delay(graph
     from rclpy.parameter import Parameter
 
     from leg_controller.leg_controller_node import LegControllerNode
-    from quadruped_description import model
+    from quadruped_description import frames, model
     from quadruped_sim.simulator_node import Simulator
 
     legs = legs_for()
@@ -69,7 +69,8 @@ def test_free_running_that_keeps_up_is_the_inprocess_runner_with_the_delay(graph
     for _ in range(n):
         now = sim.world.time_ns
         graph.spin_until(lambda: all(sim.lockstep.answered[leg] == now for leg in model.LEGS), 10, "every answer")
-        base.append(sim.world.state().base_position)
+        st = sim.world.state()
+        base.append(frames.base_link_position(st.base_position, st.base_orientation))   # as the Series has it
         sim._free_step()
     t = sim.timing.summary(0.0)
     assert t["on_time_pct"] == 100.0 and t["leg_periods"] == 4 * n
