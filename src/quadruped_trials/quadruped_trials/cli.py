@@ -5,6 +5,7 @@
     quadruped bag info BAG
     quadruped experiment NAME [--quick] [--out DIR] [--jobs N]
     quadruped bench [--out FILE]
+    quadruped video BAG [--out FILE.gif|FILE.mp4] [--from S] [--to S]
 """
 from __future__ import annotations
 
@@ -114,6 +115,11 @@ def cmd_trial(a):
     summary["configuration"] = config
     write_summary(out / "summary.json", summary)
     figs = figures.all_figures(series, summary, out)
+    if not a.no_video:                    # a short clip of the end of the walk, beside the figures
+        from .video import render
+        end = summary["sim_duration_s"]
+        render(bag_dir, out / "clip.gif", max(0.0, end - 3.0), end, progress=sys.stderr.isatty())
+        figs.append(str(out / "clip.gif"))
     print("Gait summary (steady state, t >= 3 s):")
     print_summary(summary)
     print_timing(summary)
@@ -239,6 +245,18 @@ def cmd_experiment(a):
     return 0
 
 
+def cmd_video(a):
+    from .video import render
+
+    try:
+        n = render(a.bag, a.out, getattr(a, "from"), a.to, a.fps)
+    except (FileNotFoundError, ValueError) as e:
+        print(f"quadruped video: {e}", file=sys.stderr)
+        return 2
+    print(f"video: {a.out} ({n} frames)")
+    return 0
+
+
 def cmd_swap(a):
     import rclpy
     from quadruped_runtime.executor import make_executor
@@ -283,6 +301,7 @@ def main(argv=None):
     t.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override: KEY (all legs), LEG.KEY (one leg) or sim.KEY (simulator)")
     t.add_argument("--coordination", action="store_true", help="also run the ascending coordination node")
+    t.add_argument("--no-video", action="store_true", help="skip the clip of the walk's last 3 s (clip.gif)")
     t.add_argument("--push", metavar="LEG:FORCE[:CYCLE]", default=None,
                    help="push the trunk FORCE newtons toward the left for 0.1 s at the CYCLE-th swing onset of LEG "
                         "after 5 s (Sec 5.2.1; starts the lateral_push node); the summary says whether the walk survived")
@@ -313,6 +332,13 @@ def main(argv=None):
     e.add_argument("--out", default="results", help="where to write NAME.csv/.md/.png")
     e.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")
     e.set_defaults(fn=cmd_experiment)
+    v = sub.add_parser("video", help="render the robot walking from a bag (GIF or MP4, no display needed)")
+    v.add_argument("bag")
+    v.add_argument("--out", default="walk.gif", help="FILE.gif or FILE.mp4 (default walk.gif)")
+    v.add_argument("--from", type=float, default=None, metavar="S", help="start, sim seconds (default: the bag's)")
+    v.add_argument("--to", type=float, default=None, metavar="S", help="end, sim seconds (default: the bag's)")
+    v.add_argument("--fps", type=float, default=25.0, help="frames per second of sim time (default 25)")
+    v.set_defaults(fn=cmd_video)
     sw = sub.add_parser("swap", help="swap leg controllers on a live graph (strict, bumpless)")
     sw.add_argument("pairs", nargs="+", metavar="OLD:NEW", help="e.g. leg_controller_FL:leg_controller_FL_b")
     sw.set_defaults(fn=cmd_swap)
