@@ -21,5 +21,5 @@ def test_parameter_tables_are_current():
 def test_every_topic_is_documented():
     for t in ("/clock", "/joint_states", "/odom", "/imu", "/trunk_rpy", "/diagnostics", "/robot_description",
               "/<LEG>/leg_state", "/<LEG>/joint_command", "/<LEG>/phase_state", "/<LEG>/modulation",
-              "/trunk_wrench", "/lateral_push/applied"):
+              "/trunk_wrench", "/lateral_push/applied", "/tf"):
         assert f"`{t}`" in DOC, t

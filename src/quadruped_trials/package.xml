@@ -15,6 +15,7 @@
   <exec_depend>coordination</exec_depend>
   <exec_depend>perturbation</exec_depend>
   <exec_depend>quadruped_recorder</exec_depend>
+  <exec_depend>quadruped_view</exec_depend>
   <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>

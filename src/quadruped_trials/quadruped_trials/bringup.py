@@ -53,6 +53,7 @@ class GraphSpec:
     coordination: bool = False
     extra_nodes: list = field(default_factory=list)
     push: dict | None = None     # lateral_push parameters (leg, force, cycle, ...), or None
+    foxglove: int | None = None  # serve the live graph to the Foxglove app on this port (127.0.0.1)
     layout: str = "nodes"    # "nodes": a process per node; "roles": the four leg controllers in one process
 
     def sim_overrides(self) -> dict:
@@ -114,6 +115,8 @@ class Graph:
                 self._start(f"leg_controller_{leg}", "leg_controller", "leg_controller", args)
         if s.coordination:
             self._start("ascending_coordination", "coordination", "ascending_coordination", [])
+        if s.foxglove is not None:
+            self._start("foxglove_view", "quadruped_view", "foxglove_view", ["-p", f"port:={float(s.foxglove)}"])
         if s.push:
             self._start("lateral_push", "perturbation", "lateral_push",
                         [a for k, v in s.push.items() for a in ("-p", f"{k}:={ros_value(v)}")])

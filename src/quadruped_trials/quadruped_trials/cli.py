@@ -84,7 +84,10 @@ def cmd_trial(a):
     except ValueError as e:
         print(f"quadruped trial: {e}", file=sys.stderr)
         return 2
-    spec = GraphSpec(leg_params=legs, sim_params=sim_sets, coordination=a.coordination, layout=a.layout, push=push)
+    spec = GraphSpec(leg_params=legs, sim_params=sim_sets, coordination=a.coordination, layout=a.layout, push=push,
+                     foxglove=a.foxglove)
+    if a.foxglove is not None:
+        print(f"live view: open ws://127.0.0.1:{a.foxglove} in the Foxglove app", file=sys.stderr)
     cpu = {}
     with tqdm(total=a.duration, unit="sim s", bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s "
               "[{elapsed}<{remaining}]", mininterval=0.5 if sys.stderr.isatty() else 10.0) as bar:
@@ -301,6 +304,9 @@ def main(argv=None):
     t.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override: KEY (all legs), LEG.KEY (one leg) or sim.KEY (simulator)")
     t.add_argument("--coordination", action="store_true", help="also run the ascending coordination node")
+    t.add_argument("--foxglove", type=int, nargs="?", const=8765, default=None, metavar="PORT",
+                   help="serve the running graph to the Foxglove app on ws://127.0.0.1:PORT (default 8765); pair "
+                        "it with --realtime-factor 1 to watch at real time")
     t.add_argument("--no-video", action="store_true", help="skip the clip of the walk's last 3 s (clip.gif)")
     t.add_argument("--push", metavar="LEG:FORCE[:CYCLE]", default=None,
                    help="push the trunk FORCE newtons toward the left for 0.1 s at the CYCLE-th swing onset of LEG "
