@@ -66,3 +66,17 @@ def test_without_a_declared_type_a_topic_with_two_types_is_not_recorded(graph, o
                      "the conflict reported")
     assert "/FL/joint_command" not in rec.recording() and "not recorded" in rec.problems["/FL/joint_command"]
     rec.close()
+
+
+def test_the_bag_file_is_in_log_time_order_even_when_messages_come_late(tmp_path):
+    from quadruped_recorder.bag import BagWriter, read_messages
+    w = BagWriter(tmp_path / "bag", reorder_window_ns=100)
+    w.add_topic("/a", "std_msgs/msg/String", [])
+    w.add_topic("/b", "std_msgs/msg/String", [])
+    data = bytes([0, 1, 0, 0, 2, 0, 0, 0, 120, 0, 0, 0])        # a CDR std_msgs/String "x"
+    for t in (50, 10, 30, 400, 220, 1000, 5, 990):           # 220 (and 5) come after later ones were written
+        w.write("/a" if t % 20 else "/b", data, t)
+    assert w.late >= 1
+    w.close()
+    times = [t for _, _, t, _ in read_messages(tmp_path / "bag")]
+    assert times == sorted(times) and len(times) == 8

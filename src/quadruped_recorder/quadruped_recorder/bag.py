@@ -172,11 +172,12 @@ class BagWriter:
     ``reorder_window_ns`` of log time later has come (messages arrive in the order their
     publishers' processes send them, not in sim-time order), so chunks follow one another in
     time and a reader in file order sees time go forward. One that comes later than the window
-    is written at once (counted in ``late``). ``close`` writes what is left.
+    (a stalled machine) is written at once, counted in ``late``, and ``close`` then rewrites the
+    file in order; ``close`` writes what is left.
     """
 
     def __init__(self, path, compression: str = "zstd", chunk_size: int = 256 * 1024,
-                 reorder_window_ns: int = 200_000_000):
+                 reorder_window_ns: int = 500_000_000):
         self.dir = Path(path)
         if self.dir.exists() and any(self.dir.iterdir()):
             raise FileExistsError(f"bag directory {self.dir} exists and is not empty; refusing to overwrite it")
@@ -276,12 +277,19 @@ class BagWriter:
         self._w.finish()
         self._f.close()
         self.write_metadata()
+        if self.late:        # some came later than the reorder window (a stalled machine): sort the file
+            rewrite(self.dir)
 
 
 def add_messages(bag, topic: str, type_name: str, messages, qos: list | None = None):
-    """Rewrite a finalised bag with one more topic: ``messages`` are (log_ns, cdr bytes) in time
-    order, merged with the bag's own by log time; metadata.yaml and the MCAP's metadata follow."""
-    import heapq as _heapq
+    """Rewrite a finalised bag with one more topic: ``messages`` are (log_ns, cdr bytes), merged with
+    the bag's own by log time; metadata.yaml and the MCAP's metadata follow."""
+    rewrite(bag, (topic, type_name, qos or qos_yaml(True, False, 100), messages))
+
+
+def rewrite(bag, extra=None):
+    """Rewrite a finalised bag with every message in log-time order (equal times keep their order),
+    and ``extra`` = (topic, type, qos, [(log_ns, cdr bytes)]) merged in."""
     import shutil
     import tempfile
 
@@ -295,10 +303,13 @@ def add_messages(bag, topic: str, type_name: str, messages, qos: list | None = N
     for ch in sorted(summary.channels.values(), key=lambda c: c.id):      # every topic, in its order
         w.add_topic(ch.topic, summary.schemas[ch.schema_id].name,
                     yaml.safe_load(ch.metadata.get("offered_qos_profiles", "[]")) or [])
-    own = ((t, topic, schema.name, data) for topic, schema, t, data in read_messages(bag))
-    w.add_topic(topic, type_name, qos or qos_yaml(True, False, 100))
-    extra = ((t, topic, type_name, data) for t, data in messages)
-    for t, name, _, data in _heapq.merge(own, extra, key=lambda m: m[0]):
+    records = [(t, topic, data) for topic, _, t, data in read_messages(bag)]
+    if extra is not None:
+        topic, type_name, qos, messages = extra
+        w.add_topic(topic, type_name, qos)
+        records += [(t, topic, data) for t, data in messages]
+    records.sort(key=lambda r: r[0])                         # stable: equal times keep their order
+    for t, name, data in records:
         w.write(name, data, t)
     w.close()
     for f in tmp.iterdir():                                  # the same file names: <bag>_0.mcap, metadata.yaml
