@@ -165,6 +165,20 @@ def test_tf_in_the_bag_places_every_link_and_rosbags_reads_every_message(ref_wal
     assert all(b >= a for a, b in zip(times, times[1:]))
 
 
+def test_two_runs_of_a_trial_record_the_same_messages(tmp_path):
+    """Apart from the wall-clock-timed topics, two runs of one trial give the same bag: the state the
+    simulator re-publishes while the bring-up waits (and its re-sent answers) is recorded once."""
+    from quadruped_recorder.bag import read_messages
+    legs = load([str(Path(CONFIG) / "ref.yaml")])
+    wall_timed = {"/rosout", "/parameter_events", "/diagnostics"}
+    runs = []
+    for k in range(2):
+        _, bag, _ = run_graph(GraphSpec(leg_params=legs), tmp_path / str(k), 1.0)
+        runs.append(sorted((topic, t, data) for topic, _, t, data in read_messages(bag) if topic not in wall_timed
+                           and not topic.endswith("/transition_event")))
+    assert len(runs[0]) > 5000 and runs[0] == runs[1]
+
+
 def test_inprocess_runner_matches_the_lockstep_graph(ref_walk):
     graph = ref_walk["series"].arrays()
     local = inprocess.run(ref_walk["legs"], duration=20.0).arrays()

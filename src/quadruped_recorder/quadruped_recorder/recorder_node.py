@@ -33,6 +33,8 @@ PARAMETERS = (
     Param("chunk_size_kib", 256.0, "uncompressed chunk size (KiB): at most this much is lost to a SIGKILL",
           16.0, 65536.0, read_only=True),
     Param("discovery_period", 0.1, "wall seconds between looks for new topics", 0.01, 10.0, read_only=True),
+    Param("skip_repeats", False, "do not record a message byte-identical to the previous one on its topic (a "
+          "state re-published while the graph waits, and its re-sent answers); rosbag2 records them", read_only=True),
     Param("batch_period", 0.01, "wall seconds the recorder lets messages collect between wake-ups, then "
           "takes them all (it is off the lock-step path); 0 = wake for every message", 0.0, 1.0, read_only=True),
 )
@@ -64,6 +66,9 @@ class Recorder(Node):
         if not v["out"]:
             raise ValueError("recorder: parameter 'out' (the bag directory) is required")
         self.batch_period = v["batch_period"]   # read by node_main.run (the executor)
+        self.skip_repeats = v["skip_repeats"]
+        self._previous = {}          # topic -> the last message's bytes (skip_repeats)
+        self.repeats = 0
         self.wanted = {t for t in v["topics"] if t}
         try:
             self.declared = dict(item.split("=", 1) for item in v["types"] if item)
@@ -142,6 +147,11 @@ class Recorder(Node):
     def _write(self, topic: str, stamped: bool, data: bytes):
         if self.bag.closed:
             return
+        if self.skip_repeats:
+            if self._previous.get(topic) == data:
+                self.repeats += 1
+                return
+            self._previous[topic] = data
         t = stamp_of(data) if stamped else None
         self.bag.write(topic, data, t if t is not None else self.get_clock().now().nanoseconds)
 

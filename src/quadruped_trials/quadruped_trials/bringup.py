@@ -99,7 +99,8 @@ class Graph:
         for k, v in s.sim_overrides().items():
             sim_args += ["-p", f"{k}:={ros_value(v)}"]
         self._start("simulator", "quadruped_sim", "simulator", sim_args)
-        self._start("recorder", "quadruped_recorder", "recorder", ["-p", f"out:={bag_dir}", "-p", "types:=" + ros_value(
+        self._start("recorder", "quadruped_recorder", "recorder", ["-p", f"out:={bag_dir}", "-p", "skip_repeats:=true",
+                                                                   "-p", "types:=" + ros_value(
             [f"{t}={ty}" for t, ty in expected_topics(s).items()])])
         if s.layout == "roles":
             # one process, four nodes: per-node values through a parameter file, one section each
@@ -341,7 +342,8 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
     ex = make_executor(ctx)
     try:
         nodes.append(Simulator(context=ctx, parameter_overrides=[Parameter(k, value=v) for k, v in sim_values.items()]))
-        nodes.append(Recorder(context=ctx, parameter_overrides=[Parameter("out", value=str(bag_dir)), Parameter(
+        nodes.append(Recorder(context=ctx, parameter_overrides=[Parameter("out", value=str(bag_dir)),
+                                                                Parameter("skip_repeats", value=True), Parameter(
             "types", value=[f"{t}={ty}" for t, ty in expected_topics(spec).items()])]))
         for leg in LEGS:
             nodes.append(LegControllerNode(leg=leg, context=ctx, parameter_overrides=[
