@@ -51,3 +51,23 @@ def test_base_link_twist_is_in_base_link_and_world_velocity_undoes_it():
     # spinning about z, the origin (behind the centre of mass) moves sideways
     lin, _ = frames.base_link_twist((0, 0, 0, 1), (0, 0, 0), (0, 0, 1.0))
     assert lin == pytest.approx((0.0, -model.COM_X, 0.0))
+
+
+def test_live_tf_transforms_are_the_bags():
+    """The TransformStamped list the simulator publishes on /tf where tf2_msgs exists (a stock Jazzy
+    install) holds what the bag's TFMessage records hold."""
+    from builtin_interfaces.msg import Time
+    from geometry_msgs.msg import Point, Quaternion
+
+    from quadruped_sim.simulator_node import transforms
+    from quadruped_view.tf import tf_message
+    angles = [0.3, 2.0, 1.9] * 4
+    live = transforms(Time(sec=1, nanosec=5), Point(x=0.1, y=0.0, z=0.19), Quaternion(x=0.0, y=0.0, z=0.0, w=1.0),
+                      angles)
+    rec = tf_message(1_000_000_005, (0.1, 0.0, 0.19), (0.0, 0.0, 0.0, 1.0), angles)["transforms"]
+    assert len(live) == len(rec) == 17
+    for a, b in zip(live, rec):
+        assert (a.header.frame_id, a.child_frame_id) == (b["header"]["frame_id"], b["child_frame_id"])
+        assert (a.header.stamp.sec, a.header.stamp.nanosec) == (1, 5) == tuple(b["header"]["stamp"].values())
+        r = a.transform.rotation
+        assert (r.x, r.y, r.z, r.w) == tuple(b["transform"]["rotation"].values())

@@ -31,6 +31,11 @@ from quadruped_runtime.codec import LabelledCodec
 from quadruped_runtime.lockstep import Stepper, Verdict
 
 from .params import PARAMETERS, validate, world_config
+
+try:
+    from tf2_msgs.msg import TFMessage
+except ImportError:          # not installable from PyPI: no live /tf (docs/interfaces.md)
+    TFMessage = None
 from .timing import DelayedCommands, PeriodStats
 from .world import World
 
@@ -65,6 +70,9 @@ class Simulator(Node):
         self.pub_rpy = self.create_publisher(Vector3Stamped, "/trunk_rpy", STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", COMMAND_QOS)
         self.pub_description = self.create_publisher(String, "/robot_description", LATCHED_QOS)
+        # /tf where tf2_msgs is installed (a stock Jazzy install; not the PyPI wheels, where the bags and
+        # the Foxglove view carry it instead: quadruped_view)
+        self.pub_tf = self.create_publisher(TFMessage, "/tf", STATE_QOS) if TFMessage is not None else None
         self.pub_description.publish(String(data=model.urdf()))
         # the high-rate labelled records go out and come in serialized (quadruped_runtime.codec)
         self._state_codecs = [LabelledCodec(interface.leg_state_labels(leg)) for leg in model.LEGS]
@@ -323,6 +331,8 @@ class Simulator(Node):
             s.base_orientation, s.base_linear_velocity, s.base_angular_velocity)
         self.pub_odom.publish(o)
         if self._due(s.time_ns, "overview_period"):
+            if self.pub_tf is not None:
+                self.pub_tf.publish(TFMessage(transforms=transforms(t, p, q, s.position)))
             m = self._msg_joints
             m.header.stamp = t
             m.position = s.position.tolist()
@@ -392,6 +402,23 @@ class Simulator(Node):
                                f"late {t['late_pct']:.2f} %, missing {t['missing_pct']:.2f} %")
         self.world.close()
         return super().destroy_node()
+
+
+def transforms(stamp, position, orientation, joint_angles) -> list:
+    """geometry_msgs/TransformStamped of odom -> base_link (``position``, ``orientation``: /odom's pose)
+    and of every URDF joint (quadruped_description.frames), for /tf."""
+    from geometry_msgs.msg import TransformStamped
+
+    def one(parent, child, xyz, quat):
+        m = TransformStamped()
+        m.header.stamp, m.header.frame_id, m.child_frame_id = stamp, parent, child
+        tr, ro = m.transform.translation, m.transform.rotation
+        tr.x, tr.y, tr.z = (float(v) for v in xyz)
+        ro.x, ro.y, ro.z, ro.w = (float(v) for v in quat)
+        return m
+    base = one(frames.ODOM, frames.BASE, (position.x, position.y, position.z),
+               (orientation.x, orientation.y, orientation.z, orientation.w))
+    return [base] + [one(*tf) for tf in frames.joint_transforms(joint_angles)]
 
 
 def main(args=None):

@@ -32,7 +32,11 @@ def tf_messages(bag):
 
 
 def add_tf(bag) -> int:
-    """Write /tf into a finalised bag (in log-time order with the rest); returns how many messages."""
+    """Write /tf into a finalised bag (in log-time order with the rest); returns how many messages
+    (0 if the bag has /tf already: where tf2_msgs is installed, the simulator publishes it live)."""
+    from quadruped_recorder.bag import info
+    if "/tf" in info(bag)["topics"]:
+        return 0
     msgs = [(ns, encode(m)) for ns, m in tf_messages(bag)]
     add_messages(bag, "/tf", TF_TYPE, msgs)
     return len(msgs)
