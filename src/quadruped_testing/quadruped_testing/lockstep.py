@@ -1,0 +1,92 @@
+"""The smallest harness to test a controller against the thesis's robot (needs rclpy).
+
+The project's simulator, in lock-step, in the test's isolated context: a test adds its controller
+node(s), steps N control periods (deterministically: each step waits for every controller's
+answer), and reads what the robot did.
+"""
+from __future__ import annotations
+
+from sensor_msgs.msg import JointState
+from nav_msgs.msg import Odometry
+
+from quadruped_description import interface
+from quadruped_description.model import CONTROL_PERIOD_NS, LEGS
+from quadruped_runtime import qos
+
+
+class LockstepSim:
+    def __init__(self, graph, legs=None, **params):
+        from rclpy.parameter import Parameter
+
+        from quadruped_sim.simulator_node import Simulator
+        from quadruped_trials.series import SeriesBuilder
+
+        self.graph = graph
+        legs = list(legs or LEGS)
+        overrides = [Parameter("wait_for_legs", value=legs), Parameter("realtime_factor", value=0.0)]
+        overrides += [Parameter(k, value=v) for k, v in params.items()]
+        self.sim = graph.add(Simulator, parameter_overrides=overrides)
+        self.phase: dict[str, dict] = {}        # the last phase state of each leg
+        self._series = SeriesBuilder()
+        probe = self.sim                          # the simulator's own node listens too: no extra node
+        for leg in LEGS:
+            probe.create_subscription(JointState, interface.phase_state_topic(leg),
+                                      lambda m, leg=leg: self._on_phase(leg, m), qos.COMMAND)
+        self.trunk = []                           # (t, height, roll, pitch) of every /odom
+        probe.create_subscription(Odometry, "/odom", self._on_odom, qos.STATE)
+
+    def _on_odom(self, msg):
+        from quadruped_description.orientation import roll_pitch_yaw
+        q = msg.pose.pose.orientation
+        roll, pitch, _ = roll_pitch_yaw((q.x, q.y, q.z, q.w))
+        self.trunk.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, msg.pose.pose.position.z,
+                           roll, pitch))
+        self._series.add("/odom", msg)
+
+    def _on_phase(self, leg, msg):
+        self.phase[leg] = dict(zip(msg.name, msg.position))
+        self._series.add(interface.phase_state_topic(leg), msg)
+
+    def add(self, factory, *args, **kwargs):
+        """Add a controller node (``factory(*args, context=..., **kwargs)``) to the graph."""
+        return self.graph.add(factory, *args, **kwargs)
+
+    @property
+    def time(self) -> float:
+        return self.sim.world.time
+
+    def step(self, n: int = 1, timeout: float = 120.0):
+        """Advance exactly n control periods (each waits for every controller's answer), then hold."""
+        from rclpy.parameter import Parameter
+
+        target = self.sim.world.time_ns + n * CONTROL_PERIOD_NS
+        self.sim.set_parameters([Parameter("stop_at", value=target * 1e-9)])   # the world holds there
+        self.graph.spin_until(lambda: self.sim.world.time_ns >= target, timeout,
+                              f"{n} lock-step periods (are the controllers answering?)")
+        self.graph.spin_for(0.05)                 # the last state's answers and phase states arrive
+
+    def run_for(self, seconds: float, timeout: float = 300.0):
+        self.step(round(seconds * 1e9 / CONTROL_PERIOD_NS), timeout)
+
+    def state(self) -> dict:
+        """Trunk pose (base_link position, orientation), foot forces per leg, phase states per leg."""
+        from quadruped_description.frames import base_link_position
+        s = self.sim.world.state()
+        return {"time": s.time_ns * 1e-9,
+                "base_position": base_link_position(s.base_position, s.base_orientation),
+                "base_orientation": s.base_orientation,
+                "foot_force": dict(zip(LEGS, map(float, s.foot_force))),
+                "phase": {leg: dict(p) for leg, p in self.phase.items()}}
+
+    def fell(self) -> bool:
+        """Whether the trunk fell at any /odom so far (gait_metrics.fallen: too low or too tilted)."""
+        from leg_controller.gait_metrics import fell
+        if not self.trunk:
+            return False
+        _, z, roll, pitch = zip(*self.trunk)
+        return fell(z, roll, pitch)[0]
+
+    def series(self):
+        """What the robot did so far, as the analysis reads a bag (quadruped_trials.series.Series); needs
+        every leg's /<LEG>/phase_state (the project's controllers publish them)."""
+        return self._series.series()
