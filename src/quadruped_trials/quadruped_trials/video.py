@@ -15,9 +15,10 @@ from pathlib import Path
 import numpy as np
 
 from quadruped_description import model
+from quadruped_description.model import LEGS
 from quadruped_description.orientation import rotate
 
-LEG_ROWS = ("HL", "FL", "HR", "FR")
+
 COLOURS = {"HL": (214, 96, 40), "FL": (240, 150, 80), "HR": (40, 110, 200), "FR": (100, 160, 230)}
 
 
@@ -101,7 +102,7 @@ def _overlay(rgb: np.ndarray, t: float, history):
     d.text((6, 3), f"t = {t:6.2f} s  (sim)", fill=(0, 0, 0))
     x0, x1, y0, row = w - 170, w - 10, h - 74, 13
     d.rectangle((x0 - 30, y0 - 4, x1 + 4, y0 + 4 * row + 16), fill=(255, 255, 255))
-    for k, leg in enumerate(LEG_ROWS):
+    for k, leg in enumerate(LEGS):
         y = y0 + k * row
         d.text((x0 - 26, y - 1), leg, fill=(0, 0, 0))
         for ts, st in history:
