@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import yaml
 
-from quadruped_description import model
 from quadruped_description.model import LEGS
 from quadruped_runtime.parameters import Param, validate_values
 
@@ -32,8 +31,8 @@ PARAMETERS = (
     Param("actuation_delay", 1.0, "free mode: control periods from a state to the period its command acts in "
           "(the command answering period k acts from period k + d; lock-step has none); see quadruped_sim/timing.py",
           0.0, 50.0),
-    Param("physics_step", model.PHYSICS_STEP, "physics step h_p (s), App. E.1", 1e-5, 0.01, read_only=True),
-    Param("control_period", model.CONTROL_PERIOD, "control period h_c (s), App. E.1; a multiple of physics_step",
+    Param("physics_step", WorldConfig.physics_step, "physics step h_p (s), App. E.1", 1e-5, 0.01, read_only=True),
+    Param("control_period", WorldConfig.control_period, "control period h_c (s), App. E.1; a multiple of physics_step",
           1e-4, 0.05, read_only=True),
     Param("clock_period", 0.01, "sim seconds between /clock messages, rounded to whole control periods "
           "(Gazebo's habit: the state topics carry every period's stamp, and every node that follows sim "
@@ -41,12 +40,12 @@ PARAMETERS = (
     Param("overview_period", 0.01, "sim seconds between /joint_states, /imu and /trunk_rpy messages, rounded "
           "to whole control periods (whole-robot views for tools; every period's state is in "
           "/<LEG>/leg_state and /odom); the control period for every period", 0.0, 1.0, open_lo=True),
-    Param("torque_limit", 20.0, "|joint torque| limit of the PD law (N m)", 0.0, 200.0, open_lo=True),
-    Param("contact_stiffness", 3.0e4, "foot sensor contact stiffness (N/m), App. E.2", 1.0, 1e8, read_only=True),
-    Param("contact_damping", 2.0e3, "foot sensor contact damping (N s/m), App. E.2", 0.0, 1e6, read_only=True),
-    Param("friction", 1.0, "Coulomb friction coefficient of feet and ground (not in the thesis)", 0.0, 10.0,
+    Param("torque_limit", WorldConfig.torque_limit, "|joint torque| limit of the PD law (N m)", 0.0, 200.0, open_lo=True),
+    Param("contact_stiffness", WorldConfig.contact_stiffness, "foot sensor contact stiffness (N/m), App. E.2", 1.0, 1e8, read_only=True),
+    Param("contact_damping", WorldConfig.contact_damping, "foot sensor contact damping (N s/m), App. E.2", 0.0, 1e6, read_only=True),
+    Param("friction", WorldConfig.friction, "Coulomb friction coefficient of feet and ground (not in the thesis)", 0.0, 10.0,
           read_only=True),
-    Param("body_height", 0.18, "initial hip height above the foot sensor centres (m), App. D", 0.10, 0.24),
+    Param("body_height", WorldConfig.body_height, "initial hip height above the foot sensor centres (m), App. D", 0.10, 0.24),
     Param("terrain", "{type: flat}", "terrain as a YAML mapping, e.g. '{type: hind_step, height: 0.01}' "
           "(types: " + ", ".join(terrain.TYPES) + "; see quadruped_sim/terrain.py)", read_only=True),
     Param("gui", False, "open the PyBullet GUI (needs a display); headless by default", read_only=True),

@@ -260,6 +260,24 @@ def cmd_video(a):
     return 0
 
 
+def cmd_sweep(a):
+    from .sweep import METRICS, parse_axis, run_sweep
+
+    try:
+        axes = [parse_axis(s) for s in a.set]
+        metrics = [m for m in a.metrics.split(",") if m]
+        bad = [m for m in metrics if m not in METRICS]
+        if bad:
+            raise ValueError(f"--metrics {','.join(bad)}: choose from {', '.join(METRICS)}")
+        rows = run_sweep(axes, Path(a.out), a.pattern, a.duration, a.coordination, a.zip, a.jobs,
+                         a.dask, a.cache, metrics)
+    except ValueError as e:
+        print(f"quadruped sweep: {e}", file=sys.stderr)
+        return 2
+    print(f"{len(rows)} trials: {Path(a.out).with_suffix('.csv')}, {Path(a.out).with_suffix('.png')}")
+    return 0
+
+
 def cmd_swap(a):
     import rclpy
     from quadruped_runtime.executor import make_executor
@@ -345,6 +363,20 @@ def main(argv=None):
     v.add_argument("--to", type=float, default=None, metavar="S", help="end, sim seconds (default: the bag's)")
     v.add_argument("--fps", type=float, default=25.0, help="frames per second of sim time (default 25)")
     v.set_defaults(fn=cmd_video)
+    sp = sub.add_parser("sweep", help="a grid of in-process trials over any parameters (cached, resumable; local or Dask)")
+    sp.add_argument("--set", action="append", required=True, metavar="KEY=V1,V2|KEY=START:STOP:STEP",
+                    help="an axis: a leg parameter (c, FL.dy_aep), sim.KEY, push.KEY or terrain.KEY")
+    sp.add_argument("--out", default="results/sweep", help="OUT.csv, OUT.png and the cache OUT.cache/")
+    sp.add_argument("--duration", type=float, default=10.0, help="sim seconds per trial (default 10)")
+    sp.add_argument("--pattern", default="ref", choices=sorted(PATTERNS))
+    sp.add_argument("--coordination", action="store_true")
+    sp.add_argument("--zip", action="store_true", help="take the axes side by side instead of crossing them")
+    sp.add_argument("--metrics", default="gamma,beta_hind,roll_amplitude_rad", help="what the plot shows")
+    sp.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")
+    sp.add_argument("--dask", nargs="?", const="", default=None, metavar="ADDRESS",
+                    help="run on Dask: a scheduler's address, or none for a LocalCluster on 127.0.0.1")
+    sp.add_argument("--cache", default=None, help="cache folder (default OUT.cache)")
+    sp.set_defaults(fn=cmd_sweep)
     sw = sub.add_parser("swap", help="swap leg controllers on a live graph (strict, bumpless)")
     sw.add_argument("pairs", nargs="+", metavar="OLD:NEW", help="e.g. leg_controller_FL:leg_controller_FL_b")
     sw.set_defaults(fn=cmd_swap)

@@ -26,7 +26,8 @@ JUDGE = 4.0          # s of walking judged
 
 # ------------------------------------------------------------------ one trial (picklable)
 def run_trial(job: dict) -> dict:
-    """job: legs (leg -> params), duration, push (dict or None), coordination (bool), terrain (dict)."""
+    """job: legs (leg -> params), duration, push (dict or None), coordination (bool), terrain (dict),
+    world (WorldConfig overrides: friction, torque_limit, contact_stiffness, contact_damping, body_height)."""
     from coordination.ascending import AscendingCoordination
     from perturbation.push import LateralPush
     from quadruped_sim.world import WorldConfig
@@ -36,7 +37,7 @@ def run_trial(job: dict) -> dict:
     legs = job["legs"]
     push = LateralPush(**job["push"]) if job.get("push") else None
     coord = AscendingCoordination() if job.get("coordination") else None
-    cfg = WorldConfig(terrain=job.get("terrain") or {"type": "flat"})
+    cfg = WorldConfig(terrain=job.get("terrain") or {"type": "flat"}, **(job.get("world") or {}))
     series = inprocess.run(legs, cfg, job["duration"], push=push, coordination=coord)
     a = series.arrays()
     out = {"fell": bool(len(a["t"]) == 0 or a["t"][-1] < job["duration"] - 1e-6)}

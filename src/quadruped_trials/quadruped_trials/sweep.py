@@ -1,0 +1,243 @@
+"""`quadruped sweep`: a grid of trials over any parameters, on a local process pool or on Dask.
+
+Axes (``--set``, repeatable):
+
+* ``KEY=V1,V2,...`` or ``KEY=START:STOP:STEP`` (STOP included when the steps land on it);
+* ``KEY`` is a leg-controller parameter for every leg (``c``), for one leg (``FL.dy_aep``), a
+  simulator model value (``sim.friction``, ``sim.torque_limit``, ``sim.contact_stiffness``,
+  ``sim.contact_damping``, ``sim.body_height``), a push setting (``push.leg``, ``push.force``,
+  ``push.cycle``, ``push.after``, ``push.duration``) or a terrain setting (``terrain.type``,
+  ``terrain.height``, ``terrain.angle_deg``, ...);
+* axes are crossed (every combination) or, with ``--zip``, taken side by side.
+
+Every trial runs in the in-process runner (the lock-step graph's trajectory, bit for bit) and gives
+one row of gait metrics. Rows are cached by the trial's full configuration (a JSON file per trial,
+named by its SHA-256), so a sweep that was stopped resumes where it stopped, and running it again
+costs nothing. The backends: a local process pool (default), or Dask distributed (``--dask
+[ADDRESS]``: a running scheduler, or with no address a LocalCluster on 127.0.0.1), one trial per
+task, rows streamed back as they finish; both give the same rows.
+"""
+from __future__ import annotations
+
+import csv
+import hashlib
+import itertools
+import json
+import math
+from pathlib import Path
+
+import yaml
+
+from quadruped_description.model import LEGS
+
+SIM_KEYS = ("friction", "torque_limit", "contact_stiffness", "contact_damping", "body_height")
+PUSH_KEYS = ("leg", "force", "cycle", "after", "duration")
+METRICS = ("fell", "walk", "T_tot_s", "gamma", "beta_hind", "beta_fore", "roll_amplitude_rad", "regularity_index",
+           "speed_mps")
+
+
+def parse_axis(item: str):
+    """``KEY=V1,V2`` or ``KEY=START:STOP:STEP`` -> (KEY, [values])."""
+    if "=" not in item:
+        raise ValueError(f"--set {item!r}: expected KEY=V1,V2,... or KEY=START:STOP:STEP")
+    key, raw = item.split("=", 1)
+    if raw.count(":") == 2 and "," not in raw:
+        try:
+            start, stop, step = (float(x) for x in raw.split(":"))
+        except ValueError:
+            raise ValueError(f"--set {item!r}: START:STOP:STEP must be numbers") from None
+        if step <= 0 or stop < start:
+            raise ValueError(f"--set {item!r}: STEP must be > 0 and STOP >= START")
+        n = int(math.floor((stop - start) / step + 1e-9)) + 1
+        return key, [round(start + k * step, 12) for k in range(n)]
+    values = [yaml.safe_load(v) for v in raw.split(",")]
+    if not values or any(v is None for v in values):
+        raise ValueError(f"--set {item!r}: empty value")
+    return key, values
+
+
+def grid(axes, zipped: bool = False) -> list[dict]:
+    """Every combination of the axes' values (or, zipped, the i-th value of each)."""
+    keys = [k for k, _ in axes]
+    lists = [v for _, v in axes]
+    if zipped:
+        if len({len(v) for v in lists}) > 1:
+            raise ValueError("--zip: every axis needs as many values: " + ", ".join(
+                f"{k} {len(v)}" for k, v in axes))
+        combos = zip(*lists)
+    else:
+        combos = itertools.product(*lists)
+    return [dict(zip(keys, c)) for c in combos]
+
+
+def trial_config(point: dict, pattern: str = "ref", duration: float = 10.0, coordination: bool = False) -> dict:
+    """The full, validated configuration of one trial of the grid: what its cache key is made of."""
+    from quadruped_sim import terrain as terrain_mod
+
+    from .configuration import legs_for
+
+    leg_sets, sim, push, ter = {}, {}, {}, {}
+    for key, value in point.items():
+        head, _, tail = key.partition(".")
+        if head == "sim":
+            if tail not in SIM_KEYS:
+                raise ValueError(f"{key}: the in-process runner takes sim.{'/'.join(SIM_KEYS)}")
+            sim[tail] = float(value)
+        elif head == "push":
+            if tail not in PUSH_KEYS:
+                raise ValueError(f"{key}: push settings are {', '.join(PUSH_KEYS)}")
+            push[tail] = value
+        elif head == "terrain":
+            ter[tail] = value
+        else:
+            leg_sets[key] = value
+    legs = legs_for(pattern, sets=leg_sets)
+    if push:
+        push = {"leg": "FL", "force": 5.0, "duration": 0.1, "after": 5.0, "cycle": 1, **push}
+        push["cycle"] = int(push["cycle"])
+    return {"pattern": pattern, "duration": float(duration), "coordination": bool(coordination),
+            "legs": legs, "world": sim, "terrain": terrain_mod.validate(ter) if ter else {"type": "flat"},
+            "push": push or None}
+
+
+def key_of(config: dict) -> str:
+    return hashlib.sha256(json.dumps(config, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def run_one(config: dict) -> dict:
+    """One trial (picklable, for a process pool or a Dask worker): its gait metrics."""
+    from .experiments import run_trial
+
+    r = run_trial({"legs": config["legs"], "duration": config["duration"], "push": config["push"],
+                   "coordination": config["coordination"], "terrain": config["terrain"], "world": config["world"]})
+    beta = r.get("beta") or {}
+    out = {k: r.get(k) for k in ("fell", "walk", "T_tot_s", "gamma", "roll_amplitude_rad", "regularity_index",
+                                  "speed_mps")}
+    out["beta_hind"] = _mean([beta.get(leg) for leg in LEGS if leg[0] == "H"])
+    out["beta_fore"] = _mean([beta.get(leg) for leg in LEGS if leg[0] == "F"])
+    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in out.items()}
+
+
+def _mean(xs):
+    xs = [x for x in xs if x is not None and math.isfinite(x)]
+    return sum(xs) / len(xs) if xs else None
+
+
+class Cache:
+    """One JSON file per trial in ``folder``, named by its configuration's SHA-256."""
+
+    def __init__(self, folder: Path):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+
+    def get(self, key: str):
+        f = self.folder / f"{key}.json"
+        try:
+            return json.loads(f.read_text())["metrics"] if f.exists() else None
+        except (ValueError, KeyError):
+            return None          # a file torn by a kill: run that trial again
+
+    def put(self, key: str, config: dict, metrics: dict):
+        tmp = self.folder / f"{key}.json.tmp"
+        tmp.write_text(json.dumps({"config": config, "metrics": metrics}, default=str))
+        tmp.replace(self.folder / f"{key}.json")
+
+
+def _local(configs, workers):
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+    with ProcessPoolExecutor(max_workers=workers) as ex:
+        futures = {ex.submit(run_one, c): i for i, c in enumerate(configs)}
+        for f in as_completed(futures):
+            yield futures[f], f.result()
+
+
+loopback_addresses: list[str] = []     # where the last local clusters listened (the tests look)
+
+
+def _dask(configs, address, workers):
+    from dask.distributed import Client, LocalCluster, as_completed
+    cluster = None
+    if address:
+        client = Client(address)
+    else:      # on this machine only: scheduler and workers bound to loopback, no dashboard
+        cluster = LocalCluster(host="127.0.0.1", n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+        addresses = [cluster.scheduler_address] + list(client.scheduler_info()["workers"])
+        if not all(a.startswith("tcp://127.0.0.1:") for a in addresses):
+            client.close()
+            cluster.close()
+            raise RuntimeError(f"the local Dask cluster is not on loopback only: {addresses}")
+        loopback_addresses.extend(addresses)
+    try:
+        futures = {client.submit(run_one, c, pure=False): i for i, c in enumerate(configs)}
+        for f in as_completed(futures):
+            yield futures[f], f.result()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def run_sweep(axes, out: Path, pattern="ref", duration=10.0, coordination=False, zipped=False, workers=None,
+              dask=None, cache_dir=None, metrics=("gamma", "beta_hind", "roll_amplitude_rad"), progress=True,
+              plot=True) -> list[dict]:
+    """Run (or take from the cache) every trial of the grid; write OUT.csv (and OUT.png); the rows."""
+    import os
+
+    from tqdm import tqdm
+
+    out = Path(out)
+    points = grid(axes, zipped)
+    configs = [trial_config(p, pattern, duration, coordination) for p in points]
+    keys = [key_of(c) for c in configs]
+    cache = Cache(cache_dir or out.parent / f"{out.name}.cache")
+    rows = [cache.get(k) for k in keys]
+    todo = [i for i, r in enumerate(rows) if r is None]
+    workers = workers or os.cpu_count() or 1
+    if todo:
+        backend = _dask([configs[i] for i in todo], dask, workers) if dask is not None else \
+            _local([configs[i] for i in todo], workers)
+        with tqdm(total=len(points), initial=len(points) - len(todo), desc="sweep", unit="trial",
+                  disable=not progress) as bar:
+            for j, metrics_row in backend:
+                i = todo[j]
+                cache.put(keys[i], configs[i], metrics_row)      # as each finishes: a kill loses only what runs
+                rows[i] = metrics_row
+                bar.update(1)
+    table = [{**p, **r} for p, r in zip(points, rows)]
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with open(out.with_suffix(".csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(points[0]) + list(METRICS))
+        w.writeheader()
+        w.writerows(table)
+    if plot:
+        _plot(table, [k for k, _ in axes], metrics, out.with_suffix(".png"))
+    return table
+
+
+def _plot(table, keys, metrics, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    x = keys[0]
+    others = keys[1:]
+    fig, axs = plt.subplots(len(metrics), 1, figsize=(7, 2.4 * len(metrics)), sharex=True, squeeze=False)
+    groups = {}
+    for row in table:
+        groups.setdefault(tuple(row[k] for k in others), []).append(row)
+    for ax, m in zip(axs[:, 0], metrics):
+        for label, rows in groups.items():
+            pts = [(r[x], r[m]) for r in rows if isinstance(r[x], (int, float)) and r[m] is not None]
+            if pts:
+                xs, ys = zip(*sorted(pts))
+                ax.plot(xs, ys, "o-", ms=4, label=", ".join(f"{k}={v}" for k, v in zip(others, label)) or None)
+        ax.set_ylabel(m)
+        ax.grid(alpha=0.3)
+        if others:
+            ax.legend(fontsize=7)
+    axs[-1, 0].set_xlabel(x)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,64 @@
+"""quadruped sweep: axes, grids, the cache (resume, re-run for free), and Dask against the local pool."""
+import csv
+
+import pytest
+
+from quadruped_trials import sweep
+
+
+def test_axes_from_lists_and_ranges():
+    assert sweep.parse_axis("c=0.5:1.5:0.25") == ("c", [0.5, 0.75, 1.0, 1.25, 1.5])
+    assert sweep.parse_axis("FL.dy_aep=0.01,0.02") == ("FL.dy_aep", [0.01, 0.02])
+    assert sweep.parse_axis("push.leg=HL,FR") == ("push.leg", ["HL", "FR"])
+    with pytest.raises(ValueError, match="START:STOP:STEP"):
+        sweep.parse_axis("c=a:b:c")
+    with pytest.raises(ValueError, match="expected KEY"):
+        sweep.parse_axis("c")
+
+
+def test_grids_cross_or_zip():
+    axes = [("c", [1, 2]), ("sim.friction", [0.8, 1.0])]
+    assert len(sweep.grid(axes)) == 4
+    assert sweep.grid(axes, zipped=True) == [{"c": 1, "sim.friction": 0.8}, {"c": 2, "sim.friction": 1.0}]
+    with pytest.raises(ValueError, match="as many values"):
+        sweep.grid([("c", [1, 2]), ("beta", [0.7])], zipped=True)
+
+
+def test_the_cache_key_is_the_whole_configuration():
+    a = sweep.trial_config({"c": 1.0}, duration=2.0)
+    assert a["legs"]["FL"]["c"] == 1.0 and a["legs"]["FL"]["dy_aep"] == 0.01
+    assert sweep.key_of(a) == sweep.key_of(sweep.trial_config({"c": 1.0}, duration=2.0))
+    assert sweep.key_of(a) != sweep.key_of(sweep.trial_config({"c": 1.0}, duration=3.0))
+    assert sweep.key_of(a) != sweep.key_of(sweep.trial_config({"c": 1.0, "sim.friction": 0.9}, duration=2.0))
+    with pytest.raises(ValueError, match="sim."):
+        sweep.trial_config({"sim.gui": True})
+
+
+def test_a_stopped_sweep_resumes_and_a_repeated_one_runs_nothing(tmp_path):
+    axes = [sweep.parse_axis("c=0.8,1.0,1.2")]
+    out = tmp_path / "s"
+    # "killed" after the first trial: only its row reached the cache
+    first = sweep.trial_config({"c": 0.8}, duration=5.0)
+    cache = sweep.Cache(tmp_path / "s.cache")
+    cache.put(sweep.key_of(first), first, sweep.run_one(first))
+    stamp = (tmp_path / "s.cache" / f"{sweep.key_of(first)}.json").stat().st_mtime_ns
+    rows = sweep.run_sweep(axes, out, duration=5.0, workers=1, progress=False)
+    assert (tmp_path / "s.cache" / f"{sweep.key_of(first)}.json").stat().st_mtime_ns == stamp   # not re-run
+    assert len(list((tmp_path / "s.cache").glob("*.json"))) == 3 and len(rows) == 3
+    before = {f.name: f.stat().st_mtime_ns for f in (tmp_path / "s.cache").glob("*.json")}
+    again = sweep.run_sweep(axes, out, duration=5.0, workers=1, progress=False)
+    assert again == rows and {f.name: f.stat().st_mtime_ns for f in (tmp_path / "s.cache").glob("*.json")} == before
+    with open(out.with_suffix(".csv")) as f:
+        table = list(csv.DictReader(f))
+    assert [float(r["c"]) for r in table] == [0.8, 1.0, 1.2] and all(r["gamma"] for r in table)
+    assert out.with_suffix(".png").stat().st_size > 1000
+
+
+@pytest.mark.graph
+def test_dask_gives_the_local_pools_rows(tmp_path):
+    axes = [sweep.parse_axis("c=0.9,1.1"), sweep.parse_axis("sim.friction=0.8,1.0")]
+    local = sweep.run_sweep(axes, tmp_path / "local", duration=1.5, workers=2, progress=False, plot=False)
+    on_dask = sweep.run_sweep(axes, tmp_path / "dask", duration=1.5, workers=2, progress=False, plot=False,
+                              dask="")
+    assert on_dask == local and len(local) == 4
+    assert sweep.loopback_addresses and all(a.startswith("tcp://127.0.0.1:") for a in sweep.loopback_addresses)
