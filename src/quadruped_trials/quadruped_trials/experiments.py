@@ -355,7 +355,77 @@ def freeze(out: Path, quick: bool, workers: int):
               f"falls (of {per})", "Frozen leg controller: falls of the REF walk")
 
 
-EXPERIMENTS = {"freeze": freeze, "fig5_4": fig5_4, "table5_2": table5_2, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10,
+# ------------------------------------------------------------------ push survival (Fig 5.4 without the grid's luck)
+PUSH_CONTROLLERS = ("phase exit", "load exit", "load exit + coordination")
+PUSH_THESIS = {"phase exit": {leg: 4.5 for leg in LEGS},                   # "3-6 N at every timing"
+               "load exit": {"HL": 2.0}, "load exit + coordination": {"HL": 25.0}}
+
+
+def push_survival(out: Path, quick: bool, workers: int):
+    """Fig 5.4 as survival curves: for each force, pushes at the 1st to 5th swing onset of the timing leg
+    after 5 s (each starts from another state of the cycle), and the fraction that survived (Sec 5.2.3:
+    no fall, the walk persists); runs on quadruped sweep (cached in OUT/.cache)."""
+    from .sweep import parse_axis, run_sweep
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    forces = parse_axis("push.force=4:24:4" if quick else "push.force=2:30:2")
+    cycles = ("push.cycle", [1, 2, 3, 4, 5])
+    phi_tr = run_trial({"legs": legs_for(), "duration": 20.0, "phase_at_liftoff": True})["phi_tr"]   # as fig5_4
+    controllers = {"phase exit": ([("stance_exit", ["phase"])] + [(f"{leg}.phi_cnd", [phi_tr[leg]]) for leg in LEGS],
+                                  False),
+                   "load exit": ([], False), "load exit + coordination": ([], True)}
+    rows, curves = [], {}
+    for name, (extra, coord) in controllers.items():
+        slug = name.replace(" + ", "_").replace(" ", "_")
+        table = run_sweep([("push.leg", list(LEGS)), forces, cycles] + extra, out / ".cache" / f"push_{slug}",
+                          duration=14.0, coordination=coord, workers=workers, plot=False,
+                          cache_dir=out / ".cache" / f"push_{slug}.cache")
+        for leg in LEGS:
+            pts = []
+            for f in forces[1]:
+                ok = [bool(r["walk"]) for r in table if r["push.leg"] == leg and r["push.force"] == f]
+                pts.append((f, sum(ok) / len(ok)))
+            curves[(name, leg)] = pts
+            every = [f for f, frac in pts if frac == 1.0]
+            last_all = 0.0
+            for f, frac in pts:                       # the largest force survived at every onset, and below it
+                if frac < 1.0:
+                    break
+                last_all = f
+            half = next((f for f, frac in pts if frac < 0.5), None)
+            rows.append([name, leg, last_all, max(every) if every else 0.0, half])
+    fig, axs = plt.subplots(1, 4, figsize=(14, 3.4), sharey=True)
+    for ax, leg in zip(axs, LEGS):
+        for name in PUSH_CONTROLLERS:
+            f, frac = zip(*curves[(name, leg)])
+            ax.plot(f, frac, "o-", ms=3, label=name)
+            if leg in PUSH_THESIS[name]:
+                ax.axvline(PUSH_THESIS[name][leg], ls=":", color=ax.lines[-1].get_color(), lw=1)
+        ax.set_title(f"push at {leg} swing onset", fontsize=9)
+        ax.set_xlabel("force toward the left (N), 0.1 s")
+        ax.grid(alpha=0.3)
+    axs[0].set_ylabel("survived (of 5 onsets)")
+    axs[0].legend(fontsize=7)
+    fig.suptitle("Lateral pushes: survival over 5 swing onsets (dotted: the thesis's single values)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out / "push_survival.png", dpi=110)
+    plt.close(fig)
+    md = ["# Lateral pushes (Fig 5.4) as survival over 5 swing onsets\n",
+          "Each force is applied for 0.1 s toward the left at the 1st, 2nd, ... 5th swing onset of the timing leg "
+          "after 5 s (14 s trials); survived = no fall and the walk persists 2-6 s after the push (Sec 5.2.3). "
+          f"Forces {forces[1][0]:g} to {forces[1][-1]:g} N. Phase exit: phi_cnd = the measured phi_tr, "
+          + ", ".join(f"{k} {v:.4f}" for k, v in phi_tr.items()) + " rad (as fig5_4).\n",
+          "| controller | leg | largest force survived at every onset, every force below too (N) | largest force survived "
+          "at every onset (N) | first force survived at fewer than half the onsets (N) |", "|---|---|---|---|---|"]
+    md += [f"| {r[0]} | {r[1]} | {r[2]:g} | {r[3]:g} | {'-' if r[4] is None else format(r[4], 'g')} |" for r in rows]
+    _write(out, "push_survival", ["controller", "leg", "max_all_onsets_monotone", "max_all_onsets", "below_half"],
+           rows, "\n".join(md) + "\n")
+    return rows
+
+
+EXPERIMENTS = {"push_survival": push_survival, "freeze": freeze, "fig5_4": fig5_4, "table5_2": table5_2, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10,
                "fig4_15": fig4_15}
 
 

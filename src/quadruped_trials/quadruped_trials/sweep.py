@@ -115,7 +115,14 @@ def run_one(config: dict) -> dict:
                                   "speed_mps")}
     out["beta_hind"] = _mean([beta.get(leg) for leg in LEGS if leg[0] == "H"])
     out["beta_fore"] = _mean([beta.get(leg) for leg in LEGS if leg[0] == "F"])
-    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in out.items()}
+    return {k: _plain(v) for k, v in out.items()}
+
+
+def _plain(v):
+    """A JSON-safe Python value (numpy scalars as Python's, NaN as None): the cache holds what the run gave."""
+    if hasattr(v, "item"):
+        v = v.item()
+    return None if isinstance(v, float) and not math.isfinite(v) else v
 
 
 def _mean(xs):
