@@ -135,6 +135,19 @@ def cmd_trial(a):
     return 0
 
 
+def _refusing(name: str, *errors):
+    """A command that turns ``errors`` into one line on stderr and exit status 2 (bad input, not a bug)."""
+    def wrap(fn):
+        def cmd(a):
+            try:
+                return fn(a)
+            except errors as e:
+                print(f"quadruped {name}: {e}", file=sys.stderr)
+                return 2
+        return cmd
+    return wrap
+
+
 def parse_push(text):
     """--push LEG:FORCE[:CYCLE] -> lateral_push parameters (None without --push)."""
     if not text:
@@ -236,44 +249,34 @@ def cmd_bag_info(a):
     return 0
 
 
+@_refusing("experiment", ValueError)
 def cmd_experiment(a):
     from .experiments import run
 
-    try:
-        run(a.name, Path(a.out), quick=a.quick, workers=a.jobs)
-    except ValueError as e:
-        print(f"quadruped experiment: {e}", file=sys.stderr)
-        return 2
+    run(a.name, Path(a.out), quick=a.quick, workers=a.jobs)
     print(f"results: {Path(a.out) / a.name}.csv, .md, .png")
     return 0
 
 
+@_refusing("video", FileNotFoundError, ValueError)
 def cmd_video(a):
     from .video import render
 
-    try:
-        n = render(a.bag, a.out, getattr(a, "from"), a.to, a.fps)
-    except (FileNotFoundError, ValueError) as e:
-        print(f"quadruped video: {e}", file=sys.stderr)
-        return 2
+    n = render(a.bag, a.out, getattr(a, "from"), a.to, a.fps)
     print(f"video: {a.out} ({n} frames)")
     return 0
 
 
+@_refusing("sweep", ValueError)
 def cmd_sweep(a):
     from .sweep import METRICS, parse_axis, run_sweep
 
-    try:
-        axes = [parse_axis(s) for s in a.set]
-        metrics = [m for m in a.metrics.split(",") if m]
-        bad = [m for m in metrics if m not in METRICS]
-        if bad:
-            raise ValueError(f"--metrics {','.join(bad)}: choose from {', '.join(METRICS)}")
-        rows = run_sweep(axes, Path(a.out), a.pattern, a.duration, a.coordination, a.zip, a.jobs,
-                         a.dask, a.cache, metrics)
-    except ValueError as e:
-        print(f"quadruped sweep: {e}", file=sys.stderr)
-        return 2
+    axes = [parse_axis(s) for s in a.set]
+    metrics = [m for m in a.metrics.split(",") if m]
+    bad = [m for m in metrics if m not in METRICS]
+    if bad:
+        raise ValueError(f"--metrics {','.join(bad)}: choose from {', '.join(METRICS)}")
+    rows = run_sweep(axes, Path(a.out), a.pattern, a.duration, a.coordination, a.zip, a.jobs, a.dask, a.cache, metrics)
     print(f"{len(rows)} trials: {Path(a.out).with_suffix('.csv')}, {Path(a.out).with_suffix('.png')}")
     return 0
 
