@@ -299,6 +299,31 @@ def fig4_10(out, quick, workers):
                   "adjustments (Fig 4.11), Theta ~ T_tot^2. Here without the adjustments.")
 
 
+# Fig 4.11's adjustments, derived from the text the way config/lng.yaml is: the cyclic period the thesis
+# reached at each T_sw from the points its text gives (0.30 s at T_sw 0.10 and 0.88 s at 0.35, Sec 4.6.1;
+# 0.408 s at 0.15, Fig 4.11's T_ref; 0.63 s at 0.25, LNG in Sec 5.2.3), linear between them; then the
+# knee/ankle stance gains c = c_ref (T_ref / T_tot)^2 with c_ref 1.1, T_ref 0.408 s (Fig 4.11(b): "roughly
+# proportional to the inverse of the square of the cyclic period") and the forelegs' dy_AEP linear in the
+# period through Table 4.3's point, 0.01 m x T_tot / 0.40 s (Fig 4.11(a)). The text says c_per of the
+# forelegs "decreases slightly less" than the hind legs' without a number: one c for all four here.
+THESIS_PERIOD = ((0.10, 0.30), (0.15, 0.408), (0.25, 0.63), (0.35, 0.88))
+
+
+def fig4_11_adjustments(T_sw: float) -> dict:
+    T = float(np.interp(T_sw, [a for a, _ in THESIS_PERIOD], [b for _, b in THESIS_PERIOD]))
+    dy = 0.01 * T / 0.40
+    return {"c": 1.1 * (0.408 / T) ** 2, "FL.dy_aep": dy, "FR.dy_aep": dy}
+
+
+def fig4_10_adjusted(out, quick, workers):
+    vals = [0.10, 0.15, 0.25, 0.35] if quick else [0.10, 0.125, 0.15, 0.20, 0.25, 0.30, 0.35]
+    return _sweep("fig4_10_adjusted", vals, lambda v: legs_for(sets={"T_sw": v, **fig4_11_adjustments(v)}),
+                  "T_sw (s)", out, workers,
+                  "Thesis (Fig 4.10): T_tot from 0.30 s (T_sw 0.10) to 0.88 s (T_sw 0.35), a walk with gamma ~ 0.20 "
+                  "and beta 0.65-0.70, with the Fig 4.11 adjustments. Here with those adjustments derived from "
+                  "the text (c = 1.1 (0.408/T_tot)^2, dy_AEP fore = 0.01 m T_tot/0.40 s, T_tot the thesis's).")
+
+
 def fig4_15(out, quick, workers):
     vals = [0.55, 0.65, 0.75] if quick else [0.50, 0.55, 0.60, 0.65, 0.70, 0.75]
     return _sweep("fig4_15", vals, lambda v: legs_for(sets={"beta": v}), "beta^", out, workers,
@@ -425,7 +450,7 @@ def push_survival(out: Path, quick: bool, workers: int):
     return rows
 
 
-EXPERIMENTS = {"push_survival": push_survival, "freeze": freeze, "fig5_4": fig5_4, "table5_2": table5_2, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10,
+EXPERIMENTS = {"fig4_10_adjusted": fig4_10_adjusted, "push_survival": push_survival, "freeze": freeze, "fig5_4": fig5_4, "table5_2": table5_2, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10,
                "fig4_15": fig4_15}
 
 
