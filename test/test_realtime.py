@@ -82,17 +82,18 @@ def test_free_running_that_keeps_up_is_the_inprocess_runner_with_the_delay(graph
 
 @pytest.mark.graph
 def test_free_running_trial_walks_and_reports_its_timing(tmp_path, capsys):
-    """`quadruped trial --mode free` (processes, real time): it walks, and summary.json holds the
+    """`quadruped trial --mode free` (processes, against the wall clock at half speed, so that a busy CI
+    machine keeps the period; `quadruped bench` measures R = 1): it walks, and summary.json holds the
     achieved real-time factor, the answer latency and the late/missing shares."""
-    assert cli(["trial", "--out", str(tmp_path), "--mode", "free", "--realtime-factor", "1.0", "--duration", "6",
-                "--layout", "roles"]) == 0
+    assert cli(["trial", "--out", str(tmp_path), "--mode", "free", "--realtime-factor", "0.5", "--duration", "6",
+                "--layout", "roles", "--no-video"]) == 0
     s = json.loads((tmp_path / "summary.json").read_text())
     assert not s["fell"] and s["walk"]
     t = s["timing"]
     for k in ("realtime_factor_achieved", "answer_latency_p50_ms", "answer_latency_p99_ms", "late_pct",
               "missing_pct", "on_time_pct"):
         assert k in t and t[k] == t[k], k                     # present and not NaN
-    assert 0.5 < t["realtime_factor_achieved"] < 1.05
+    assert 0.4 < t["realtime_factor_achieved"] < 0.53
     assert t["on_time_pct"] + t["late_pct"] + t["missing_pct"] == pytest.approx(100.0)
     assert s["cpu_ms_per_period"]["simulator"] > 0
     assert "answer latency" in capsys.readouterr().out

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import signal
 import sys
 from pathlib import Path
 
@@ -89,6 +90,12 @@ def cmd_trial(a):
     if a.foxglove is not None:
         print(f"live view: open ws://127.0.0.1:{a.foxglove} in the Foxglove app", file=sys.stderr)
     cpu = {}
+    interrupted = []              # a SIGINT came: whatever it is raised as, the trial was interrupted
+
+    def on_sigint(signum, frame):
+        interrupted.append(signum)
+        raise KeyboardInterrupt
+    previous = signal.signal(signal.SIGINT, on_sigint)
     with tqdm(total=a.duration, unit="sim s", bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s "
               "[{elapsed}<{remaining}]", mininterval=0.5 if sys.stderr.isatty() else 10.0) as bar:
         try:
@@ -102,8 +109,13 @@ def cmd_trial(a):
             print("\ninterrupted: every process stopped; the bag was finalised", file=sys.stderr)
             return 130
         except RuntimeError as e:
+            if interrupted:        # Ctrl-C inside rclpy's C++ code reaches Python as a RuntimeError (pybind11)
+                print("\ninterrupted: every process stopped; the bag was finalised", file=sys.stderr)
+                return 130
             print(f"quadruped trial: {e}", file=sys.stderr)
             return 1
+        finally:
+            signal.signal(signal.SIGINT, previous)
     from .transforms import add_tf
     add_tf(bag_dir)                       # /tf for 3D viewers (no tf2_msgs here: computed from the bag)
     summary = series.summary()
