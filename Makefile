@@ -19,7 +19,7 @@ $(STAMP): requirements.txt
 	touch $@
 
 $(BUILD_STAMP): $(STAMP) $(SOURCES)
-	set -o pipefail; $(RUN) cd ros2_ws && colcon --log-base log build --symlink-install 2>&1 | tail -n 5
+	set -o pipefail; $(RUN) cd ros2_ws && colcon --log-base log build --base-paths ../src --symlink-install 2>&1 | tail -n 5
 	touch $@
 
 build: $(BUILD_STAMP)

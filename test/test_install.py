@@ -40,7 +40,7 @@ def installed(tmp_path_factory):
     for d in ("src", "config", "ros2_ws"):
         shutil.copytree(Path(ROOT) / d, base / d, symlinks=True,
                         ignore=shutil.ignore_patterns("build", "install", "log", "__pycache__"))
-    build = subprocess.run(["colcon", "--log-base", "log", "build"], cwd=base / "ros2_ws", capture_output=True,
+    build = subprocess.run(["colcon", "--log-base", "log", "build", "--base-paths", "../src"], cwd=base / "ros2_ws", capture_output=True,
                            text=True, timeout=600)
     assert build.returncode == 0, build.stdout[-3000:] + build.stderr[-3000:]
     install = base / "ros2_ws" / "install"
