@@ -281,6 +281,17 @@ class BagWriter:
             rewrite(self.dir)
 
 
+def decoded(bag, topics=None):
+    """(topic, log_time_ns, message) for every message of ``topics``, in file order, each decoded
+    (mcap-ros2-support; one decoder per schema)."""
+    from mcap_ros2.decoder import DecoderFactory
+
+    factory, decoders = DecoderFactory(), {}
+    for topic, schema, t, data in read_messages(bag, topics):
+        dec = decoders.get(schema.id) or decoders.setdefault(schema.id, factory.decoder_for("cdr", schema))
+        yield topic, t, dec(data)
+
+
 def add_messages(bag, topic: str, type_name: str, messages, qos: list | None = None):
     """Rewrite a finalised bag with one more topic: ``messages`` are (log_ns, cdr bytes), merged with
     the bag's own by log time; metadata.yaml and the MCAP's metadata follow."""

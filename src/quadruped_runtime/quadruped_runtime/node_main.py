@@ -16,6 +16,22 @@ def loopback_defaults(environ) -> dict:
     return {k: v for k, v in LOOPBACK_DEFAULTS.items() if not environ.get(k)}
 
 
+def remember_sigint() -> tuple[list, object]:
+    """Install a SIGINT handler that records the signal, then raises KeyboardInterrupt as Python's does.
+
+    SIGINT raises KeyboardInterrupt wherever the main thread is. Inside rclpy's C++ message
+    conversion pybind11 turns it into another exception (a RuntimeError: "Unable to convert call
+    argument"), possibly before the context is shut down; with the record, whatever is raised after
+    the signal is known to be a clean stop. Returns (the record, the previous handler)."""
+    interrupted = []
+
+    def on_sigint(signum, frame):
+        interrupted.append(signum)
+        raise KeyboardInterrupt
+
+    return interrupted, signal.signal(signal.SIGINT, on_sigint)
+
+
 def run(factory, name: str, args=None, on_exit=None):
     """Create the node with ``factory()`` and spin it until SIGINT / SIGTERM.
 
@@ -32,17 +48,7 @@ def run(factory, name: str, args=None, on_exit=None):
 
     from .executor import make_executor
 
-    # SIGINT raises KeyboardInterrupt wherever the main thread is. Inside rclpy's C++ message
-    # conversion pybind11 turns it into another exception (a RuntimeError: "Unable to convert
-    # call argument"), possibly before the context is shut down. Remember the signal: whatever
-    # is raised after it is a clean stop. (Installed before rclpy.init: rclpy chains to it.)
-    interrupted = []
-
-    def on_sigint(signum, frame):
-        interrupted.append(signum)
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGINT, on_sigint)
+    interrupted, _ = remember_sigint()      # before rclpy.init: rclpy chains to it
     os.environ.update(loopback_defaults(os.environ))     # before rclpy.init reads it
     try:
         rclpy.init(args=args)

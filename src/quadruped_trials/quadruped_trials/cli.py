@@ -90,12 +90,8 @@ def cmd_trial(a):
     if a.foxglove is not None:
         print(f"live view: open ws://127.0.0.1:{a.foxglove} in the Foxglove app", file=sys.stderr)
     cpu = {}
-    interrupted = []              # a SIGINT came: whatever it is raised as, the trial was interrupted
-
-    def on_sigint(signum, frame):
-        interrupted.append(signum)
-        raise KeyboardInterrupt
-    previous = signal.signal(signal.SIGINT, on_sigint)
+    from quadruped_runtime.node_main import remember_sigint
+    interrupted, previous = remember_sigint()   # a SIGINT came: whatever it is raised as, it is an interruption
     with tqdm(total=a.duration, unit="sim s", bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s "
               "[{elapsed}<{remaining}]", mininterval=0.5 if sys.stderr.isatty() else 10.0) as bar:
         try:
@@ -181,15 +177,13 @@ def parse_push(text):
 def push_outcome(series, bag, push: dict) -> dict:
     """When the push was applied (from the bag) and whether the walk survived it, judged as the
     experiments judge Fig 5.4 (Sec 5.2.3: no fall, and the walk persists 2 s after the push on)."""
-    from mcap_ros2.decoder import DecoderFactory
-
-    from quadruped_recorder.bag import read_messages
+    from quadruped_recorder.bag import decoded
     from quadruped_runtime.stamps import to_ns
 
     from .experiments import SETTLE, walk_persists
     applied = None
-    for _, schema, _, data in read_messages(bag, {"/lateral_push/applied"}):
-        applied = to_ns(DecoderFactory().decoder_for("cdr", schema)(data).header.stamp) * 1e-9
+    for _, _, msg in decoded(bag, {"/lateral_push/applied"}):
+        applied = to_ns(msg.header.stamp) * 1e-9
     fell = series.summary()["fell"]
     survived = applied is not None and not fell and walk_persists(series, applied + SETTLE)
     return {"leg": push["leg"], "force": push["force"], "cycle": int(push["cycle"]), "applied_at_s": applied,

@@ -81,18 +81,11 @@ class SeriesBuilder:
 
 def series_from_bag(bag) -> Series:
     """The Series of a recorded trial (any bag with the project's topics)."""
-    from mcap_ros2.decoder import DecoderFactory
+    from quadruped_recorder.bag import decoded
 
-    from quadruped_recorder.bag import read_messages
-
-    factory = DecoderFactory()
-    decoders = {}
     b = SeriesBuilder()
-    for topic, schema, _, data in read_messages(bag, set(SeriesBuilder.TOPICS)):
-        dec = decoders.get(schema.name)
-        if dec is None:
-            dec = decoders[schema.name] = factory.decoder_for("cdr", schema)
-        b.add(topic, dec(data))
+    for topic, _, msg in decoded(bag, set(SeriesBuilder.TOPICS)):
+        b.add(topic, msg)
     s = b.series()
     if not s.t:
         raise ValueError(f"{bag}: no complete samples of {', '.join(SeriesBuilder.TOPICS)}")
@@ -105,15 +98,11 @@ TIMING_STATUS = "simulator: lock-step"    # the simulator's /diagnostics entry t
 def timing_from_bag(bag) -> dict:
     """The simulator's last timing report in a bag (achieved real-time factor, answer latency
     p50/p99, late and missing shares; quadruped_sim.timing), numbers as floats; {} if none."""
-    from mcap_ros2.decoder import DecoderFactory
-
-    from quadruped_recorder.bag import read_messages
+    from quadruped_recorder.bag import decoded
 
     last = None
-    dec = None
-    for _, schema, _, data in read_messages(bag, {"/diagnostics"}):
-        dec = dec or DecoderFactory().decoder_for("cdr", schema)
-        for st in dec(data).status:
+    for _, _, msg in decoded(bag, {"/diagnostics"}):
+        for st in msg.status:
             if st.name == TIMING_STATUS:
                 last = st
     out = {}

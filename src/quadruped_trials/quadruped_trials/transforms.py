@@ -6,20 +6,15 @@ its bag afterwards as ``tf2_msgs/msg/TFMessage`` (quadruped_view.tf), one messag
 """
 from __future__ import annotations
 
-from mcap_ros2.decoder import DecoderFactory
-
-from quadruped_recorder.bag import add_messages, read_messages
+from quadruped_recorder.bag import add_messages, decoded
 from quadruped_runtime.stamps import to_ns
 from quadruped_view.tf import TF_TYPE, encode, tf_message
 
 
 def tf_messages(bag):
     """(log ns, TFMessage dict) for every /joint_states that has the /odom of its period."""
-    factory = DecoderFactory()
-    decoders, odom, joints = {}, {}, []
-    for topic, schema, _, data in read_messages(bag, {"/odom", "/joint_states"}):
-        dec = decoders.get(schema.name) or decoders.setdefault(schema.name, factory.decoder_for("cdr", schema))
-        msg = dec(data)
+    odom, joints = {}, []
+    for topic, _, msg in decoded(bag, {"/odom", "/joint_states"}):
         ns = to_ns(msg.header.stamp)
         if topic == "/odom":
             p, q = msg.pose.pose.position, msg.pose.pose.orientation

@@ -24,18 +24,13 @@ COLOURS = {"HL": (214, 96, 40), "FL": (240, 150, 80), "HR": (40, 110, 200), "FR"
 
 def _read(bag, start: float, end: float):
     """Poses (odom ns -> base_link position, orientation), joint angles (ns -> 12), stance (ns -> 4 bools)."""
-    from mcap_ros2.decoder import DecoderFactory
-
-    from quadruped_recorder.bag import read_messages
+    from quadruped_recorder.bag import decoded
     from quadruped_runtime.stamps import to_ns
 
     topics = {"/odom", "/joint_states"} | {f"/{leg}/phase_state" for leg in model.LEGS}
-    factory, decoders = DecoderFactory(), {}
     poses, joints, stance = {}, {}, {}
     lo, hi = round((start - 1.0) * 1e9), round(end * 1e9)
-    for topic, schema, _, data in read_messages(bag, topics):
-        dec = decoders.get(schema.name) or decoders.setdefault(schema.name, factory.decoder_for("cdr", schema))
-        msg = dec(data)
+    for topic, _, msg in decoded(bag, topics):
         ns = to_ns(msg.header.stamp)
         if not lo <= ns <= hi:
             continue
