@@ -31,27 +31,35 @@ def _sections(path: str) -> dict:
     return out
 
 
-def load(paths, overrides: dict | None = None) -> dict:
-    """{leg: validated parameter dict}; ``overrides`` maps 'KEY' (all legs) or 'LEG.KEY' to a value."""
-    raw = {leg: {"leg": leg} for leg in LEGS}
+def load(paths, overrides: dict | None = None, validate=validate, prefix: str = "leg_controller",
+         others=(), skip=frozenset(), legs=LEGS) -> dict:
+    """{leg: validated parameter dict}; ``overrides`` maps 'KEY' (all legs) or 'LEG.KEY' to a value.
+
+    Another controller with the same node interface (tegotae_controller) loads its files with its own
+    ``validate`` and node-name ``prefix``; sections of the ``others`` prefixes are left to them, and ``skip``
+    names '/**' keys that belong to another controller's table (as a ROS node ignores what it does not declare).
+    """
+    raw = {leg: {"leg": leg} for leg in legs}
+    known = {"**"} | {f"{p}_{leg}" for p in (prefix, *others) for leg in LEGS}
     for path in paths:
         sec = _sections(path)
-        unknown = set(sec) - {"**"} - {f"leg_controller_{leg}" for leg in LEGS}
+        unknown = set(sec) - known
         if unknown:
             raise ValueError(f"{path}: unknown section {sorted(unknown)[0]!r} "
-                             "(expected '/**' or leg_controller_HL/FL/HR/FR)")
-        for leg in LEGS:
-            raw[leg].update(sec.get("**", {}))
-            raw[leg].update(sec.get(f"leg_controller_{leg}", {}))
-    for key, value in (overrides or {}).items():
-        legs, k = (LEGS, key) if "." not in key else ((key.split(".", 1)[0],), key.split(".", 1)[1])
+                             f"(expected '/**' or {prefix}_HL/FL/HR/FR)")
         for leg in legs:
-            if leg not in raw:
+            raw[leg].update({k: v for k, v in sec.get("**", {}).items() if k not in skip})
+            raw[leg].update(sec.get(f"{prefix}_{leg}", {}))
+    for key, value in (overrides or {}).items():
+        targets, k = (legs, key) if "." not in key else ((key.split(".", 1)[0],), key.split(".", 1)[1])
+        for leg in targets:
+            if leg not in LEGS:
                 raise ValueError(f"--set {key}: unknown leg {leg!r}")
-            raw[leg][k] = value
+            if leg in raw:
+                raw[leg][k] = value
     where = ", ".join(paths) or "defaults"
-    out = {leg: validate(raw[leg], f"{where} [leg_controller_{leg}]") for leg in LEGS}
-    for leg in LEGS:
+    out = {leg: validate(raw[leg], f"{where} [{prefix}_{leg}]") for leg in legs}
+    for leg in legs:
         if out[leg]["leg"] != leg:
-            raise ValueError(f"{where}: section leg_controller_{leg} sets leg = {out[leg]['leg']!r}")
+            raise ValueError(f"{where}: section {prefix}_{leg} sets leg = {out[leg]['leg']!r}")
     return out

@@ -118,14 +118,21 @@ class LegController:
         p = self.p
         return StanceTrajectory(r_td, self.osc.phi_aep, p["L_str"], p["H"], p["a_td"], p["a_m"], p["a_d"], p["kappa"])
 
-    def take_over(self, stance: bool, phi: float, q_cmd, qd_cmd, f_n_lo: float = 0.0):
+    def take_over(self, stance: bool, phi: float, q_cmd, qd_cmd, f_n_lo: float = 0.0, phi_aep: float = math.nan):
         """Continue a leg another controller was driving (bumpless swap).
 
         stance / phi: the old controller's last phase state; q_cmd / qd_cmd: its last joint
         command, from which the commanded foot position and velocity are recovered (FK).
-        The trajectory resumes from there, over what is left of the current phase.
+        The trajectory resumes from there, over what is left of the current phase. phi_aep: where
+        the old controller's swing ended (its phase state says); another split (a Tegotae
+        controller's pi) is mapped by the fraction of the phase done.
         """
         p, osc = self.p, self.osc
+        if math.isfinite(phi_aep) and phi_aep != osc.phi_aep:
+            if stance:
+                phi = osc.phi_aep + (2 * math.pi - osc.phi_aep) * (phi - phi_aep) / max(2 * math.pi - phi_aep, 1e-9)
+            else:
+                phi = osc.phi_aep * phi / max(phi_aep, 1e-9)
         r = forward(q_cmd)
         eps = 1e-6
         r2 = forward([q + eps * qd for q, qd in zip(q_cmd, qd_cmd)])

@@ -40,14 +40,19 @@ MODULATION_TIMEOUT = 0.5       # wall s without the modulation of the previous p
 
 
 class LegControllerNode(LifecycleNode):
+    """The node around a leg-controller core. Another controller with the same interfaces (a core with
+    ``step``, ``update``, ``params``, ``take_over`` returning controller.Output) is this class with other
+    ``CORE``, ``PARAMETERS``, ``VALIDATE`` and ``NAME`` (tegotae_controller's node is)."""
+    CORE, PARAMETERS, VALIDATE, NAME = LegController, PARAMETERS, staticmethod(validate), "leg_controller"
+
     def __init__(self, leg: str | None = None, node_name: str | None = None, **kwargs):
         overrides = list(kwargs.pop("parameter_overrides", []))
         if leg is not None:
             overrides.append(Parameter("leg", value=leg))
-        super().__init__(node_name or (f"leg_controller_{leg}" if leg else "leg_controller"),
+        super().__init__(node_name or (f"{self.NAME}_{leg}" if leg else self.NAME),
                          parameter_overrides=overrides, **kwargs)
         default_sim_time(self)
-        start = declare(self, PARAMETERS, self._on_params)
+        start = declare(self, self.PARAMETERS, self._on_params)
         self.leg = interface.check_leg(start["leg"])
         self.controller: LegController | None = None     # exists while configured
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -60,8 +65,9 @@ class LegControllerNode(LifecycleNode):
         self.trigger_configure()
         if start["autostart"]:
             self.trigger_activate()
-        self.get_logger().info(f"{self.leg} leg controller ready (stance exit: {start['stance_exit']}, "
-                               f"{'active' if self.active else 'inactive: waiting to be activated'})")
+        self.get_logger().info(f"{self.leg} {self.NAME} ready ("
+                               + (f"stance exit: {start['stance_exit']}, " if "stance_exit" in start else "")
+                               + f"{'active' if self.active else 'inactive: waiting to be activated'})")
 
     @property
     def active(self) -> bool:
@@ -69,11 +75,11 @@ class LegControllerNode(LifecycleNode):
 
     def parameters(self) -> dict:
         """The parameters in force, as the ROS parameter store holds them."""
-        return {p.name: self.get_parameter(p.name).value for p in PARAMETERS}
+        return {p.name: self.get_parameter(p.name).value for p in self.PARAMETERS}
 
     # ---------------------------------------------------------------- lifecycle
     def on_configure(self, state) -> TransitionCallbackReturn:
-        self.controller = LegController(self.parameters())
+        self.controller = self.CORE(self.parameters())
         self.answerer = Answerer(CONTROL_PERIOD_NS, self.get_parameter("wait_for_modulation").value)
         self._theta, self._js_ns, self._f_n = None, None, 0.0
         self.omega_mod = self.chi_mod = 0.0
@@ -96,7 +102,10 @@ class LegControllerNode(LifecycleNode):
         if self._seen_cmd is not None and self._seen_phase is not None:
             ph = self._seen_phase
             q, qd = self._seen_cmd[1], self._seen_cmd[2]
-            self.controller.take_over(ph["stance"] > 0.5, ph["phi"], q, qd, ph["f_n_lo"])
+            # the phase state says where its own swing ends (phi_aep): the new core maps the phase by the
+            # fraction of the current swing or stance done, so a thesis and a Tegotae controller can swap
+            self.controller.take_over(ph["stance"] > 0.5, ph["phi"], q, qd, ph["f_n_lo"],
+                                      phi_aep=ph.get("phi_aep", math.nan))
             self.get_logger().info(f"taking over {self.leg} in {'stance' if ph['stance'] > 0.5 else 'swing'} "
                                    f"at phi = {ph['phi']:.3f}")
         self.answerer.take_over(self._js_ns, self._seen_cmd is not None and self._seen_cmd[0] == self._js_ns)
@@ -148,7 +157,7 @@ class LegControllerNode(LifecycleNode):
         if self.controller is not None:
             self.controller.update(changes)
         else:
-            validate({**self.parameters(), **changes}, self.get_name())
+            self.VALIDATE({**self.parameters(), **changes}, self.get_name())
 
     # ------------------------------------------------------------------- inputs
     def _on_leg_state(self, data: bytes):
@@ -204,7 +213,7 @@ class LegControllerNode(LifecycleNode):
             return
         if d.reset:
             self.get_logger().info("sim time went back (reset): restarting from the App. D state")
-            self.controller = LegController(self.controller.params)
+            self.controller = self.CORE(self.controller.params)
         o = self.controller.step(d.dt, self._theta, self._f_n, self.omega_mod, self.chi_mod)
         cmd = self._cmd_codec.encode(ns, interface.pack_command(o.q_hat, o.qd_hat, o.kp, o.kd))
         phase = self._phase_codec.encode(ns, interface.pack_phase_state(o))
@@ -232,13 +241,14 @@ def _leg_from_argv(argv) -> str | None:
     return None
 
 
-def main(args=None):
+def main(args=None, node_class=None):
+    node_class = node_class or LegControllerNode
     argv = sys.argv if args is None else args
     leg = _leg_from_argv(argv)
-    run(lambda: LegControllerNode(node_name=f"leg_controller_{leg}" if leg else None), "leg_controller", argv)
+    run(lambda: node_class(node_name=f"{node_class.NAME}_{leg}" if leg else None), node_class.NAME, argv)
 
 
-def main_container(args=None):
+def main_container(args=None, node_class=None):
     """`ros2 run leg_controller leg_controllers [LEG ...] --ros-args --params-file F`: several leg
     controllers in one process on one executor (composition by role, as a component container
     would hold them). Each is the same independent node, `leg_controller_<LEG>`, talking only over
@@ -247,12 +257,13 @@ def main_container(args=None):
 
     from quadruped_description.model import LEGS
 
+    node_class = node_class or LegControllerNode
     argv = sys.argv if args is None else args
 
     def nodes():
         legs = remove_ros_args(argv)[1:] or list(LEGS)     # after rclpy.init: the ROS arguments are valid
-        return [LegControllerNode(leg=interface.check_leg(leg)) for leg in legs]
-    run(nodes, "leg_controllers", argv)
+        return [node_class(leg=interface.check_leg(leg)) for leg in legs]
+    run(nodes, f"{node_class.NAME}s", argv)
 
 
 if __name__ == "__main__":

@@ -57,9 +57,9 @@ HIP_X = TRUNK_LENGTH / 2.0
 COM_X = TRUNK_LENGTH / 2.0 - TRUNK_COM_FROM_FRONT * TRUNK_LENGTH  # +0.023 m
 
 
-def hip_position(leg: str) -> tuple[float, float, float]:
+def hip_position(leg: str, hip_x: float = HIP_X) -> tuple[float, float, float]:
     """Hip joint position in the trunk's geometric frame."""
-    x = HIP_X if leg[0] == "F" else -HIP_X
+    x = hip_x if leg[0] == "F" else -hip_x
     y = HIP_WIDTH / 2.0 if leg[1] == "L" else -HIP_WIDTH / 2.0
     return (x, y, 0.0)
 
@@ -104,13 +104,13 @@ def _joint(name, parent, child, xyz, pitch, axis_y, lower, upper):
 BASE_LINK = "base_link"   # the trunk (REP-105's base_link)
 
 
-def leg_joints(leg: str):
+def leg_joints(leg: str, hip_x: float = HIP_X):
     """The leg's joints as the URDF defines them: (name, parent link, child link, origin xyz,
     origin pitch, axis y sign); the last is the fixed sensor mount (axis 0)."""
     l1, l2, l3 = LEG_LENGTHS
     return (
         # hip: thigh angle from straight down, positive forward = rotation about -y
-        (f"{leg}_hip", BASE_LINK, f"{leg}_thigh", hip_position(leg), 0.0, -1),
+        (f"{leg}_hip", BASE_LINK, f"{leg}_thigh", hip_position(leg, hip_x), 0.0, -1),
         # knee: shank relative to thigh is theta_2 - pi (forward-positive), so origin pitch pi, axis -y
         (f"{leg}_knee", f"{leg}_thigh", f"{leg}_shank", (0.0, 0.0, -l1), math.pi, -1),
         # ankle: foot relative to shank is pi - theta_3, so origin pitch pi, axis +y
@@ -119,10 +119,20 @@ def leg_joints(leg: str):
     )
 
 
-def urdf() -> str:
-    """The URDF of the model (Table 4.2)."""
-    ixx = 0.5 * TRUNK_MASS * TRUNK_RADIUS**2
-    iyy = TRUNK_MASS * (3 * TRUNK_RADIUS**2 + TRUNK_LENGTH**2) / 12.0
+# The model constants the thesis does not fix, which an ablation may vary (urdf(**overrides); quadruped
+# sweep's model.KEY): hip placement along the trunk, a factor on the trunk's inertia, the foot sphere.
+CHOICES = {"hip_x": HIP_X, "trunk_inertia_scale": 1.0, "sensor_radius": SENSOR_RADIUS, "sensor_mass": SENSOR_MASS}
+
+
+def urdf(**overrides) -> str:
+    """The URDF of the model (Table 4.2); ``overrides`` change the CHOICES (ablations only)."""
+    unknown = set(overrides) - set(CHOICES)
+    if unknown:
+        raise ValueError(f"model choices are {', '.join(CHOICES)}; not {', '.join(sorted(unknown))}")
+    choice = {**CHOICES, **overrides}
+    sensor_radius, sensor_mass = choice["sensor_radius"], choice["sensor_mass"]
+    ixx = 0.5 * TRUNK_MASS * TRUNK_RADIUS**2 * choice["trunk_inertia_scale"]
+    iyy = TRUNK_MASS * (3 * TRUNK_RADIUS**2 + TRUNK_LENGTH**2) / 12.0 * choice["trunk_inertia_scale"]
     cyl = f'<geometry><cylinder radius="{TRUNK_RADIUS}" length="{TRUNK_LENGTH}"/></geometry>'
     out = [
         '<?xml version="1.0"?>\n',
@@ -146,13 +156,13 @@ def urdf() -> str:
             length, width, height, mass = SEGMENTS[seg]
             out.append(_segment_link(f"{leg}_{seg}", length, width, height, mass, colour))
         for (name, parent, child, xyz, pitch, axis), (lower, upper) in zip(
-                leg_joints(leg)[:3], ((-math.pi, math.pi), (0.0, math.pi), (0.0, math.pi))):
+                leg_joints(leg, choice["hip_x"])[:3], ((-math.pi, math.pi), (0.0, math.pi), (0.0, math.pi))):
             out.append(_joint(name, parent, child, xyz, pitch, axis, lower, upper))
-        i = 2.0 / 5.0 * SENSOR_MASS * SENSOR_RADIUS**2
-        sphere = f'<geometry><sphere radius="{SENSOR_RADIUS}"/></geometry>'
+        i = 2.0 / 5.0 * sensor_mass * sensor_radius**2
+        sphere = f'<geometry><sphere radius="{sensor_radius}"/></geometry>'
         out.append(
             f'  <link name="{leg}_sensor">\n'
-            + _inertial(SENSOR_MASS, (0, 0, 0), i, i, i)
+            + _inertial(sensor_mass, (0, 0, 0), i, i, i)
             + f'    <visual>{sphere}<material name="sensor"/></visual>\n'
             + f"    <collision>{sphere}</collision>\n"
             + "  </link>\n"

@@ -31,6 +31,7 @@ class WorldConfig:
     friction: float = 1.0                 # Coulomb, not given in the thesis (docs/thesis.md, choices)
     body_height: float = 0.18             # H^ of App. D: foot sensor centre 0.18 m below the hips
     terrain: dict = field(default_factory=lambda: {"type": "flat"})
+    model: dict = field(default_factory=dict)   # model.CHOICES overrides (ablations; not a simulator parameter)
     gui: bool = False
 
     @property
@@ -69,7 +70,7 @@ class World:
         pb.setTimeStep(cfg.physics_step, physicsClientId=self.client)
         self.ground = build_terrain(self.client, cfg.terrain, cfg.friction)
         with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as f:
-            f.write(model.urdf())
+            f.write(model.urdf(**cfg.model))
             path = f.name
         try:
             self.robot = pb.loadURDF(path, flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=self.client)
@@ -135,7 +136,7 @@ class World:
         pb.resetBasePositionAndOrientation(self.robot, (0, 0, 1.0), (0, 0, 0, 1), physicsClientId=self.client)
         lowest = min(pb.getLinkState(self.robot, s, physicsClientId=self.client)[0][2] for s in self.sensor_index)
         ground_z = self.ground.height_at(0.0)
-        z = 1.0 - lowest + model.SENSOR_RADIUS + ground_z
+        z = 1.0 - lowest + self.config.model.get("sensor_radius", model.SENSOR_RADIUS) + ground_z
         pb.resetBasePositionAndOrientation(self.robot, (model.COM_X, 0, z), (0, 0, 0, 1),
                                            physicsClientId=self.client)
         pb.resetBaseVelocity(self.robot, (0, 0, 0), (0, 0, 0), physicsClientId=self.client)

@@ -26,7 +26,7 @@ from quadruped_description.model import LEGS
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_runtime.stamps import to_ns
 
-from .configuration import sim_file, sim_file_values
+from .configuration import CONTROLLERS, _import, controller_of, sim_file, sim_file_values
 from .series import series_from_bag
 
 def ros_value(v) -> str:
@@ -64,10 +64,17 @@ class GraphSpec:
             p.setdefault("realtime_factor", 0.0)
         return p
 
+    def controller(self, leg: str):
+        """The leg's controller (configuration.CONTROLLERS): its package, executables and node name prefix."""
+        return CONTROLLERS[controller_of(self.leg_params[leg])]
+
+    def leg_node(self, leg: str) -> str:
+        return f"{self.controller(leg).prefix}_{leg}"
+
     def leg_overrides(self, leg: str) -> dict:
         """The leg's parameters (its leg is the node's own); with coordination, the forelegs wait
         for its modulation (lock-step)."""
-        p = {k: v for k, v in self.leg_params[leg].items() if k != "leg"}
+        p = {k: v for k, v in self.leg_params[leg].items() if k not in ("leg", "controller")}
         if self.coordination and leg in FORELEGS:
             p["wait_for_modulation"] = True
         return p
@@ -86,7 +93,9 @@ class Graph:
     def _start(self, name, package, executable, args):
         self.log_dir.mkdir(parents=True, exist_ok=True)
         log = open(self.log_dir / f"{name}.log", "w")
-        p = subprocess.Popen(["ros2", "run", package, executable, "--ros-args", *args],
+        if "--ros-args" not in args:
+            args = ["--ros-args", *args]
+        p = subprocess.Popen(["ros2", "run", package, executable, *args],
                              stdout=log, stderr=subprocess.STDOUT, env=self.env, start_new_session=True)
         self.procs[name] = p
         with open(self.log_dir / "pids.txt", "a") as f:   # what this trial started, for the record
@@ -103,17 +112,21 @@ class Graph:
                                                                    "-p", "types:=" + ros_value(
             [f"{t}={ty}" for t, ty in expected_topics(s).items()])])
         if s.layout == "roles":
-            # one process, four nodes: per-node values through a parameter file, one section each
-            legs_file = self.log_dir / "leg_controllers.yaml"
-            legs_file.write_text(yaml.dump({f"leg_controller_{leg}": {"ros__parameters": {
-                "leg": leg, **s.leg_overrides(leg)}} for leg in LEGS}, Dumper=_PlainDumper))
-            self._start("leg_controllers", "leg_controller", "leg_controllers", ["--params-file", str(legs_file)])
+            # one process per controller kind, a node per leg: per-node values through a parameter file
+            for kind in dict.fromkeys(s.controller(leg) for leg in LEGS):
+                legs = [leg for leg in LEGS if s.controller(leg) == kind]
+                legs_file = self.log_dir / f"{kind.container}.yaml"
+                legs_file.write_text(yaml.dump({s.leg_node(leg): {"ros__parameters": {
+                    "leg": leg, **s.leg_overrides(leg)}} for leg in legs}, Dumper=_PlainDumper))
+                self._start(kind.container, kind.package, kind.container, legs + ["--ros-args", "--params-file",
+                                                                                   str(legs_file)])
         else:
             for leg in LEGS:
                 args = ["-p", f"leg:={leg}"]
                 for k, v in s.leg_overrides(leg).items():
                     args += ["-p", f"{k}:={ros_value(v)}"]
-                self._start(f"leg_controller_{leg}", "leg_controller", "leg_controller", args)
+                kind = s.controller(leg)
+                self._start(s.leg_node(leg), kind.package, kind.executable, args)
         if s.coordination:
             self._start("ascending_coordination", "coordination", "ascending_coordination", [])
         if s.foxglove is not None:
@@ -327,7 +340,6 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
     from quadruped_runtime.executor import make_executor
 
     from coordination.coordination_node import CoordinationNode
-    from leg_controller.leg_controller_node import LegControllerNode
     from quadruped_sim.simulator_node import Simulator
 
     from quadruped_recorder.recorder_node import Recorder
@@ -346,7 +358,7 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
                                                                 Parameter("skip_repeats", value=True), Parameter(
             "types", value=[f"{t}={ty}" for t, ty in expected_topics(spec).items()])]))
         for leg in LEGS:
-            nodes.append(LegControllerNode(leg=leg, context=ctx, parameter_overrides=[
+            nodes.append(_import(spec.controller(leg).node)(leg=leg, context=ctx, parameter_overrides=[
                 Parameter(k, value=v) for k, v in spec.leg_overrides(leg).items()]))
         if spec.coordination:
             nodes.append(CoordinationNode(context=ctx))

@@ -70,7 +70,7 @@ def cmd_trial(a):
             sets.append(f"sim.mode={a.mode}")
         if a.realtime_factor is not None:
             sets.append(f"sim.realtime_factor={a.realtime_factor}")
-        legs, sim_sets, config = resolve(a.pattern, a.config, sets)
+        legs, sim_sets, config = resolve(a.pattern, a.config, sets, a.controller)
     except (ValueError, FileNotFoundError) as e:
         print(f"quadruped trial: {e}", file=sys.stderr)
         return 2
@@ -282,7 +282,8 @@ def cmd_sweep(a):
     bad = [m for m in metrics if m not in METRICS]
     if bad:
         raise ValueError(f"--metrics {','.join(bad)}: choose from {', '.join(METRICS)}")
-    rows = run_sweep(axes, Path(a.out), a.pattern, a.duration, a.coordination, a.zip, a.jobs, a.dask, a.cache, metrics)
+    rows = run_sweep(axes, Path(a.out), a.pattern, a.duration, a.coordination, a.zip, a.jobs, a.dask, a.cache, metrics,
+                     controllers=a.controller or ())
     print(f"{len(rows)} trials: {Path(a.out).with_suffix('.csv')}, {Path(a.out).with_suffix('.png')}")
     return 0
 
@@ -330,6 +331,9 @@ def main(argv=None):
     t.add_argument("--config", action="append", help="extra leg-controller parameter file(s), applied last")
     t.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override: KEY (all legs), LEG.KEY (one leg) or sim.KEY (simulator)")
+    t.add_argument("--controller", action="append", metavar="NAME|LEG=NAME", default=None,
+                   help="leg controller: thesis (default) or tegotae, for every leg, or LEG=NAME for one leg "
+                        "(repeatable, applied in order: --controller tegotae --controller HL=thesis)")
     t.add_argument("--coordination", action="store_true", help="also run the ascending coordination node")
     t.add_argument("--foxglove", type=int, nargs="?", const=8765, default=None, metavar="PORT",
                    help="serve the running graph to the Foxglove app on ws://127.0.0.1:PORT (default 8765); pair "
@@ -360,7 +364,8 @@ def main(argv=None):
     bi.add_argument("bag")
     bi.set_defaults(fn=cmd_bag_info)
     e = sub.add_parser("experiment", help="reproduce a thesis figure or table (in-process runner, parallel)")
-    e.add_argument("name", help="fig5_4, table5_2, fig4_7, fig4_8, fig4_10, fig4_15")
+    from .experiments import EXPERIMENTS
+    e.add_argument("name", choices=list(EXPERIMENTS), metavar="NAME", help=", ".join(EXPERIMENTS))
     e.add_argument("--quick", action="store_true", help="coarse version (a few minutes)")
     e.add_argument("--out", default="results", help="where to write NAME.csv/.md/.png")
     e.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")
@@ -379,6 +384,8 @@ def main(argv=None):
     sp.add_argument("--duration", type=float, default=10.0, help="sim seconds per trial (default 10)")
     sp.add_argument("--pattern", default="ref", choices=sorted(PATTERNS))
     sp.add_argument("--coordination", action="store_true")
+    sp.add_argument("--controller", action="append", metavar="NAME|LEG=NAME", default=None,
+                    help="leg controller(s), as quadruped trial's (an axis: --set controller=thesis,tegotae)")
     sp.add_argument("--zip", action="store_true", help="take the axes side by side instead of crossing them")
     sp.add_argument("--metrics", default="gamma,beta_hind,roll_amplitude_rad", help="what the plot shows")
     sp.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")

@@ -89,31 +89,29 @@ def phase_at_liftoff(series, t_start: float) -> dict:
 
 
 # ------------------------------------------------------------------ helpers
-def _pool(jobs, fn, desc, workers):
-    from tqdm import tqdm
-    with ProcessPoolExecutor(max_workers=workers) as ex:
-        return list(tqdm(ex.map(fn, jobs), total=len(jobs), desc=desc, unit="trial"))
+def _trials(out: Path, name: str, axes, duration: float, workers: int, pattern: str = "ref",
+            coordination: bool = False, zipped: bool = False) -> list[dict]:
+    """The experiments' one code path: a `quadruped sweep` of the axes, cached in OUT/.cache/NAME.cache
+    (an experiment stopped half-way resumes; re-running one costs nothing)."""
+    from .sweep import run_sweep
+    return run_sweep(axes, out / ".cache" / name, pattern=pattern, duration=duration, coordination=coordination,
+                     zipped=zipped, workers=workers, plot=False)
 
 
-def _scan(make_job, grid, judge, desc, workers):
-    """For each key, the largest grid value below the first failure (the thesis's "maximum
-    supported"): every value up to it survived. Survival is not always monotonic in the
-    perturbation, so the whole grid is run (in parallel) rather than bisected."""
-    jobs = [(key, v) for key in make_job for v in grid]
-    results = _pool([make_job[k](v) for k, v in jobs], run_trial, desc, workers)
-    ok = {}
-    for (key, v), r in zip(jobs, results):
-        ok.setdefault(key, []).append((v, judge(r)))
-    best = {}
-    for key, pairs in ok.items():
-        last = 0.0
-        for v, good in sorted(pairs):
-            if not good:
-                break
-            last = v
-        best[key] = last
-        best[(key, "failed")] = [v for v, good in sorted(pairs) if not good]
-    return best
+def largest_below_first_failure(pairs) -> float:
+    """The thesis's "maximum supported": the largest value every value up to which succeeded (0 if the
+    smallest failed). Survival is not always monotonic in the perturbation, so the whole grid is run
+    rather than bisected, and push_survival / terrain_survival give the fuller picture."""
+    last = 0.0
+    for v, good in sorted(pairs):
+        if not good:
+            break
+        last = v
+    return last
+
+
+def _fmt(x, spec=".3f"):
+    return "-" if x is None else format(x, spec)
 
 
 def _write(out: Path, name: str, header, rows, md: str):
@@ -126,32 +124,33 @@ def _write(out: Path, name: str, header, rows, md: str):
     print(md)
 
 
+def _slug(name: str) -> str:
+    return name.replace(" + ", "_").replace(" ", "_")
+
+
 # ------------------------------------------------------------------ Fig 5.4
-class _PushJob:
-    def __init__(self, legs, timing, coordination):
-        self.legs, self.timing, self.coordination = legs, timing, coordination
-
-    def __call__(self, force):
-        return {"legs": self.legs, "duration": PUSH_AFTER + 1.0 + SETTLE + JUDGE, "coordination": self.coordination,
-                "push": {"leg": self.timing, "force": force, "after": PUSH_AFTER}}
+PUSH_CONTROLLERS = ("phase exit", "load exit", "load exit + coordination")
 
 
-def _walked(r):
-    return r["walk"]
+def push_controllers(phi_tr: dict) -> dict:
+    """Fig 5.4's three controllers as sweep axes (+ coordination): the phase-based stance exit with
+    phi_cnd = the phi_tr measured in the unperturbed walk (Sec 5.2.3), the load exit, the load exit with
+    the ascending coordination."""
+    phase = [("stance_exit", ["phase"])] + [(f"{leg}.phi_cnd", [float(phi_tr[leg])]) for leg in LEGS]
+    return {"phase exit": (phase, False), "load exit": ([], False), "load exit + coordination": ([], True)}
 
 
 def fig5_4(out: Path, quick: bool, workers: int):
-    # phi_cnd of the phase-based stance exit: the transition phase measured in the unperturbed walk
-    ref = legs_for()
-    base = run_trial({"legs": ref, "duration": 12.0, "phase_at_liftoff": True})
-    phi_tr = base["phi_tr"]
-    phase_legs = {leg: {**p, "stance_exit": "phase", "phi_cnd": phi_tr[leg]} for leg, p in ref.items()}
-    controllers = {"phase exit": (phase_legs, False), "load exit": (ref, False), "load exit + coordination": (ref, True)}
+    phi_tr = run_trial({"legs": legs_for(), "duration": 12.0, "phase_at_liftoff": True})["phi_tr"]
     res = 4.0 if quick else 2.0
-    grid = list(np.arange(res, 40.0 + 1e-9, res))
-    makers = {(cname, timing): _PushJob(legs, timing, coord)
-              for cname, (legs, coord) in controllers.items() for timing in LEGS}
-    table = _scan(makers, grid, _walked, "fig5_4 trials", workers)
+    forces = [float(f) for f in np.arange(res, 40.0 + 1e-9, res)]
+    table = {}
+    for cname, (extra, coord) in push_controllers(phi_tr).items():
+        trials = _trials(out, f"fig5_4_{_slug(cname)}", [("push.leg", list(LEGS)), ("push.force", forces)] + extra,
+                         PUSH_AFTER + 1.0 + SETTLE + JUDGE, workers, coordination=coord)
+        for leg in LEGS:
+            table[(cname, leg)] = largest_below_first_failure(
+                [(r["push.force"], bool(r["walk"])) for r in trials if r["push.leg"] == leg])
     thesis = {"phase exit": "3-6 N at every timing", "load exit": "HL ~2 N (Fig 5.8-5.9); FL, HR, FR high "
               "(> 3x the phase exit; 15 N at FR rejected, Fig 5.6)", "load exit + coordination": "HL up to 25 N; others unchanged"}
     md = ["# Fig 5.4: maximum lateral push supported (N, 0.1 s toward the left at the swing onset of each leg)\n",
@@ -159,10 +158,11 @@ def fig5_4(out: Path, quick: bool, workers: int):
           f"(gamma in [{WALK_BAND[0]}, {WALK_BAND[1]}], left/right roll extrema within 1.5x). Forces {res:g} to 40 N in steps of "
           f"{res:g} N; the value is the largest force below the first failure (0 = failed at {res:g} N). "
           f"phi_cnd = measured phi_tr: " + ", ".join(f"{k} {v:.2f}" for k, v in phi_tr.items())
-          + " rad (thesis: 4.42 hind, 4.38 fore).\n",
+          + " rad (thesis: 4.42 hind, 4.38 fore). The value depends on the grid where survival is not monotonic "
+          "in the force: `quadruped experiment push_survival` gives survival over 5 onsets.\n",
           "| controller | HL | FL | HR | FR | thesis |", "|---|---|---|---|---|---|"]
     rows = []
-    for cname in controllers:
+    for cname in PUSH_CONTROLLERS:
         vals = [table[(cname, t)] for t in LEGS]
         rows.append([cname] + vals)
         md.append(f"| {cname} | " + " | ".join(f"{v:.1f}" for v in vals) + f" | {thesis[cname]} |")
@@ -198,42 +198,40 @@ TERRAINS = {  # name: (terrain type, key, upper bound, unit, trial duration, the
     "Up slope": ("slope", "angle_deg", 20.0, "deg", 12.0, 10, 10, 8, 8),
     "Down slope": ("slope", "angle_deg", -20.0, "deg", 12.0, -6, -12, -9, -10),
 }
+CONDITIONS = (("REF", False), ("REF", True), ("LNG", False), ("LNG", True))    # pattern, coordination
 
 
-class _TerrainJob:
-    def __init__(self, legs, ttype, key, duration, coordination, sign):
-        self.legs, self.ttype, self.key, self.duration, self.coordination, self.sign = \
-            legs, ttype, key, duration, coordination, sign
-
-    def __call__(self, magnitude):
-        return {"legs": self.legs, "duration": self.duration, "coordination": self.coordination,
-                "terrain": {"type": self.ttype, self.key: self.sign * magnitude}}
-
-
-def _upright(r):
-    return not r["fell"]
+def _terrain_axes(name: str, n: int, onsets=None):
+    """Sweep axes of one Table 5.2 terrain: its type, n magnitudes up to its bound, and optionally where
+    it is met (``at_time`` of the single-leg steps, ``start_x`` of the lateral step and the slopes)."""
+    ttype, key, top, *_ = TERRAINS[name]
+    magnitudes = [float(v) for v in np.linspace(top / n, top, n)]
+    axes = [("terrain.type", [ttype]), (f"terrain.{key}", magnitudes)]
+    if onsets is not None:
+        single = ttype in ("fore_step", "hind_step")
+        axes.append((f"terrain.{'at_time' if single else 'start_x'}", onsets[single]))
+    return axes
 
 
 def table5_2(out: Path, quick: bool, workers: int):
-    patterns = {"REF": legs_for("ref"), "LNG": legs_for("lng")}
+    n = 8 if quick else 20
     table = {}
     for name, (ttype, key, top, unit, dur, *_t) in TERRAINS.items():
-        sign = -1.0 if top < 0 else 1.0
-        n = 8 if quick else 20
-        grid = list(np.linspace(abs(top) / n, abs(top), n))
-        makers = {(name, pname, coord): _TerrainJob(legs, ttype, key, dur, coord, sign)
-                  for pname, legs in patterns.items() for coord in (False, True)}
-        table.update(_scan(makers, grid, _upright, f"table5_2 {name}", workers))
+        for pname, coord in CONDITIONS:
+            trials = _trials(out, f"table5_2_{_slug(name)}_{pname}_{int(coord)}", _terrain_axes(name, n), dur, workers,
+                             pattern=pname.lower(), coordination=coord)
+            table[(name, pname, coord)] = largest_below_first_failure(
+                [(abs(r[f"terrain.{key}"]), not r["fell"]) for r in trials])
     md = ["# Table 5.2: maximum step height / slope handled without falling (ours / thesis)\n",
           "Largest value of an even grid (8 values up to 40 mm / 20 deg with --quick, 20 without) below the first "
           "fall. Steps met once appear at t = 5 s just ahead of the right hind / fore foot; the lateral step and "
-          "slopes start 0.6 m ahead.\n",
+          "slopes start 0.6 m ahead. `quadruped experiment terrain_survival` meets each at 5 places in the cycle.\n",
           "| terrain | REF without | REF with | LNG without | LNG with |", "|---|---|---|---|---|"]
     rows = []
     for name, (ttype, key, top, unit, dur, *thesis) in TERRAINS.items():
         sign = -1.0 if top < 0 else 1.0
         scale = 1000.0 if unit == "mm" else 1.0
-        vals = [sign * table[(name, p, c)] * scale for p in ("REF", "LNG") for c in (False, True)]
+        vals = [sign * table[(name, p, c)] * scale for p, c in CONDITIONS]
         rows.append([name, unit] + vals + thesis)
         md.append(f"| {name} ({unit}) | " + " | ".join(f"{v:.1f} / {t}" for v, t in zip(vals, thesis)) + " |")
     _write(out, "table5_2", ["terrain", "unit", "REF_without", "REF_with", "LNG_without", "LNG_with",
@@ -245,24 +243,81 @@ def table5_2(out: Path, quick: bool, workers: int):
     return table
 
 
+def terrain_survival(out: Path, quick: bool, workers: int):
+    """Table 5.2 without the luck of where the obstacle is met: each step / slope at 5 places spread over
+    one cycle (the single-leg steps appear at 5.00, 5.08, ... 5.32 s, i.e. at 5 phases of the 0.39 s REF
+    cycle; the lateral step and the slopes start at 0.600, 0.615, ... 0.660 m, over one 0.073 m REF stride),
+    and the fraction that did not fall."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = 5 if quick else 10
+    onsets = {True: [round(5.0 + 0.08 * k, 2) for k in range(5)], False: [round(0.6 + 0.015 * k, 3) for k in range(5)]}
+    rows, curves = [], {}
+    for name, (ttype, key, top, unit, dur, *thesis) in TERRAINS.items():
+        scale = 1000.0 if unit == "mm" else 1.0
+        axes = _terrain_axes(name, n, onsets)
+        for (pname, coord), th in zip(CONDITIONS, thesis):
+            trials = _trials(out, f"terrain_{_slug(name)}_{pname}_{int(coord)}", axes, dur + 0.4, workers,
+                             pattern=pname.lower(), coordination=coord)
+            pts = []
+            for m in axes[1][1]:
+                ok = [not r["fell"] for r in trials if r[f"terrain.{key}"] == m]
+                pts.append((abs(m) * scale, sum(ok) / len(ok)))
+            curves[(name, pname, coord)] = (pts, th)
+            every = largest_below_first_failure([(m, frac == 1.0) for m, frac in pts])
+            half = next((m for m, frac in pts if frac < 0.5), None)
+            rows.append([name, unit, f"{pname} {'with' if coord else 'without'}", every, half, th])
+    fig, axs = plt.subplots(1, len(TERRAINS), figsize=(16, 3.4))
+    for ax, name in zip(axs, TERRAINS):
+        for pname, coord in CONDITIONS:
+            pts, th = curves[(name, pname, coord)]
+            m, frac = zip(*pts)
+            ax.plot(m, frac, "o-", ms=3, label=f"{pname} {'with' if coord else 'without'}")
+            ax.axvline(abs(th), ls=":", color=ax.lines[-1].get_color(), lw=1)
+        ax.set_title(name, fontsize=9)
+        ax.set_xlabel(TERRAINS[name][3])
+        ax.grid(alpha=0.3)
+    axs[0].set_ylabel("did not fall (of 5 places)")
+    axs[0].legend(fontsize=7)
+    fig.suptitle("Uneven terrain (Table 5.2) met at 5 places in the cycle (dotted: the thesis's values)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out / "terrain_survival.png", dpi=110)
+    plt.close(fig)
+    md = ["# Table 5.2 as survival over 5 places in the cycle\n", (terrain_survival.__doc__ or "").split("\n\n")[0]
+          .replace("\n    ", " ").strip() + f" {n} magnitudes per terrain.\n",
+          "| terrain | condition | largest survived at all 5 places, and all below (ours) | first survived at fewer than "
+          "half | thesis |", "|---|---|---|---|---|"]
+    md += [f"| {r[0]} ({r[1]}) | {r[2]} | {r[3]:g} | {'-' if r[4] is None else format(r[4], 'g')} | {r[5]} |" for r in rows]
+    _write(out, "terrain_survival", ["terrain", "unit", "condition", "max_all_places", "below_half", "thesis"],
+           rows, "\n".join(md) + "\n")
+    return rows
+
+
 # ------------------------------------------------------------------ Chapter 4 sweeps
-def _sweep(name, values, make_legs, xlabel, out, workers, thesis_note, duration=20.0):
-    jobs = [{"legs": make_legs(v), "duration": duration} for v in values]
-    res = _pool(jobs, run_trial, name, workers)
-    md = [f"# {name}\n", thesis_note + "\n", f"| {xlabel} | fell | T_tot (s) | gamma | beta HL | beta FL | "
-          "Theta (rad) | I_r | speed (m/s) |", "|---|---|---|---|---|---|---|---|---|"]
+def _sweep(name, values, make_sets, xlabel, out, workers, thesis_note, duration=20.0, thesis=None):
+    """A Chapter 4 curve: one trial per value, the leg settings ``make_sets(value)`` (zipped axes)."""
+    sets = [make_sets(v) for v in values]
+    axes = [(k, [s[k] for s in sets]) for k in sets[0]]
+    table = _trials(out, name, axes, duration, workers, zipped=True)
+    head = f"| {xlabel} | fell | T_tot (s) | gamma | beta HL | beta FL | Theta (rad) | I_r | speed (m/s) |"
+    if thesis:
+        head += " thesis |"
+    md = [f"# {name}\n", thesis_note + "\n", head, "|---" * (head.count("|") - 1) + "|"]
     rows = []
-    for v, r in zip(values, res):
-        rows.append([v, r["fell"], r["T_tot_s"], r["gamma"], r["beta"]["HL"], r["beta"]["FL"],
+    for v, r in zip(values, table):
+        rows.append([v, r["fell"], r["T_tot_s"], r["gamma"], r["beta_HL"], r["beta_FL"],
                      r["roll_amplitude_rad"], r["regularity_index"], r["speed_mps"]])
-        md.append(f"| {v} | {r['fell']} | " + " | ".join(f"{x:.3f}" for x in rows[-1][2:]) + " |")
+        md.append(f"| {v} | {r['fell']} | " + " | ".join(_fmt(x) for x in rows[-1][2:]) + " |"
+                  + (f" {thesis(v)} |" if thesis else ""))
     _write(out, name, [xlabel, "fell", "T_tot_s", "gamma", "beta_HL", "beta_FL", "Theta_rad", "I_r", "speed_mps"],
            rows, "\n".join(md) + "\n")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, 4, figsize=(13, 3.2))
-    arr = np.array([[r[0]] + [float(x) for x in r[2:]] for r in rows])
+    arr = np.array([[r[0]] + [math.nan if x is None else float(x) for x in r[2:]] for r in rows])
     for ax, col, lab in zip(axes, (2, 3, 5, 7), ("gamma", "duty ratio beta (HL, FL)", "roll amplitude Theta (rad)",
                                                    "speed (m/s)")):
         ax.plot(arr[:, 0], arr[:, col], "o-", label="HL" if col == 3 else None)
@@ -281,22 +336,22 @@ def _sweep(name, values, make_legs, xlabel, out, workers, thesis_note, duration=
 
 def fig4_7(out, quick, workers):
     vals = [0.0, 0.005, 0.01, 0.015, 0.02] if quick else [0.0, 0.0025, 0.005, 0.0075, 0.01, 0.0125, 0.015, 0.02, 0.025]
-    return _sweep("fig4_7", vals, lambda v: legs_for(sets={"FL.dy_aep": v, "FR.dy_aep": v}), "dy_AEP fore (m)", out,
+    return _sweep("fig4_7", vals, lambda v: {"FL.dy_aep": v, "FR.dy_aep": v}, "dy_AEP fore (m)", out,
                   workers, "Thesis (Fig 4.7, dy_AEP hind = 0): gamma rises with dy_AEP fore while Theta is small, "
                   "then falls; Theta grows; Table 4.3 point (0.01 m): gamma = 0.216.")
 
 
 def fig4_8(out, quick, workers):
     vals = [0.5, 1.0, 1.5, 2.0] if quick else [0.4, 0.6, 0.8, 1.0, 1.2, 1.4, 1.6, 1.8, 2.0]
-    return _sweep("fig4_8", vals, lambda v: legs_for(sets={"c": v}), "c (knee/ankle stance)", out, workers,
+    return _sweep("fig4_8", vals, lambda v: {"c": v}, "c (knee/ankle stance)", out, workers,
                   "Thesis (Fig 4.8): beta falls as c rises; Theta rises; gamma falls toward a pace.")
 
 
 def fig4_10(out, quick, workers):
     vals = [0.10, 0.15, 0.25, 0.35] if quick else [0.10, 0.125, 0.15, 0.20, 0.25, 0.30, 0.35]
-    return _sweep("fig4_10", vals, lambda v: legs_for(sets={"T_sw": v}), "T_sw (s)", out, workers,
+    return _sweep("fig4_10", vals, lambda v: {"T_sw": v}, "T_sw (s)", out, workers,
                   "Thesis (Fig 4.10): T_tot from 0.30 s (T_sw 0.10) to 0.88 s (T_sw 0.35) with dy_AEP and gain "
-                  "adjustments (Fig 4.11), Theta ~ T_tot^2. Here without the adjustments.")
+                  "adjustments (Fig 4.11), Theta ~ T_tot^2. Here without the adjustments (fig4_10_adjusted has them).")
 
 
 # Fig 4.11's adjustments, derived from the text the way config/lng.yaml is: the cyclic period the thesis
@@ -309,26 +364,140 @@ def fig4_10(out, quick, workers):
 THESIS_PERIOD = ((0.10, 0.30), (0.15, 0.408), (0.25, 0.63), (0.35, 0.88))
 
 
-def fig4_11_adjustments(T_sw: float) -> dict:
-    T = float(np.interp(T_sw, [a for a, _ in THESIS_PERIOD], [b for _, b in THESIS_PERIOD]))
+def thesis_period(T_sw: float) -> float:
+    return float(np.interp(T_sw, [a for a, _ in THESIS_PERIOD], [b for _, b in THESIS_PERIOD]))
+
+
+def period_adjustments(T: float) -> dict:
+    """Fig 4.11: the settings that keep a walk of cyclic period T (s): c = 1.1 (0.408/T)^2, dy_AEP fore 0.01 T/0.40."""
     dy = 0.01 * T / 0.40
     return {"c": 1.1 * (0.408 / T) ** 2, "FL.dy_aep": dy, "FR.dy_aep": dy}
 
 
+def fig4_11_adjustments(T_sw: float) -> dict:
+    return period_adjustments(thesis_period(T_sw))
+
+
 def fig4_10_adjusted(out, quick, workers):
     vals = [0.10, 0.15, 0.25, 0.35] if quick else [0.10, 0.125, 0.15, 0.20, 0.25, 0.30, 0.35]
-    return _sweep("fig4_10_adjusted", vals, lambda v: legs_for(sets={"T_sw": v, **fig4_11_adjustments(v)}),
+    return _sweep("fig4_10_adjusted", vals, lambda v: {"T_sw": v, **fig4_11_adjustments(v)},
                   "T_sw (s)", out, workers,
                   "Thesis (Fig 4.10): T_tot from 0.30 s (T_sw 0.10) to 0.88 s (T_sw 0.35), a walk with gamma ~ 0.20 "
                   "and beta 0.65-0.70, with the Fig 4.11 adjustments. Here with those adjustments derived from "
-                  "the text (c = 1.1 (0.408/T_tot)^2, dy_AEP fore = 0.01 m T_tot/0.40 s, T_tot the thesis's).")
+                  "the text (c = 1.1 (0.408/T_tot)^2, dy_AEP fore = 0.01 m T_tot/0.40 s, T_tot the thesis's).",
+                  thesis=lambda v: f"T_tot {thesis_period(v):.3f} s, a walk")
 
 
 def fig4_15(out, quick, workers):
     vals = [0.55, 0.65, 0.75] if quick else [0.50, 0.55, 0.60, 0.65, 0.70, 0.75]
-    return _sweep("fig4_15", vals, lambda v: legs_for(sets={"beta": v}), "beta^", out, workers,
+    return _sweep("fig4_15", vals, lambda v: {"beta": v}, "beta^", out, workers,
                   "Thesis (Fig 4.15, T_sw 0.15 s): speed rises as beta^ falls, up to ~0.5 m/s at beta^ 0.50 with "
-                  "adjustments (0.08-0.72 m/s over all T_sw). Here without the adjustments.")
+                  "adjustments (0.08-0.72 m/s over all T_sw). Here without the adjustments (fig4_15_adjusted has them).")
+
+
+# Fig 4.14's adjustments, derived from the text: "Decreasing dy_AEP^F and increasing the gains, as beta^ is
+# reduced" (Sec 4.6.2), with c_spd multiplying Fig 4.11's c_per. The text gives no numbers; lowering beta^
+# shortens the cyclic period (Fig 4.12(a)), so we apply Fig 4.11's own rules (gains ~ 1/T^2, dy_AEP^F ~ T)
+# to that shortening: with r(beta^) = T_tot(beta^) / T_tot(0.75) measured on the Table 4.3 walk (T_sw 0.15 s,
+# no adjustment), c_spd = 1 / r^2 and dy_AEP^F x r. Both go the way the text says; at beta^ 0.75 nothing moves.
+def fig4_15_adjusted(out, quick, workers):
+    betas = [0.50, 0.60, 0.70, 0.75] if quick else [0.50, 0.55, 0.60, 0.65, 0.70, 0.75]
+    swings = [0.15, 0.25, 0.35]
+    base = _trials(out, "fig4_15_periods", [("beta", betas)], 20.0, workers)
+    period = {b: r["T_tot_s"] for b, r in zip(betas, base)}
+    ratio = {b: period[b] / period[0.75] for b in betas}
+    points = [(s, b) for s in swings for b in betas]
+
+    def settings(s, b):
+        adj = period_adjustments(thesis_period(s) * ratio[b])
+        return {"T_sw": s, "beta": b, **adj}
+
+    sets = [settings(s, b) for s, b in points]
+    table = _trials(out, "fig4_15_adjusted", [(k, [x[k] for x in sets]) for k in sets[0]], 20.0, workers, zipped=True)
+    md = ["# fig4_15_adjusted\n",
+          "Thesis (Sec 4.6.2, Fig 4.14-4.15): with the adjustments, stable walking for beta^ in [0.50, 0.75] at every "
+          "T_sw of Sec 4.6.1, speeds 0.08-0.72 m/s. Here: Fig 4.11's adjustments for the thesis's period at T_sw "
+          "(as fig4_10_adjusted), times Fig 4.14's, derived from the text: r = T_tot(beta^)/T_tot(0.75) measured on the "
+          "Table 4.3 walk (" + ", ".join(f"{b:g}: {ratio[b]:.3f}" for b in betas) + "), c_spd = 1/r^2, dy_AEP^F x r.\n",
+          "| T_sw (s) | beta^ | c | dy_AEP fore (m) | fell | walk | T_tot (s) | gamma | beta HL | beta FL | I_r | speed (m/s) |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    rows = []
+    for (s, b), x, r in zip(points, sets, table):
+        rows.append([s, b, x["c"], x["FL.dy_aep"], r["fell"], r["walk"], r["T_tot_s"], r["gamma"], r["beta_HL"],
+                     r["beta_FL"], r["regularity_index"], r["speed_mps"]])
+        md.append(f"| {s:g} | {b:g} | {x['c']:.3f} | {x['FL.dy_aep']:.4f} | {r['fell']} | {r['walk']} | "
+                  + " | ".join(_fmt(v) for v in rows[-1][6:]) + " |")
+    walks = [r for r in rows if r[5]]
+    if walks:
+        md.append(f"\nWalks: {len(walks)} of {len(rows)}; speed {min(r[11] for r in walks):.3f}-"
+                  f"{max(r[11] for r in walks):.3f} m/s (thesis 0.08-0.72).")
+    _write(out, "fig4_15_adjusted", ["T_sw", "beta", "c", "dy_aep_fore", "fell", "walk", "T_tot_s", "gamma", "beta_HL",
+                                     "beta_FL", "I_r", "speed_mps"], rows, "\n".join(md) + "\n")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axs = plt.subplots(1, 3, figsize=(12, 3.3))
+    for s in swings:
+        sel = [r for r in rows if r[0] == s]
+        for ax, col, lab in zip(axs, (11, 7, 10), ("speed (m/s)", "gamma", "I_r")):
+            line, = ax.plot([r[1] for r in sel], [math.nan if r[col] is None else r[col] for r in sel], "o-",
+                            label=f"T_sw {s:g} s")
+            ax.plot([r[1] for r in sel if not r[5]], [0.03 + 0.04 * swings.index(s)] * sum(not r[5] for r in sel), "x",
+                    color=line.get_color(), ms=8, transform=ax.get_xaxis_transform())     # along the bottom
+            ax.set_xlabel("beta^")
+            ax.set_ylabel(lab)
+            ax.grid(alpha=0.3)
+    axs[0].legend(fontsize=8)
+    axs[1].axhspan(*WALK_BAND, color="g", alpha=0.08)
+    fig.suptitle("Fig 4.15 with the Fig 4.14 adjustments (x along the bottom: not a walk at that beta^)")
+    fig.tight_layout()
+    fig.savefig(out / "fig4_15_adjusted.png", dpi=110)
+    plt.close(fig)
+    return rows
+
+
+# ------------------------------------------------------------------ ablation of the model's open choices
+ABLATION = {   # choice: (sweep key, values (ours marked in OURS), unit)
+    "friction": ("sim.friction", (0.6, 1.0, 1.4), ""),
+    "contact damping": ("sim.contact_damping", (1000.0, 2000.0, 4000.0), "N s/m"),
+    "contact stiffness": ("sim.contact_stiffness", (15000.0, 30000.0, 60000.0), "N/m"),
+    "torque limit": ("sim.torque_limit", (10.0, 20.0, 40.0), "N m"),
+    "hip placement from the trunk's centre": ("model.hip_x", (0.085, 0.10, 0.115), "m"),
+    "trunk inertia (factor)": ("model.trunk_inertia_scale", (0.5, 1.0, 2.0, 4.0), ""),
+    "foot sphere radius": ("model.sensor_radius", (0.010, 0.015, 0.020), "m"),
+    "foot sphere mass": ("model.sensor_mass", (0.025, 0.05, 0.10), "kg"),
+}
+OURS = {"sim.friction": 1.0, "sim.contact_damping": 2000.0, "sim.contact_stiffness": 30000.0, "sim.torque_limit": 20.0,
+        "model.hip_x": 0.115, "model.trunk_inertia_scale": 1.0, "model.sensor_radius": 0.015, "model.sensor_mass": 0.05}
+
+
+def ablation(out: Path, quick: bool, workers: int):
+    """Sec 4.5's REF walk (Table 4.3 unchanged, 20 s) under each model choice the thesis does not fix, each
+    at c = 0.75, 1.0, 1.25: beta, gamma, Theta at c = 1 and the sign of dTheta/dc (thesis: beta 0.686, Theta
+    rises with c, Fig 4.8)."""
+    cs = [0.75, 1.0, 1.25]
+    md = ["# Ablation over the model choices the thesis does not fix (REF, Table 4.3 unchanged, 20 s)\n",
+          "`quadruped experiment ablation`: for each choice, `quadruped sweep --set KEY=... --set c=0.75,1.0,1.25`; "
+          "beta, gamma, Theta at c = 1 (steady state from 3 s), Theta at c = 0.75 -> 1.25 for the sign of dTheta/dc. "
+          "Thesis: beta 0.686, gamma 0.216; Theta rises with c (Fig 4.8). Raw rows: results/ablation.csv.\n",
+          "| choice | value | beta hind / fore | gamma | Theta (rad) | Theta, c 0.75 -> 1.25 | dTheta/dc |",
+          "|---|---|---|---|---|---|---|"]
+    rows = []
+    for name, (key, values, unit) in ABLATION.items():
+        trials = _trials(out, f"ablation_{key}", [(key, list(values)), ("c", cs)], 20.0, workers)
+        for v in values:
+            at = {r["c"]: r for r in trials if r[key] == v}
+            r, lo, hi = at[1.0], at[0.75], at[1.25]
+            th = [x["roll_amplitude_rad"] for x in (lo, hi)]
+            sign = "-" if None in th else ("+" if th[1] > th[0] else "−")
+            label = f"{v:g}{' ' + unit if unit else ''}" + (" (ours)" if OURS[key] == v else "")
+            rows.append([name, key, v, r["fell"], r["beta_hind"], r["beta_fore"], r["gamma"], r["roll_amplitude_rad"],
+                         th[0], th[1], sign])
+            md.append(f"| {name} | {label} | {_fmt(r['beta_hind'])} / {_fmt(r['beta_fore'])} | {_fmt(r['gamma'])} | "
+                      f"{_fmt(r['roll_amplitude_rad'], '.4f')} | {_fmt(th[0], '.4f')} -> {_fmt(th[1], '.4f')} | {sign} |")
+    _write(out, "ablation", ["choice", "key", "value", "fell", "beta_hind", "beta_fore", "gamma", "Theta_rad",
+                             "Theta_c0.75", "Theta_c1.25", "dTheta_dc"], rows, "\n".join(md) + "\n")
+    return rows
 
 
 # ------------------------------------------------------------------ frozen controllers (not in the thesis)
@@ -381,7 +550,6 @@ def freeze(out: Path, quick: bool, workers: int):
 
 
 # ------------------------------------------------------------------ push survival (Fig 5.4 without the grid's luck)
-PUSH_CONTROLLERS = ("phase exit", "load exit", "load exit + coordination")
 PUSH_THESIS = {"phase exit": {leg: 4.5 for leg in LEGS},                   # "3-6 N at every timing"
                "load exit": {"HL": 2.0}, "load exit + coordination": {"HL": 25.0}}
 
@@ -390,7 +558,7 @@ def push_survival(out: Path, quick: bool, workers: int):
     """Fig 5.4 as survival curves: for each force, pushes at the 1st to 5th swing onset of the timing leg
     after 5 s (each starts from another state of the cycle), and the fraction that survived (Sec 5.2.3:
     no fall, the walk persists); runs on quadruped sweep (cached in OUT/.cache)."""
-    from .sweep import parse_axis, run_sweep
+    from .sweep import parse_axis
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -398,15 +566,10 @@ def push_survival(out: Path, quick: bool, workers: int):
     forces = parse_axis("push.force=4:24:4" if quick else "push.force=2:30:2")
     cycles = ("push.cycle", [1, 2, 3, 4, 5])
     phi_tr = run_trial({"legs": legs_for(), "duration": 20.0, "phase_at_liftoff": True})["phi_tr"]   # as fig5_4
-    controllers = {"phase exit": ([("stance_exit", ["phase"])] + [(f"{leg}.phi_cnd", [phi_tr[leg]]) for leg in LEGS],
-                                  False),
-                   "load exit": ([], False), "load exit + coordination": ([], True)}
     rows, curves = [], {}
-    for name, (extra, coord) in controllers.items():
-        slug = name.replace(" + ", "_").replace(" ", "_")
-        table = run_sweep([("push.leg", list(LEGS)), forces, cycles] + extra, out / ".cache" / f"push_{slug}",
-                          duration=14.0, coordination=coord, workers=workers, plot=False,
-                          cache_dir=out / ".cache" / f"push_{slug}.cache")
+    for name, (extra, coord) in push_controllers(phi_tr).items():
+        table = _trials(out, f"push_{_slug(name)}", [("push.leg", list(LEGS)), forces, cycles] + extra, 14.0, workers,
+                        coordination=coord)
         for leg in LEGS:
             pts = []
             for f in forces[1]:
@@ -414,11 +577,7 @@ def push_survival(out: Path, quick: bool, workers: int):
                 pts.append((f, sum(ok) / len(ok)))
             curves[(name, leg)] = pts
             every = [f for f, frac in pts if frac == 1.0]
-            last_all = 0.0
-            for f, frac in pts:                       # the largest force survived at every onset, and below it
-                if frac < 1.0:
-                    break
-                last_all = f
+            last_all = largest_below_first_failure([(f, frac == 1.0) for f, frac in pts])
             half = next((f for f, frac in pts if frac < 0.5), None)
             rows.append([name, leg, last_all, max(every) if every else 0.0, half])
     fig, axs = plt.subplots(1, 4, figsize=(14, 3.4), sharey=True)
@@ -450,8 +609,9 @@ def push_survival(out: Path, quick: bool, workers: int):
     return rows
 
 
-EXPERIMENTS = {"fig4_10_adjusted": fig4_10_adjusted, "push_survival": push_survival, "freeze": freeze, "fig5_4": fig5_4, "table5_2": table5_2, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10,
-               "fig4_15": fig4_15}
+EXPERIMENTS = {"fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10, "fig4_10_adjusted": fig4_10_adjusted,
+               "fig4_15": fig4_15, "fig4_15_adjusted": fig4_15_adjusted, "fig5_4": fig5_4, "push_survival": push_survival,
+               "table5_2": table5_2, "terrain_survival": terrain_survival, "ablation": ablation, "freeze": freeze}
 
 
 def run(name: str, out: Path, quick: bool = False, workers: int | None = None):

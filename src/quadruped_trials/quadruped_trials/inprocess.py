@@ -16,9 +16,9 @@ from quadruped_description.model import LEGS
 from quadruped_runtime.lockstep import Action, Answerer, Stepper
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_sim.world import World, WorldConfig
-from leg_controller.controller import LegController
 from leg_controller.gait_metrics import fallen
 
+from .configuration import make_core
 from .series import Series
 
 
@@ -42,7 +42,7 @@ def run(leg_params: dict, world_config: WorldConfig | None = None, duration: flo
     """
     world = World(world_config or WorldConfig())
     try:
-        ctrls = [LegController(leg_params[leg]) for leg in LEGS]
+        ctrls = [make_core(leg_params[leg]) for leg in LEGS]
         h_ns = round(world.config.control_period * 1e9)
         n = round(duration / world.config.control_period)
         stepper = Stepper(LEGS, LEGS)

@@ -5,7 +5,8 @@ Axes (``--set``, repeatable):
 * ``KEY=V1,V2,...`` or ``KEY=START:STOP:STEP`` (STOP included when the steps land on it);
 * ``KEY`` is a leg-controller parameter for every leg (``c``), for one leg (``FL.dy_aep``), a
   simulator model value (``sim.friction``, ``sim.torque_limit``, ``sim.contact_stiffness``,
-  ``sim.contact_damping``, ``sim.body_height``), a push setting (``push.leg``, ``push.force``,
+  ``sim.contact_damping``, ``sim.body_height``), a model constant the thesis does not fix
+  (``model.hip_x``, ``model.trunk_inertia_scale``, ``model.sensor_radius``, ``model.sensor_mass``), a push setting (``push.leg``, ``push.force``,
   ``push.cycle``, ``push.after``, ``push.duration``) or a terrain setting (``terrain.type``,
   ``terrain.height``, ``terrain.angle_deg``, ...);
 * axes are crossed (every combination) or, with ``--zip``, taken side by side.
@@ -28,12 +29,12 @@ from pathlib import Path
 
 import yaml
 
-from quadruped_description.model import LEGS
+from quadruped_description.model import CHOICES, LEGS
 
 SIM_KEYS = ("friction", "torque_limit", "contact_stiffness", "contact_damping", "body_height")
 PUSH_KEYS = ("leg", "force", "cycle", "after", "duration")
 METRICS = ("fell", "walk", "T_tot_s", "gamma", "beta_hind", "beta_fore", "roll_amplitude_rad", "regularity_index",
-           "speed_mps")
+           "speed_mps") + tuple(f"beta_{leg}" for leg in LEGS) + ("pushed_at",)
 
 
 def parse_axis(item: str):
@@ -70,19 +71,28 @@ def grid(axes, zipped: bool = False) -> list[dict]:
     return [dict(zip(keys, c)) for c in combos]
 
 
-def trial_config(point: dict, pattern: str = "ref", duration: float = 10.0, coordination: bool = False) -> dict:
-    """The full, validated configuration of one trial of the grid: what its cache key is made of."""
+def trial_config(point: dict, pattern: str = "ref", duration: float = 10.0, coordination: bool = False,
+                 controllers=()) -> dict:
+    """The full, validated configuration of one trial of the grid: what its cache key is made of.
+    ``controllers``: --controller items; an axis ``controller`` (NAME or LEG=NAME) adds to them."""
     from quadruped_sim import terrain as terrain_mod
 
     from .configuration import legs_for
 
     leg_sets, sim, push, ter = {}, {}, {}, {}
+    controllers = list(controllers)
     for key, value in point.items():
         head, _, tail = key.partition(".")
-        if head == "sim":
+        if key == "controller":
+            controllers.append(str(value))
+        elif head == "sim":
             if tail not in SIM_KEYS:
                 raise ValueError(f"{key}: the in-process runner takes sim.{'/'.join(SIM_KEYS)}")
             sim[tail] = float(value)
+        elif head == "model":
+            if tail not in CHOICES:
+                raise ValueError(f"{key}: the model choices are model.{'/model.'.join(CHOICES)}")
+            sim.setdefault("model", {})[tail] = float(value)
         elif head == "push":
             if tail not in PUSH_KEYS:
                 raise ValueError(f"{key}: push settings are {', '.join(PUSH_KEYS)}")
@@ -91,7 +101,7 @@ def trial_config(point: dict, pattern: str = "ref", duration: float = 10.0, coor
             ter[tail] = value
         else:
             leg_sets[key] = value
-    legs = legs_for(pattern, sets=leg_sets)
+    legs = legs_for(pattern, sets=leg_sets, controllers=controllers)
     if push:
         push = {"leg": "FL", "force": 5.0, "duration": 0.1, "after": 5.0, "cycle": 1, **push}
         push["cycle"] = int(push["cycle"])
@@ -112,7 +122,8 @@ def run_one(config: dict) -> dict:
                    "coordination": config["coordination"], "terrain": config["terrain"], "world": config["world"]})
     beta = r.get("beta") or {}
     out = {k: r.get(k) for k in ("fell", "walk", "T_tot_s", "gamma", "roll_amplitude_rad", "regularity_index",
-                                  "speed_mps")}
+                                  "speed_mps", "pushed_at")}
+    out.update({f"beta_{leg}": beta.get(leg) for leg in LEGS})
     out["beta_hind"] = _mean([beta.get(leg) for leg in LEGS if leg[0] == "H"])
     out["beta_fore"] = _mean([beta.get(leg) for leg in LEGS if leg[0] == "F"])
     return {k: _plain(v) for k, v in out.items()}
@@ -140,9 +151,10 @@ class Cache:
     def get(self, key: str):
         f = self.folder / f"{key}.json"
         try:
-            return json.loads(f.read_text())["metrics"] if f.exists() else None
+            metrics = json.loads(f.read_text())["metrics"] if f.exists() else None
         except (ValueError, KeyError):
             return None          # a file torn by a kill: run that trial again
+        return metrics if metrics is not None and set(METRICS) <= set(metrics) else None   # older columns: again
 
     def put(self, key: str, config: dict, metrics: dict):
         tmp = self.folder / f"{key}.json.tmp"
@@ -188,7 +200,7 @@ def _dask(configs, address, workers):
 
 def run_sweep(axes, out: Path, pattern="ref", duration=10.0, coordination=False, zipped=False, workers=None,
               dask=None, cache_dir=None, metrics=("gamma", "beta_hind", "roll_amplitude_rad"), progress=True,
-              plot=True) -> list[dict]:
+              plot=True, controllers=()) -> list[dict]:
     """Run (or take from the cache) every trial of the grid; write OUT.csv (and OUT.png); the rows."""
     import os
 
@@ -196,7 +208,7 @@ def run_sweep(axes, out: Path, pattern="ref", duration=10.0, coordination=False,
 
     out = Path(out)
     points = grid(axes, zipped)
-    configs = [trial_config(p, pattern, duration, coordination) for p in points]
+    configs = [trial_config(p, pattern, duration, coordination, controllers) for p in points]
     keys = [key_of(c) for c in configs]
     cache = Cache(cache_dir or out.parent / f"{out.name}.cache")
     rows = [cache.get(k) for k in keys]
