@@ -375,3 +375,63 @@ def test_bench_measures_every_figure_side_by_side(tmp_path, capsys):
     assert set(res["targets"]) >= {"c_graph", "e_composed", "ratio_b_a", "free_rtf", "free_on_time_pct"}
     printed = capsys.readouterr().out
     assert "(c)/(d)" in printed and "(e)/(f)" in printed and "(b)/(a)" in printed and "free-running" in printed
+
+
+def test_swap_to_tegotae_and_back_on_a_live_walk(tmp_path):
+    """All four thesis controllers swapped for standby Tegotae controllers at t = 10 s of a lock-step walk, and
+    back at t = 20 s: no fall, the walk before and after, and the Tegotae controllers in charge in between
+    (their phase states: phi_aep = pi). Each newcomer picks its phase from the phase state of the controller it
+    replaces (the fraction of the swing or stance done) and starts from its last command."""
+    from leg_controller import gait_metrics as gm
+    from quadruped_trials.bringup import ros_value
+    from quadruped_trials.configuration import legs_for
+    from quadruped_trials.swap import Switcher
+
+    teg = legs_for(controllers=["tegotae"])
+    extra = []
+    for leg in model.LEGS:
+        args = ["-p", f"leg:={leg}", "-p", "autostart:=false"]
+        for k, v in teg[leg].items():
+            if k not in ("leg", "autostart", "controller"):
+                args += ["-p", f"{k}:={ros_value(v)}"]
+        extra.append((f"tegotae_controller_{leg}", "tegotae_controller", "tegotae_controller", args))
+    spec = GraphSpec(leg_params=legs_for(), extra_nodes=extra)
+    to = [(f"leg_controller_{leg}", f"tegotae_controller_{leg}") for leg in model.LEGS]
+    plan = [(10.0, to), (20.0, [(b, a) for a, b in to])]
+    done = []
+
+    def on_tick(monitor):
+        if len(done) < len(plan) and monitor.sim_time >= plan[len(done)][0]:
+            ok, msg = Switcher(monitor.node, monitor.spin).switch(plan[len(done)][1])
+            done.append((monitor.sim_time, ok, msg))
+
+    series, bag, _ = run_graph(spec, tmp_path, 28.0, on_tick=on_tick)
+    assert [d[1] for d in done] == [True, True], done
+    a = series.arrays()
+    assert not series.summary()["fell"] and a["t"][-1] >= 27.9
+    for lo, hi in ((3.0, done[0][0]), (done[1][0] + 2.0, 28.0)):
+        m = (a["t"] >= lo) & (a["t"] < hi)
+        g = gm.phase_difference(a["t"][m], a["stance"][m, 0], a["stance"][m, 1])
+        assert len(g) >= 3 and gm.is_walk(g.mean()), (lo, hi, g)
+    from quadruped_recorder.bag import decoded
+    aep = [dict(zip(m.name, m.position))["phi_aep"] for topic, _, m in decoded(bag, ["/FL/phase_state"])
+           if done[0][0] + 0.5 <= m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 < done[1][0] - 0.5]
+    assert aep and all(v == pytest.approx(np.pi) for v in aep)      # the Tegotae controller answered meanwhile
+
+
+def test_a_tegotae_trial_through_the_graph(tmp_path):
+    """quadruped trial --controller tegotae: 20 s of lock-step walking through the graph, no fall, its gait
+    metrics and class in summary.json, the same as the in-process runner's."""
+    out = tmp_path / "t"
+    assert cli(["trial", "--out", str(out), "--duration", "20", "--controller", "tegotae", "--no-video"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert not s["fell"] and s["sim_duration_s"] >= 19.9 and s["gait"] in gm_gaits() and s["configuration"][
+        "controllers"] == {leg: "tegotae" for leg in model.LEGS}
+    from quadruped_trials.configuration import legs_for
+    ref = inprocess.run(legs_for(controllers=["tegotae"]), duration=20.0).summary()
+    assert s["gamma"] == pytest.approx(ref["gamma"], abs=1e-9) and s["gait"] == ref["gait"]
+
+
+def gm_gaits():
+    from leg_controller.gait_metrics import GAITS
+    return set(GAITS) | {"irregular"}

@@ -56,6 +56,54 @@ def phase_difference(t, stance_ref, stance_other):
     return np.array(out)
 
 
+# Gaits by the touchdowns of FL, HR, FR after HL's, as fractions of HL's cycle (Hildebrand's footfall
+# phases; the thesis's gamma is the first). A gait is the nearest template when each of the three mean
+# relative phases lies within GAIT_TOLERANCE of it (circular distance, in cycles) and each is consistent
+# over the cycles (mean resultant length >= GAIT_CONSISTENCY); otherwise "irregular".
+GAITS = {
+    "walk": ((0.25, 0.5, 0.75), (0.75, 0.5, 0.25)),          # lateral / diagonal sequence
+    "trot": ((0.5, 0.5, 0.0),),
+    "pace": ((0.0, 0.5, 0.5),),
+    "bound": ((0.5, 0.0, 0.5),),
+    "pronk": ((0.0, 0.0, 0.0),),
+    "gallop": ((0.6, 0.1, 0.7), (0.7, 0.1, 0.6), (0.6, 0.9, 0.5), (0.5, 0.9, 0.6)),   # transverse / rotary, either lead
+}
+GAIT_TOLERANCE = 0.1
+GAIT_CONSISTENCY = 0.8
+
+
+def relative_phases(t, stance):
+    """Per other leg (FL, HR, FR): (mean touchdown phase after HL's in [0, 1), mean resultant length)."""
+    td_ref, _ = events(t, stance[:, 0])
+    out = []
+    for j in (1, 2, 3):
+        td, _ = events(t, stance[:, j])
+        ph = []
+        for a, b in zip(td_ref[:-1], td_ref[1:]):
+            inside = td[(td >= a) & (td < b)]
+            if len(inside) == 1:
+                ph.append((inside[0] - a) / (b - a))
+        if not ph:
+            out.append((math.nan, 0.0))
+            continue
+        z = np.mean(np.exp(2j * np.pi * np.asarray(ph)))
+        out.append((float(np.angle(z) / (2 * np.pi) % 1.0), float(abs(z))))
+    return out
+
+
+def classify_gait(phases) -> str:
+    """The gait (GAITS) of relative_phases' output, or 'irregular'."""
+    if any(not math.isfinite(p) or r < GAIT_CONSISTENCY for p, r in phases):
+        return "irregular"
+    best, dist = "irregular", GAIT_TOLERANCE
+    for name, templates in GAITS.items():
+        for tpl in templates:
+            d = max(abs((p - q + 0.5) % 1.0 - 0.5) for (p, _), q in zip(phases, tpl))
+            if d <= dist:
+                best, dist = name, d
+    return best
+
+
 def roll_lobes(roll):
     """Half-cycles of the roll: (sample indices, True if above the mean), split at crossings of
     the mean roll so that small ripples inside one half-cycle do not count; the partial first
@@ -146,4 +194,7 @@ def summarize(t, stance, roll, x, z, pitch=None, t_start=3.0, ground_z=None):
         out["speed_mps"] = math.nan
     out["stride_length_m"] = out["speed_mps"] * out["T_tot_s"]
     out["walk"] = not down and is_walk(out["gamma"])
+    rel = relative_phases(ts, stance[m])
+    out["relative_phases"] = {leg: p for leg, (p, _) in zip(LEGS[1:], rel)}
+    out["gait"] = classify_gait(rel) if not down else "fell"
     return out

@@ -15,9 +15,11 @@ def tables() -> str:
     from quadruped_sim.params import PARAMETERS as SIM
 
     from quadruped_recorder.recorder_node import PARAMETERS as REC
+    from tegotae_controller.params import PARAMETERS as TEG
 
     out = [MARK, ""]
-    for name, ps in (("simulator", SIM), ("leg_controller", LEG), ("ascending_coordination", COORD),
+    for name, ps in (("simulator", SIM), ("leg_controller", LEG), ("tegotae_controller", TEG),
+                     ("ascending_coordination", COORD),
                      ("lateral_push", PUSH), ("recorder", REC)):
         out += [f"### {name}", "", "| name | default | range / choices | description |", "|---|---|---|---|"]
         for p in ps:

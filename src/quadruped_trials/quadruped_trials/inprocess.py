@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import collections
 
+import numpy as np
+
 from coordination.ascending import FORELEGS
 from quadruped_description import frames
 from quadruped_description.model import LEGS
@@ -86,6 +88,7 @@ def run(leg_params: dict, world_config: WorldConfig | None = None, duration: flo
             series.chi.append([o.chi for o in outs])
             series.base.append([bp[0], bp[1], bp[2], roll, pitch, yaw, vx])
             series.joints.append(list(state.position))
+            series.power.append(float(np.sum(np.abs(state.effort * state.velocity))))
             ground = world.ground.height_at(bp[0])
             series.ground.append(ground)
             if stop_on_fall and fallen(bp[2] - ground, roll, pitch):

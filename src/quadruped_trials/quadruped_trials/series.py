@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from leg_controller import gait_metrics
-from quadruped_description.model import LEGS
+from quadruped_description.model import GRAVITY, LEGS, TOTAL_MASS
 from quadruped_description.frames import world_velocity
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_runtime.stamps import to_ns
@@ -23,6 +23,7 @@ class Series:
     base: list = field(default_factory=list)       # x, y, z, roll, pitch, yaw, vx
     joints: list = field(default_factory=list)     # 12 joint angles
     ground: list = field(default_factory=list)     # ground height under the trunk (in-process runner only)
+    power: list = field(default_factory=list)      # sum over joints of |torque x joint speed| (W; in-process only)
 
     def arrays(self) -> dict:
         return {k: np.asarray(v) for k, v in self.__dict__.items()}
@@ -34,9 +35,27 @@ class Series:
             a = {k: v[a["t"] <= t_end] if len(v) == len(a["t"]) else v for k, v in a.items()}
         if len(a["t"]) == 0:
             raise ValueError("no samples recorded")
-        return gait_metrics.summarize(a["t"], a["stance"], a["base"][:, 3], a["base"][:, 0], a["base"][:, 2],
-                                      pitch=a["base"][:, 4], t_start=t_start,
-                                      ground_z=a["ground"] if len(a["ground"]) == len(a["t"]) else None)
+        out = gait_metrics.summarize(a["t"], a["stance"], a["base"][:, 3], a["base"][:, 0], a["base"][:, 2],
+                                     pitch=a["base"][:, 4], t_start=t_start,
+                                     ground_z=a["ground"] if len(a["ground"]) == len(a["t"]) else None)
+        out["cost_of_transport"] = cost_of_transport(a, t_start) if not out["fell"] else None
+        return out
+
+
+def cost_of_transport(a: dict, t_start: float):
+    """Mechanical cost of transport from t_start: the work of the joints, sum of |torque x joint speed| over
+    the control periods, per weight (TOTAL_MASS g) and forward distance. None without power samples or
+    progress."""
+    if len(a["power"]) != len(a["t"]):
+        return None
+    m = a["t"] >= t_start
+    if m.sum() < 2:
+        return None
+    dt = float(np.median(np.diff(a["t"][m])))
+    distance = float(a["base"][m, 0][-1] - a["base"][m, 0][0])
+    if distance <= 1e-3:
+        return None
+    return float(np.sum(a["power"][m]) * dt / (TOTAL_MASS * GRAVITY * distance))
 
 
 class SeriesBuilder:

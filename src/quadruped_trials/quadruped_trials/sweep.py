@@ -34,7 +34,8 @@ from quadruped_description.model import CHOICES, LEGS
 SIM_KEYS = ("friction", "torque_limit", "contact_stiffness", "contact_damping", "body_height")
 PUSH_KEYS = ("leg", "force", "cycle", "after", "duration")
 METRICS = ("fell", "walk", "T_tot_s", "gamma", "beta_hind", "beta_fore", "roll_amplitude_rad", "regularity_index",
-           "speed_mps") + tuple(f"beta_{leg}" for leg in LEGS) + ("pushed_at",)
+           "speed_mps") + tuple(f"beta_{leg}" for leg in LEGS) + ("pushed_at", "gait", "cost_of_transport") + tuple(
+    f"phase_{leg}" for leg in LEGS[1:])
 
 
 def parse_axis(item: str):
@@ -122,8 +123,9 @@ def run_one(config: dict) -> dict:
                    "coordination": config["coordination"], "terrain": config["terrain"], "world": config["world"]})
     beta = r.get("beta") or {}
     out = {k: r.get(k) for k in ("fell", "walk", "T_tot_s", "gamma", "roll_amplitude_rad", "regularity_index",
-                                  "speed_mps", "pushed_at")}
+                                  "speed_mps", "pushed_at", "gait", "cost_of_transport")}
     out.update({f"beta_{leg}": beta.get(leg) for leg in LEGS})
+    out.update({f"phase_{leg}": (r.get("relative_phases") or {}).get(leg) for leg in LEGS[1:]})
     out["beta_hind"] = _mean([beta.get(leg) for leg in LEGS if leg[0] == "H"])
     out["beta_fore"] = _mean([beta.get(leg) for leg in LEGS if leg[0] == "F"])
     return {k: _plain(v) for k, v in out.items()}

@@ -1,0 +1,104 @@
+"""The Tegotae controller: its rule, its target, the take-over mapping, the node on the thesis node's
+interfaces, mixed --controller configurations, and the gait classification it is judged by."""
+import math
+
+import numpy as np
+import pytest
+from rclpy.parameter import Parameter
+
+from leg_controller import gait_metrics as gm
+from quadruped_description.kinematics import forward
+from quadruped_trials.configuration import legs_for, make_core, parse_controllers
+from tegotae_controller import phase
+from tegotae_controller.controller import TegotaeController, phase_from
+from tegotae_controller.target import foot_target
+
+
+def test_the_rule_slows_a_loaded_leg_late_in_stance_and_speeds_it_early():
+    late, early = 1.9 * math.pi, 1.1 * math.pi
+    assert phase.phase_rate(15.7, 3.0, 0.0, late) == 15.7                   # unloaded: omega
+    assert phase.phase_rate(15.7, 3.0, 10.0, late) < 15.7 < phase.phase_rate(15.7, 3.0, 10.0, early)
+    assert phase.phase_rate(15.7, 3.0, 10.0, late) == pytest.approx(15.7 - 30.0 * math.cos(late))
+    assert phase.advance(2 * math.pi - 0.01, 10.0, 0.002) == pytest.approx(0.01, abs=1e-12)
+
+
+def test_the_target_lifts_in_swing_presses_in_stance_and_sweeps_back():
+    (x0, y0), _ = foot_target(0.0, 0.0, 0.1, 0.18, 0.02, 0.005)
+    (x1, y1), (vx, vy) = foot_target(0.5 * math.pi, 10.0, 0.1, 0.18, 0.02, 0.005)
+    (x2, _), _ = foot_target(math.pi, 0.0, 0.1, 0.18, 0.02, 0.005)
+    (x3, y3), (vx3, _) = foot_target(1.5 * math.pi, 10.0, 0.1, 0.18, 0.02, 0.005)
+    assert (x0, x2) == pytest.approx((-0.05, 0.05)) and y0 == pytest.approx(0.18)
+    assert y1 == pytest.approx(0.16) and vx == pytest.approx(0.5) and vy == pytest.approx(0.0, abs=1e-12)
+    assert y3 == pytest.approx(0.185) and vx3 == pytest.approx(-0.5)     # stance: pushed down, moving back
+    # the velocity is the derivative of the position along phi
+    (xa, ya), _ = foot_target(0.7, 0.0, 0.1, 0.18, 0.02, 0.0)
+    (xb, yb), (vxb, vyb) = foot_target(0.7 + 1e-6, 1.0, 0.1, 0.18, 0.02, 0.0)
+    assert ((xb - xa) / 1e-6, (yb - ya) / 1e-6) == pytest.approx((vxb, vyb), rel=1e-4)
+
+
+def test_take_over_keeps_the_phase_fraction_and_the_foot_where_it_was():
+    assert phase_from(False, 0.5 * math.pi / 2, math.pi / 2) == pytest.approx(0.5 * math.pi)       # half the swing
+    assert phase_from(True, math.pi / 2 + 0.75 * 1.5 * math.pi, math.pi / 2) == pytest.approx(1.75 * math.pi)
+    c = TegotaeController({"leg": "FL"})
+    q = (0.3, 2.2, 2.2)
+    c.take_over(True, 4.0, q, (0.0, 0.0, 0.0), 3.0, phi_aep=math.pi / 2)
+    o = c.step(0.002, q, 12.0)
+    assert math.dist(forward(o.q_hat), forward(q)) < 2e-3            # bumpless: from the last command
+    assert o.stance and o.phi_aep == math.pi and o.chi == 0.0
+    # and back: the thesis controller maps the Tegotae phase by the same fractions
+    from leg_controller.controller import LegController
+    t = LegController(legs_for()["FL"])
+    t.take_over(True, 1.75 * math.pi, o.q_hat, o.qd_hat, 3.0, phi_aep=math.pi)
+    assert t.osc.phi == pytest.approx(math.pi / 2 + 0.75 * 1.5 * math.pi)
+
+
+def test_touchdown_and_liftoff_flags_follow_the_half_cycles():
+    c = TegotaeController({"leg": "HR", "sigma": 0.0})
+    flags = [(o.touchdown, o.liftoff) for o in (c.step(0.002, (0.3, 2.2, 2.2), 0.0) for _ in range(210))]
+    tds = [k for k, (td, _) in enumerate(flags) if td]
+    los = [k for k, (_, lo) in enumerate(flags) if lo]
+    assert tds == [100] and los == [200]        # omega 15.7 rad/s: pi in 100.06 periods of 2 ms
+
+
+def test_mixed_controllers_and_sets():
+    assert parse_controllers(["tegotae", "HL=thesis"]) == {"HL": "thesis", "FL": "tegotae", "HR": "tegotae",
+                                                           "FR": "tegotae"}
+    legs = legs_for(sets={"sigma": 2.0, "c": 1.2}, controllers=["tegotae", "HL=thesis"])
+    assert legs["FL"]["controller"] == "tegotae" and legs["FL"]["sigma"] == 2.0 and legs["HL"]["c"] == 1.2
+    assert type(make_core(legs["FL"])).__name__ == "TegotaeController"
+    assert type(make_core(legs["HL"])).__name__ == "LegController"
+    with pytest.raises(ValueError, match="'c' is not a parameter of the tegotae"):
+        legs_for(sets={"c": 2.0}, controllers=["tegotae"])
+    with pytest.raises(ValueError, match="expected one of thesis, tegotae"):
+        parse_controllers(["FL=cpg"])
+
+
+def test_gait_classification_from_touchdown_phases():
+    t = np.arange(0, 10, 0.002)
+
+    def stance(offsets, beta=0.7, T=0.4):
+        return np.stack([((t / T - o) % 1.0) < beta for o in offsets], axis=1)
+    for name, offsets in (("walk", (0, 0.25, 0.5, 0.75)), ("trot", (0, 0.5, 0.5, 0.0)), ("pace", (0, 0.0, 0.5, 0.5)),
+                          ("bound", (0, 0.5, 0.0, 0.5)), ("pronk", (0, 0, 0, 0))):
+        assert gm.classify_gait(gm.relative_phases(t, stance(offsets))) == name, name
+    assert gm.classify_gait(gm.relative_phases(t, stance((0, 0.375, 0.5, 0.75)))) == "irregular"
+    rng = np.random.default_rng(1)
+    jitter = stance((0, 0.25, 0.5, 0.75)) & (rng.random((len(t), 4)) > 0.0)
+    assert gm.classify_gait(gm.relative_phases(t, jitter)) == "walk"
+
+
+def test_the_node_has_the_leg_controllers_interfaces(graph):
+    from quadruped_description import interface
+    from quadruped_sim.simulator_node import Simulator
+    from tegotae_controller.tegotae_node import TegotaeControllerNode
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["FL"])])
+    node = graph.add(TegotaeControllerNode, leg="FL")
+    assert node.get_name() == "tegotae_controller_FL" and node.get_parameter("sigma").value == 3.0
+    assert "load feedback" in node.describe_parameter("sigma").description
+    graph.spin_until(lambda: sim.world.time >= 0.1, 60, "0.1 s of lock-step with a Tegotae leg")
+    assert sim.lockstep.registered == {"FL"} and not sim.rejected["FL"]
+    topics = dict(node.get_publisher_names_and_types_by_node(node.get_name(), "/"))
+    assert interface.command_topic("FL") in topics and interface.phase_state_topic("FL") in topics
+    refused = node.set_parameters([Parameter("sigma", value=-1.0)])[0]
+    assert not refused.successful and "sigma" in refused.reason
+    assert node.set_parameters([Parameter("omega", value=20.0)])[0].successful and node.controller.p["omega"] == 20.0
