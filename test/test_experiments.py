@@ -4,22 +4,23 @@ import numpy as np
 import pytest
 
 from quadruped_description import model
-from quadruped_trials import experiments, sweep
+from quadruped_trials import sweep, trial
+from quadruped_trials.experiments import chapter4, common
 from quadruped_trials.configuration import legs_for
 
 
 def test_largest_below_first_failure():
-    f = experiments.largest_below_first_failure
+    f = common.largest_below_first_failure
     assert f([(4, True), (2, True), (6, False), (8, True)]) == 4      # order-free; 8 after the failure does not count
     assert f([(2, False), (4, True)]) == 0.0
     assert f([(2, True), (4, True)]) == 4
 
 
 def test_a_chapter4_curve_is_the_sweep_of_run_trial(tmp_path):
-    rows = experiments._sweep("curve", [0.9, 1.2], lambda v: {"c": v, "FL.dy_aep": 0.012}, "c", tmp_path, 2, "note",
+    rows = chapter4._sweep("curve", [0.9, 1.2], lambda v: {"c": v, "FL.dy_aep": 0.012}, "c", tmp_path, 2, "note",
                               duration=6.0)
     for v, row in zip((0.9, 1.2), rows):
-        direct = experiments.run_trial({"legs": legs_for(sets={"c": v, "FL.dy_aep": 0.012}), "duration": 6.0})
+        direct = trial.run_trial({"legs": legs_for(sets={"c": v, "FL.dy_aep": 0.012}), "duration": 6.0})
         assert row[2] is not None and row[2:4] == [direct["T_tot_s"], direct["gamma"]] and row[4] == direct["beta"]["HL"]
     assert (tmp_path / "curve.csv").exists() and len(list((tmp_path / ".cache" / "curve.cache").glob("*.json"))) == 2
 

@@ -293,12 +293,27 @@ def test_killed_leg_controller_is_detected_held_and_replaced(processes, graph):
                      "FL back in lock-step")
 
 
+def run_swaps(spec, plan, tmp_path, duration):
+    """A lock-step trial that swaps controllers (quadruped swap's Switcher) at the sim times of ``plan``
+    [(t, [(old, new), ...]), ...]; every swap must succeed. Returns (swaps done, series, bag)."""
+    from quadruped_trials.swap import Switcher
+    done = []
+
+    def on_tick(monitor):
+        if len(done) < len(plan) and monitor.sim_time >= plan[len(done)][0]:
+            ok, msg = Switcher(monitor.node, monitor.spin).switch(plan[len(done)][1])
+            done.append((monitor.sim_time, ok, msg))
+
+    series, bag, _ = run_graph(spec, tmp_path, duration, on_tick=on_tick)
+    assert [d[1] for d in done] == [True] * len(plan), done
+    return done, series, bag
+
+
 def test_swap_controllers_mid_walk_is_bumpless(tmp_path):
     """Swap FL at t = 5 s and all four at t = 10 s of a 20 s lock-step trial (standby controllers
     with the same parameters): no fall, walk gait before, between and after."""
     from leg_controller import gait_metrics as gm
     from quadruped_trials.bringup import ros_value
-    from quadruped_trials.swap import Switcher
 
     legs = load([str(Path(CONFIG) / "ref.yaml")])
     params = {k: {a: b for a, b in v.items() if a not in ("leg", "autostart")} for k, v in legs.items()}
@@ -312,15 +327,7 @@ def test_swap_controllers_mid_walk_is_bumpless(tmp_path):
     plan = [(5.0, [("leg_controller_FL", "leg_controller_FL_b")]),
             (10.0, [("leg_controller_FL_b", "leg_controller_FL")]
              + [(f"leg_controller_{leg}", f"leg_controller_{leg}_b") for leg in ("HL", "HR", "FR")])]
-    done = []
-
-    def on_tick(monitor):
-        if len(done) < len(plan) and monitor.sim_time >= plan[len(done)][0]:
-            ok, msg = Switcher(monitor.node, monitor.spin).switch(plan[len(done)][1])
-            done.append((monitor.sim_time, ok, msg))
-
-    series, _, _ = run_graph(spec, tmp_path, 20.0, on_tick=on_tick)
-    assert [d[1] for d in done] == [True, True], done
+    done, series, _ = run_swaps(spec, plan, tmp_path, 20.0)
     a = series.arrays()
     assert not series.summary()["fell"] and a["t"][-1] >= 19.9
     for lo, hi in ((3.0, done[0][0]), (done[0][0] + 1.0, done[1][0]), (done[1][0] + 1.0, 20.0)):
@@ -385,7 +392,6 @@ def test_swap_to_tegotae_and_back_on_a_live_walk(tmp_path):
     from leg_controller import gait_metrics as gm
     from quadruped_trials.bringup import ros_value
     from quadruped_trials.configuration import legs_for
-    from quadruped_trials.swap import Switcher
 
     teg = legs_for(controllers=["tegotae"])
     extra = []
@@ -398,15 +404,7 @@ def test_swap_to_tegotae_and_back_on_a_live_walk(tmp_path):
     spec = GraphSpec(leg_params=legs_for(), extra_nodes=extra)
     to = [(f"leg_controller_{leg}", f"tegotae_controller_{leg}") for leg in model.LEGS]
     plan = [(10.0, to), (20.0, [(b, a) for a, b in to])]
-    done = []
-
-    def on_tick(monitor):
-        if len(done) < len(plan) and monitor.sim_time >= plan[len(done)][0]:
-            ok, msg = Switcher(monitor.node, monitor.spin).switch(plan[len(done)][1])
-            done.append((monitor.sim_time, ok, msg))
-
-    series, bag, _ = run_graph(spec, tmp_path, 28.0, on_tick=on_tick)
-    assert [d[1] for d in done] == [True, True], done
+    done, series, bag = run_swaps(spec, plan, tmp_path, 28.0)
     a = series.arrays()
     assert not series.summary()["fell"] and a["t"][-1] >= 27.9
     for lo, hi in ((3.0, done[0][0]), (done[1][0] + 2.0, 28.0)):

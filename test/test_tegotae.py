@@ -53,7 +53,7 @@ def test_take_over_keeps_the_phase_fraction_and_the_foot_where_it_was():
 
 
 def test_touchdown_and_liftoff_flags_follow_the_half_cycles():
-    c = TegotaeController({"leg": "HR", "sigma": 0.0})
+    c = TegotaeController({"leg": "HR", "sigma": 0.0, "omega": 15.7})
     flags = [(o.touchdown, o.liftoff) for o in (c.step(0.002, (0.3, 2.2, 2.2), 0.0) for _ in range(210))]
     tds = [k for k, (td, _) in enumerate(flags) if td]
     los = [k for k, (_, lo) in enumerate(flags) if lo]
@@ -93,7 +93,7 @@ def test_the_node_has_the_leg_controllers_interfaces(graph):
     from tegotae_controller.tegotae_node import TegotaeControllerNode
     sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["FL"])])
     node = graph.add(TegotaeControllerNode, leg="FL")
-    assert node.get_name() == "tegotae_controller_FL" and node.get_parameter("sigma").value == 3.0
+    assert node.get_name() == "tegotae_controller_FL" and node.get_parameter("sigma").value == 0.5
     assert "load feedback" in node.describe_parameter("sigma").description
     graph.spin_until(lambda: sim.world.time >= 0.1, 60, "0.1 s of lock-step with a Tegotae leg")
     assert sim.lockstep.registered == {"FL"} and not sim.rejected["FL"]

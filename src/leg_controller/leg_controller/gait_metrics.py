@@ -196,5 +196,6 @@ def summarize(t, stance, roll, x, z, pitch=None, t_start=3.0, ground_z=None):
     out["walk"] = not down and is_walk(out["gamma"])
     rel = relative_phases(ts, stance[m])
     out["relative_phases"] = {leg: p for leg, (p, _) in zip(LEGS[1:], rel)}
-    out["gait"] = classify_gait(rel) if not down else "fell"
+    stepping = any(len(c) for c in per_leg.values())
+    out["gait"] = "fell" if down else (classify_gait(rel) if stepping else "no stepping")
     return out

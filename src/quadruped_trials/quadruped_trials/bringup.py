@@ -26,7 +26,7 @@ from quadruped_description.model import LEGS
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_runtime.stamps import to_ns
 
-from .configuration import CONTROLLERS, _import, controller_of, sim_file, sim_file_values
+from .configuration import CONTROLLERS, controller_of, import_object, sim_file, sim_file_values
 from .series import series_from_bag
 
 def ros_value(v) -> str:
@@ -358,7 +358,7 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
                                                                 Parameter("skip_repeats", value=True), Parameter(
             "types", value=[f"{t}={ty}" for t, ty in expected_topics(spec).items()])]))
         for leg in LEGS:
-            nodes.append(_import(spec.controller(leg).node)(leg=leg, context=ctx, parameter_overrides=[
+            nodes.append(import_object(spec.controller(leg).node)(leg=leg, context=ctx, parameter_overrides=[
                 Parameter(k, value=v) for k, v in spec.leg_overrides(leg).items()]))
         if spec.coordination:
             nodes.append(CoordinationNode(context=ctx))

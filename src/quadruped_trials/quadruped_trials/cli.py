@@ -180,7 +180,7 @@ def push_outcome(series, bag, push: dict) -> dict:
     from quadruped_recorder.bag import decoded
     from quadruped_runtime.stamps import to_ns
 
-    from .experiments import SETTLE, walk_persists
+    from .trial import SETTLE, walk_persists
     applied = None
     for _, _, msg in decoded(bag, {"/lateral_push/applied"}):
         applied = to_ns(msg.header.stamp) * 1e-9

@@ -47,7 +47,7 @@ CONTROLLERS = {
 DEFAULT_CONTROLLER = "thesis"
 
 
-def _import(path: str):
+def import_object(path: str):
     import importlib
     module, _, name = path.partition(":")
     m = importlib.import_module(module)
@@ -62,7 +62,7 @@ def controller_of(params: dict) -> str:
 def make_core(params: dict):
     """The pure controller core for one leg's parameters (the in-process runner's, the node's)."""
     kind = CONTROLLERS[controller_of(params)]
-    return _import(kind.core)({k: v for k, v in params.items() if k != "controller"})
+    return import_object(kind.core)({k: v for k, v in params.items() if k != "controller"})
 
 
 def parse_controllers(items) -> dict:
@@ -113,7 +113,7 @@ def parse_sets(items):
 def _split_sets(leg_sets: dict, choice: dict) -> dict:
     """--set keys per controller: KEY goes to every leg whose controller has it, LEG.KEY to that leg
     (whose controller must have it); a KEY no chosen controller has is an error."""
-    tables = {name: {p.name for p in _import(CONTROLLERS[name].params).PARAMETERS} for name in set(choice.values())}
+    tables = {name: {p.name for p in import_object(CONTROLLERS[name].params).PARAMETERS} for name in set(choice.values())}
     out = {name: {} for name in tables}
     for key, value in leg_sets.items():
         leg, _, k = key.rpartition(".")
@@ -145,9 +145,9 @@ def resolve(pattern: str, configs=(), sets=(), controllers=()):
             continue
         mine = (pattern_files(pattern) if name == DEFAULT_CONTROLLER else
                 [str(config_file(kind.package, f)) for f in kind.files]) + extra
-        table = _import(kind.params)
+        table = import_object(kind.params)
         others = [c.prefix for n, c in CONTROLLERS.items() if n != name]
-        foreign = {p.name for n, c in CONTROLLERS.items() if n != name for p in _import(c.params).PARAMETERS}
+        foreign = {p.name for n, c in CONTROLLERS.items() if n != name for p in import_object(c.params).PARAMETERS}
         got = load(mine, per_controller[name], validate=table.validate, prefix=kind.prefix, others=others,
                    skip=foreign - {p.name for p in table.PARAMETERS}, legs=chosen)
         for leg, p in got.items():

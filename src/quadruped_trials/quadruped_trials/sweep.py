@@ -117,7 +117,7 @@ def key_of(config: dict) -> str:
 
 def run_one(config: dict) -> dict:
     """One trial (picklable, for a process pool or a Dask worker): its gait metrics."""
-    from .experiments import run_trial
+    from .trial import run_trial
 
     r = run_trial({"legs": config["legs"], "duration": config["duration"], "push": config["push"],
                    "coordination": config["coordination"], "terrain": config["terrain"], "world": config["world"]})

@@ -15,9 +15,9 @@ PARAMETERS = (
           "following the leg's state, for a swap (quadruped swap) to bring it in", read_only=True),
     Param("wait_for_modulation", False, "lock-step with a node publishing /<LEG>/modulation (as the thesis "
           "controller); its omega_mod adds to d phi/dt, chi_mod is unused", read_only=True),
-    Param("omega", 15.7, "intrinsic angular frequency omega of the phase (rad/s), the Tegotae rule", 0.0, 100.0,
+    Param("omega", 30.0, "intrinsic angular frequency omega of the phase (rad/s), the Tegotae rule", 0.0, 100.0,
           open_lo=True),
-    Param("sigma", 3.0, "strength sigma of the local load feedback (rad / (N s)), the Tegotae rule", 0.0, 10.0),
+    Param("sigma", 0.5, "strength sigma of the local load feedback (rad / (N s)), the Tegotae rule", 0.0, 10.0),
     Param("L_str", 0.04, "fore-aft amplitude of the foot: x = -(L_str/2) cos phi (m); the papers' C_1", 0.0, 0.20),
     Param("H", 0.18, "nominal height of the foot below the hip, y (m) (App. D's H^)", 0.10, 0.24),
     Param("h_sw", 0.02, "swing lift: y = H - h_sw sin phi (m); the papers' C_2", 0.0, 0.08),

@@ -1,0 +1,27 @@
+"""`quadruped experiment NAME`: the thesis's Chapter 4-5 experiments, ours beside the thesis's, and studies
+beyond it.
+
+Every experiment is a `quadruped sweep` (common._trials; cached in OUT/.cache) of in-process trials (the
+same cores as the nodes, no DDS; bit-identical to the lock-step graph, test_graph.py), in parallel on the
+available cores. Each writes NAME.csv, NAME.png and NAME.md into --out.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from .chapter4 import fig4_7, fig4_8, fig4_10, fig4_10_adjusted, fig4_15, fig4_15_adjusted
+from .chapter5 import fig5_4, push_survival, table5_2, terrain_survival
+from .model_choices import ablation, freeze
+from .tegotae import tegotae_gaits, tegotae_push
+
+EXPERIMENTS = {"fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10, "fig4_10_adjusted": fig4_10_adjusted,
+               "fig4_15": fig4_15, "fig4_15_adjusted": fig4_15_adjusted, "fig5_4": fig5_4, "push_survival": push_survival,
+               "table5_2": table5_2, "terrain_survival": terrain_survival, "ablation": ablation, "freeze": freeze,
+               "tegotae_gaits": tegotae_gaits, "tegotae_push": tegotae_push}
+
+
+def run(name: str, out: Path, quick: bool = False, workers: int | None = None):
+    if name not in EXPERIMENTS:
+        raise ValueError(f"unknown experiment {name!r}: choose from {', '.join(EXPERIMENTS)}")
+    return EXPERIMENTS[name](Path(out), quick, workers or os.cpu_count() or 1)

@@ -1,0 +1,210 @@
+"""Chapter 5: lateral pushes (Fig 5.4, and as survival over swing onsets) and uneven terrain (Table 5.2,
+and as survival over places in the cycle)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from leg_controller.gait_metrics import WALK_BAND
+from quadruped_description.model import LEGS
+
+from ..configuration import legs_for
+from ..trial import JUDGE, PUSH_AFTER, SETTLE, run_trial
+from .common import _bar_plot, _push_panels, _slug, _trials, _write, largest_below_first_failure
+
+# ------------------------------------------------------------------ Fig 5.4
+PUSH_CONTROLLERS = ("phase exit", "load exit", "load exit + coordination")
+
+
+def push_controllers(phi_tr: dict) -> dict:
+    """Fig 5.4's three controllers as sweep axes (+ coordination): the phase-based stance exit with
+    phi_cnd = the phi_tr measured in the unperturbed walk (Sec 5.2.3), the load exit, the load exit with
+    the ascending coordination."""
+    phase = [("stance_exit", ["phase"])] + [(f"{leg}.phi_cnd", [float(phi_tr[leg])]) for leg in LEGS]
+    return {"phase exit": (phase, False), "load exit": ([], False), "load exit + coordination": ([], True)}
+
+
+def fig5_4(out: Path, quick: bool, workers: int):
+    phi_tr = run_trial({"legs": legs_for(), "duration": 12.0, "phase_at_liftoff": True})["phi_tr"]
+    res = 4.0 if quick else 2.0
+    forces = [float(f) for f in np.arange(res, 40.0 + 1e-9, res)]
+    table = {}
+    for cname, (extra, coord) in push_controllers(phi_tr).items():
+        trials = _trials(out, f"fig5_4_{_slug(cname)}", [("push.leg", list(LEGS)), ("push.force", forces)] + extra,
+                         PUSH_AFTER + 1.0 + SETTLE + JUDGE, workers, coordination=coord)
+        for leg in LEGS:
+            table[(cname, leg)] = largest_below_first_failure(
+                [(r["push.force"], bool(r["walk"])) for r in trials if r["push.leg"] == leg])
+    thesis = {"phase exit": "3-6 N at every timing", "load exit": "HL ~2 N (Fig 5.8-5.9); FL, HR, FR high "
+              "(> 3x the phase exit; 15 N at FR rejected, Fig 5.6)", "load exit + coordination": "HL up to 25 N; others unchanged"}
+    md = ["# Fig 5.4: maximum lateral push supported (N, 0.1 s toward the left at the swing onset of each leg)\n",
+          f"Survived = no fall and the walk gait persists {SETTLE:.0f}-{SETTLE + JUDGE:.0f} s after the push "
+          f"(gamma in [{WALK_BAND[0]}, {WALK_BAND[1]}], left/right roll extrema within 1.5x). Forces {res:g} to 40 N in steps of "
+          f"{res:g} N; the value is the largest force below the first failure (0 = failed at {res:g} N). "
+          f"phi_cnd = measured phi_tr: " + ", ".join(f"{k} {v:.2f}" for k, v in phi_tr.items())
+          + " rad (thesis: 4.42 hind, 4.38 fore). The value depends on the grid where survival is not monotonic "
+          "in the force: `quadruped experiment push_survival` gives survival over 5 onsets.\n",
+          "| controller | HL | FL | HR | FR | thesis |", "|---|---|---|---|---|---|"]
+    rows = []
+    for cname in PUSH_CONTROLLERS:
+        vals = [table[(cname, t)] for t in LEGS]
+        rows.append([cname] + vals)
+        md.append(f"| {cname} | " + " | ".join(f"{v:.1f}" for v in vals) + f" | {thesis[cname]} |")
+    _write(out, "fig5_4", ["controller"] + list(LEGS), rows, "\n".join(md) + "\n")
+    _bar_plot(out / "fig5_4.png", rows, LEGS, "maximum lateral force supported (N)",
+              "Fig 5.4: resistance to lateral pushes by timing")
+    return table
+
+
+# ------------------------------------------------------------------ Table 5.2
+TERRAINS = {  # name: (terrain type, key, upper bound, unit, trial duration, thesis REF w/o, REF with, LNG w/o, LNG with)
+    "Foreleg": ("fore_step", "height", 0.04, "mm", 6.5, 16, 16, 9, 10),
+    "Hind leg": ("hind_step", "height", 0.04, "mm", 9.0, 5, 20, 12, 20),
+    "Lateral step": ("lateral_step", "height", 0.04, "mm", 12.0, 4, 14, 6, 10),
+    "Up slope": ("slope", "angle_deg", 20.0, "deg", 12.0, 10, 10, 8, 8),
+    "Down slope": ("slope", "angle_deg", -20.0, "deg", 12.0, -6, -12, -9, -10),
+}
+CONDITIONS = (("REF", False), ("REF", True), ("LNG", False), ("LNG", True))    # pattern, coordination
+
+
+def _terrain_axes(name: str, n: int, onsets=None):
+    """Sweep axes of one Table 5.2 terrain: its type, n magnitudes up to its bound, and optionally where
+    it is met (``at_time`` of the single-leg steps, ``start_x`` of the lateral step and the slopes)."""
+    ttype, key, top, *_ = TERRAINS[name]
+    magnitudes = [float(v) for v in np.linspace(top / n, top, n)]
+    axes = [("terrain.type", [ttype]), (f"terrain.{key}", magnitudes)]
+    if onsets is not None:
+        single = ttype in ("fore_step", "hind_step")
+        axes.append((f"terrain.{'at_time' if single else 'start_x'}", onsets[single]))
+    return axes
+
+
+def table5_2(out: Path, quick: bool, workers: int):
+    n = 8 if quick else 20
+    table = {}
+    for name, (ttype, key, top, unit, dur, *_t) in TERRAINS.items():
+        for pname, coord in CONDITIONS:
+            trials = _trials(out, f"table5_2_{_slug(name)}_{pname}_{int(coord)}", _terrain_axes(name, n), dur, workers,
+                             pattern=pname.lower(), coordination=coord)
+            table[(name, pname, coord)] = largest_below_first_failure(
+                [(abs(r[f"terrain.{key}"]), not r["fell"]) for r in trials])
+    md = ["# Table 5.2: maximum step height / slope handled without falling (ours / thesis)\n",
+          "Largest value of an even grid (8 values up to 40 mm / 20 deg with --quick, 20 without) below the first "
+          "fall. Steps met once appear at t = 5 s just ahead of the right hind / fore foot; the lateral step and "
+          "slopes start 0.6 m ahead. `quadruped experiment terrain_survival` meets each at 5 places in the cycle.\n",
+          "| terrain | REF without | REF with | LNG without | LNG with |", "|---|---|---|---|---|"]
+    rows = []
+    for name, (ttype, key, top, unit, dur, *thesis) in TERRAINS.items():
+        sign = -1.0 if top < 0 else 1.0
+        scale = 1000.0 if unit == "mm" else 1.0
+        vals = [sign * table[(name, p, c)] * scale for p, c in CONDITIONS]
+        rows.append([name, unit] + vals + thesis)
+        md.append(f"| {name} ({unit}) | " + " | ".join(f"{v:.1f} / {t}" for v, t in zip(vals, thesis)) + " |")
+    _write(out, "table5_2", ["terrain", "unit", "REF_without", "REF_with", "LNG_without", "LNG_with",
+                             "thesis_REF_without", "thesis_REF_with", "thesis_LNG_without", "thesis_LNG_with"],
+           rows, "\n".join(md) + "\n")
+    conditions = ("REF without", "REF with", "LNG without", "LNG with")
+    _bar_plot(out / "table5_2.png", [[c] + [abs(r[2 + i]) for r in rows] for i, c in enumerate(conditions)],
+              [r[0] for r in rows], "max height (mm) / |slope| (deg)", "Table 5.2: uneven terrain")
+    return table
+
+
+def terrain_survival(out: Path, quick: bool, workers: int):
+    """Table 5.2 without the luck of where the obstacle is met: each step / slope at 5 places spread over
+    one cycle (the single-leg steps appear at 5.00, 5.08, ... 5.32 s, i.e. at 5 phases of the 0.39 s REF
+    cycle; the lateral step and the slopes start at 0.600, 0.615, ... 0.660 m, over one 0.073 m REF stride),
+    and the fraction that did not fall."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = 5 if quick else 10
+    onsets = {True: [round(5.0 + 0.08 * k, 2) for k in range(5)], False: [round(0.6 + 0.015 * k, 3) for k in range(5)]}
+    rows, curves = [], {}
+    for name, (ttype, key, top, unit, dur, *thesis) in TERRAINS.items():
+        scale = 1000.0 if unit == "mm" else 1.0
+        axes = _terrain_axes(name, n, onsets)
+        for (pname, coord), th in zip(CONDITIONS, thesis):
+            trials = _trials(out, f"terrain_{_slug(name)}_{pname}_{int(coord)}", axes, dur + 0.4, workers,
+                             pattern=pname.lower(), coordination=coord)
+            pts = []
+            for m in axes[1][1]:
+                ok = [not r["fell"] for r in trials if r[f"terrain.{key}"] == m]
+                pts.append((abs(m) * scale, sum(ok) / len(ok)))
+            curves[(name, pname, coord)] = (pts, th)
+            every = largest_below_first_failure([(m, frac == 1.0) for m, frac in pts])
+            half = next((m for m, frac in pts if frac < 0.5), None)
+            rows.append([name, unit, f"{pname} {'with' if coord else 'without'}", every, half, th])
+    fig, axs = plt.subplots(1, len(TERRAINS), figsize=(16, 3.4))
+    for ax, name in zip(axs, TERRAINS):
+        for pname, coord in CONDITIONS:
+            pts, th = curves[(name, pname, coord)]
+            m, frac = zip(*pts)
+            ax.plot(m, frac, "o-", ms=3, label=f"{pname} {'with' if coord else 'without'}")
+            ax.axvline(abs(th), ls=":", color=ax.lines[-1].get_color(), lw=1)
+        ax.set_title(name, fontsize=9)
+        ax.set_xlabel(TERRAINS[name][3])
+        ax.grid(alpha=0.3)
+    axs[0].set_ylabel("did not fall (of 5 places)")
+    axs[0].legend(fontsize=7)
+    fig.suptitle("Uneven terrain (Table 5.2) met at 5 places in the cycle (dotted: the thesis's values)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out / "terrain_survival.png", dpi=110)
+    plt.close(fig)
+    md = ["# Table 5.2 as survival over 5 places in the cycle\n", (terrain_survival.__doc__ or "").split("\n\n")[0]
+          .replace("\n    ", " ").strip() + f" {n} magnitudes per terrain.\n",
+          "| terrain | condition | largest survived at all 5 places, and all below (ours) | first survived at fewer than "
+          "half | thesis |", "|---|---|---|---|---|"]
+    md += [f"| {r[0]} ({r[1]}) | {r[2]} | {r[3]:g} | {'-' if r[4] is None else format(r[4], 'g')} | {r[5]} |" for r in rows]
+    _write(out, "terrain_survival", ["terrain", "unit", "condition", "max_all_places", "below_half", "thesis"],
+           rows, "\n".join(md) + "\n")
+    return rows
+
+
+# ------------------------------------------------------------------ push survival (Fig 5.4 without the grid's luck)
+PUSH_THESIS = {"phase exit": {leg: 4.5 for leg in LEGS},                   # "3-6 N at every timing"
+               "load exit": {"HL": 2.0}, "load exit + coordination": {"HL": 25.0}}
+
+def push_survival(out: Path, quick: bool, workers: int):
+    """Fig 5.4 as survival curves: for each force, pushes at the 1st to 5th swing onset of the timing leg
+    after 5 s (each starts from another state of the cycle), and the fraction that survived (Sec 5.2.3:
+    no fall, the walk persists); runs on quadruped sweep (cached in OUT/.cache)."""
+    from ..sweep import parse_axis
+
+    forces = parse_axis("push.force=4:24:4" if quick else "push.force=2:30:2")
+    cycles = ("push.cycle", [1, 2, 3, 4, 5])
+    phi_tr = run_trial({"legs": legs_for(), "duration": 20.0, "phase_at_liftoff": True})["phi_tr"]   # as fig5_4
+    rows, curves = [], {}
+    for name, (extra, coord) in push_controllers(phi_tr).items():
+        table = _trials(out, f"push_{_slug(name)}", [("push.leg", list(LEGS)), forces, cycles] + extra, 14.0, workers,
+                        coordination=coord)
+        for leg in LEGS:
+            pts = []
+            for f in forces[1]:
+                ok = [bool(r["walk"]) for r in table if r["push.leg"] == leg and r["push.force"] == f]
+                pts.append((f, sum(ok) / len(ok)))
+            curves[(name, leg)] = pts
+            every = [f for f, frac in pts if frac == 1.0]
+            last_all = largest_below_first_failure([(f, frac == 1.0) for f, frac in pts])
+            half = next((f for f, frac in pts if frac < 0.5), None)
+            rows.append([name, leg, last_all, max(every) if every else 0.0, half])
+    def plot_leg(ax, leg):
+        for name in PUSH_CONTROLLERS:
+            f, frac = zip(*curves[(name, leg)])
+            ax.plot(f, frac, "o-", ms=3, label=name)
+            if leg in PUSH_THESIS[name]:
+                ax.axvline(PUSH_THESIS[name][leg], ls=":", color=ax.lines[-1].get_color(), lw=1)
+    _push_panels(out / "push_survival.png", plot_leg, "survived (of 5 onsets)",
+                 "Lateral pushes: survival over 5 swing onsets (dotted: the thesis's single values)")
+    md = ["# Lateral pushes (Fig 5.4) as survival over 5 swing onsets\n",
+          "Each force is applied for 0.1 s toward the left at the 1st, 2nd, ... 5th swing onset of the timing leg "
+          "after 5 s (14 s trials); survived = no fall and the walk persists 2-6 s after the push (Sec 5.2.3). "
+          f"Forces {forces[1][0]:g} to {forces[1][-1]:g} N. Phase exit: phi_cnd = the measured phi_tr, "
+          + ", ".join(f"{k} {v:.4f}" for k, v in phi_tr.items()) + " rad (as fig5_4).\n",
+          "| controller | leg | largest force survived at every onset, every force below too (N) | largest force survived "
+          "at every onset (N) | first force survived at fewer than half the onsets (N) |", "|---|---|---|---|---|"]
+    md += [f"| {r[0]} | {r[1]} | {r[2]:g} | {r[3]:g} | {'-' if r[4] is None else format(r[4], 'g')} |" for r in rows]
+    _write(out, "push_survival", ["controller", "leg", "max_all_onsets_monotone", "max_all_onsets", "below_half"],
+           rows, "\n".join(md) + "\n")
+    return rows

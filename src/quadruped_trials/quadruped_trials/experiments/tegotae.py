@@ -1,0 +1,165 @@
+"""Not in the thesis: the Tegotae controller's gaits, cost of transport and push resistance beside the
+thesis controller's."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from quadruped_description.model import LEGS
+
+from ..configuration import legs_for
+from ..trial import run_trial
+from .chapter4 import fig4_11_adjustments
+from .common import _mean_of, _push_panels, _trials, _write, largest_below_first_failure
+
+# ------------------------------------------------------------------ the Tegotae controller (issue: beyond the thesis)
+GAIT_COLOURS = {"walk": "tab:green", "trot": "tab:blue", "pace": "tab:orange", "bound": "tab:purple",
+                "pronk": "tab:pink", "gallop": "tab:red", "irregular": "tab:gray", "no stepping": "tab:olive",
+                "fell": "black"}
+
+
+def tegotae_gaits(out: Path, quick: bool, workers: int):
+    """The gaits the Tegotae controller finds on the thesis's model over omega and sigma (20 s, in-process, the
+    gait judged from 5 s), classified from the touchdown phases (gait_metrics.GAITS: each of FL, HR, FR within
+    0.1 cycle of a template and consistent over the cycles, else irregular); a gait diagram per regime; speed and
+    mechanical cost of transport beside the thesis controller's at matched speeds."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .. import figures, inprocess
+    from ..configuration import legs_for as legs
+
+    omegas = [8.0, 12.5, 15.7, 20.0, 30.0] if quick else [6.0, 8.0, 10.0, 12.5, 15.7, 20.0, 25.0, 30.0, 40.0]
+    sigmas = [1.0, 3.0] if quick else [0.5, 1.0, 2.0, 3.0, 4.0, 6.0]
+    judge = 5.0
+    run = _trials(out, "tegotae_gaits", [("omega", omegas), ("sigma", sigmas), ("controller", ["tegotae"])], 20.0,
+                  workers)
+    # the thesis controller over its own speed range: Fig 4.15's beta^ at T_sw 0.15 and Fig 4.10's T_sw with
+    # the Fig 4.11 adjustments (as fig4_15 and fig4_10_adjusted)
+    betas = [0.5, 0.55, 0.6, 0.65, 0.7, 0.75]
+    swings = [0.10, 0.125, 0.20, 0.25]
+    sets = [{"beta": b} for b in betas] + [{"T_sw": t, **fig4_11_adjustments(t)} for t in swings]
+    keys = sorted({k for x in sets for k in x})
+    base = legs_for()
+    full = [{k: x.get(k, base["FL" if k.startswith("FL") else "FR" if k.startswith("FR") else "HL"][k.split(".")[-1]])
+             for k in keys} for x in sets]
+    thesis = _trials(out, "tegotae_gaits_thesis", [(k, [x[k] for x in full]) for k in keys], 20.0, workers, zipped=True)
+    rows = []
+    for r in run:
+        rows.append(["tegotae", r["omega"], r["sigma"], r["gait"], r["fell"], r["T_tot_s"],
+                     _mean_of(r, ("beta_HL", "beta_FL", "beta_HR", "beta_FR")), r["phase_FL"], r["phase_HR"], r["phase_FR"],
+                     r["speed_mps"], r["cost_of_transport"]])
+    for x, r in zip(sets, thesis):
+        rows.append(["thesis " + ", ".join(f"{k}={v:.4g}" for k, v in x.items() if "." not in k and k != "c"), None, None,
+                     r["gait"], r["fell"], r["T_tot_s"], _mean_of(r, ("beta_HL", "beta_FL", "beta_HR", "beta_FR")),
+                     r["phase_FL"], r["phase_HR"], r["phase_FR"], r["speed_mps"], r["cost_of_transport"]])
+    header = ["controller", "omega", "sigma", "gait", "fell", "T_tot_s", "beta_mean", "phase_FL", "phase_HR",
+              "phase_FR", "speed_mps", "cost_of_transport"]
+    found = {}
+    for r in run:
+        found.setdefault(r["gait"], []).append((r["omega"], r["sigma"]))
+    md = ["# Tegotae controller: the gaits over omega and sigma (ours, the thesis's model)\n",
+          (tegotae_gaits.__doc__ or "").split("\n\n")[0].replace("\n    ", " ").strip()
+          + " Touchdown here is the start of the stance half of the Tegotae phase (phi = pi). Relative phases: touchdown "
+          "of FL, HR, FR after HL, in cycles (walk 0.25/0.5/0.75, trot 0.5/0.5/0, pace 0/0.5/0.5, bound 0.5/0/0.5).\n",
+          "Gaits found: " + "; ".join(f"{g} at {len(v)} of {len(run)} (omega, sigma) points" + (
+              f" (omega {min(o for o, _ in v):g}-{max(o for o, _ in v):g} rad/s)" if v else "")
+              for g, v in sorted(found.items())) + ".\n",
+          "| controller | omega (rad/s) | sigma (rad/(N s)) | gait | fell | T_tot (s) | beta | FL | HR | FR | speed (m/s) | CoT |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        md.append("| " + " | ".join("-" if v is None else (f"{v:.3f}" if isinstance(v, float) else str(v)) for v in r)
+                  + " |")
+    # matched speeds: each Tegotae run that did not fall beside the thesis run of the nearest speed
+    md += ["\n## Matched speeds (cost of transport = joint work / (m g distance))\n",
+           "| speed Tegotae (m/s) | CoT Tegotae | gait | speed thesis (m/s) | CoT thesis | gait | thesis setting |",
+           "|---|---|---|---|---|---|---|"]
+    ok_thesis = [(x, r) for x, r in zip(sets, thesis) if not r["fell"] and r["speed_mps"] and r["cost_of_transport"]]
+    matched = []
+    for r in run:
+        if r["fell"] or not r["speed_mps"] or r["cost_of_transport"] is None or not ok_thesis:
+            continue
+        x, t = min(ok_thesis, key=lambda p: abs(p[1]["speed_mps"] - r["speed_mps"]))
+        if abs(t["speed_mps"] - r["speed_mps"]) <= 0.15 * r["speed_mps"]:
+            matched.append((r, t, x))
+    for r, t, x in sorted(matched, key=lambda m: m[0]["speed_mps"]):
+        md.append(f"| {r['speed_mps']:.3f} (omega {r['omega']:g}, sigma {r['sigma']:g}) | {r['cost_of_transport']:.2f} | "
+                  f"{r['gait']} | {t['speed_mps']:.3f} | {t['cost_of_transport']:.2f} | {t['gait']} | "
+                  + ", ".join(f"{k}={v:.3g}" for k, v in x.items() if "." not in k) + " |")
+    if not matched:
+        md.append("| - | - | - | - | - | - | no Tegotae run within 15 % of a thesis speed |")
+    _write(out, "tegotae_gaits", header, rows, "\n".join(md) + "\n")
+    # the gait map
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4))
+    for r in run:
+        axs[0].scatter(r["omega"], r["sigma"], s=140, color=GAIT_COLOURS.get(r["gait"], "k"), marker="s")
+    for g, c in GAIT_COLOURS.items():
+        if g in found:
+            axs[0].scatter([], [], color=c, marker="s", label=g)
+    axs[0].set_xlabel("omega (rad/s)")
+    axs[0].set_ylabel("sigma (rad/(N s))")
+    axs[0].set_title("Tegotae: gait by (omega, sigma), 20 s trials")
+    axs[0].legend(fontsize=8)
+    for label, data, mk in (("Tegotae", run, "o"), ("thesis", thesis, "s")):
+        pts = [(r["speed_mps"], r["cost_of_transport"]) for r in data if not r["fell"] and r["cost_of_transport"]]
+        if pts:
+            axs[1].plot(*zip(*sorted(pts)), mk, label=label)
+    axs[1].set_xlabel("speed (m/s)")
+    axs[1].set_ylabel("cost of transport")
+    axs[1].set_title("mechanical cost of transport")
+    axs[1].grid(alpha=0.3)
+    axs[1].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "tegotae_gaits.png", dpi=110)
+    plt.close(fig)
+    # a gait diagram per regime (the first point of each)
+    for g, points in found.items():
+        if g in ("fell", "no stepping"):
+            continue
+        o, sg = points[len(points) // 2]
+        series = inprocess.run(legs(sets={"omega": o, "sigma": sg}, controllers=["tegotae"]), duration=20.0)
+        summ = series.summary(t_start=judge)
+        figures.gait_diagram(series, summ, out / f"tegotae_gait_{g}.png")
+    return rows
+
+
+def tegotae_push(out: Path, quick: bool, workers: int):
+    """Fig 5.4's protocol for the Tegotae controller beside the thesis's load exit: a 0.1 s push toward the left
+    at the 1st-5th swing onset of each leg after 5 s, 14 s trials; survived = no fall, and (second table) the gait
+    after the push is the one each controller walks without it (walk for the thesis's, the Tegotae's own class)."""
+
+    from ..sweep import parse_axis
+    forces = parse_axis("push.force=4:24:4" if quick else "push.force=2:30:2")
+    cycles = ("push.cycle", [1, 2, 3, 4, 5])
+    unpushed = {name: run_trial({"legs": legs_for(controllers=c), "duration": 14.0, "judge_from": 7.0})["gait"]
+                for name, c in (("thesis (load exit)", []), ("tegotae", ["tegotae"]))}
+    rows, curves = [], {}
+    for name, c in (("thesis (load exit)", []), ("tegotae", ["tegotae"])):
+        table = _trials(out, f"tegotae_push_{'thesis' if c == [] else 'tegotae'}",
+                        [("push.leg", list(LEGS)), forces, cycles] + ([("controller", ["tegotae"])] if c else []), 14.0,
+                        workers)
+        for leg in LEGS:
+            pts = []
+            for f in forces[1]:
+                sel = [r for r in table if r["push.leg"] == leg and r["push.force"] == f]
+                pts.append((f, sum(not r["fell"] for r in sel) / len(sel),
+                            sum((not r["fell"]) and r["gait"] == unpushed[name] for r in sel) / len(sel)))
+            curves[(name, leg)] = pts
+            rows.append([name, leg, largest_below_first_failure([(f, up == 1.0) for f, up, _ in pts]),
+                         largest_below_first_failure([(f, same == 1.0) for f, _, same in pts])])
+    def plot_leg(ax, leg):
+        for name in unpushed:
+            f, up, same = zip(*curves[(name, leg)])
+            line, = ax.plot(f, up, "o-", ms=3, label=f"{name}: no fall")
+            ax.plot(f, same, "x--", ms=4, color=line.get_color(), label=f"{name}: its gait kept")
+    _push_panels(out / "tegotae_push.png", plot_leg, "fraction of 5 onsets",
+                 "Lateral pushes (Fig 5.4's protocol): thesis controller and Tegotae controller")
+    md = ["# Lateral pushes (Fig 5.4's protocol): the thesis's load exit and the Tegotae controller\n",
+          (tegotae_push.__doc__ or "").split("\n\n")[0].replace("\n    ", " ").strip()
+          + f" Forces {forces[1][0]:g}-{forces[1][-1]:g} N. Unpushed gaits (7-14 s): "
+          + ", ".join(f"{k} {v}" for k, v in unpushed.items()) + ".\n",
+          "| controller | push timing leg | largest force with no fall at every onset, and below (N) | largest force "
+          "keeping its gait at every onset, and below (N) |", "|---|---|---|---|"]
+    md += [f"| {r[0]} | {r[1]} | {r[2]:g} | {r[3]:g} |" for r in rows]
+    _write(out, "tegotae_push", ["controller", "leg", "max_no_fall", "max_gait_kept"], rows, "\n".join(md) + "\n")
+    return rows
