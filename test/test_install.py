@@ -17,6 +17,9 @@ NODES = [  # package, executable, extra ros args, what its log says once it is u
     ("quadruped_sim", "simulator", ["--params-file", "{install}/quadruped_sim/share/quadruped_sim/config/sim.yaml"], "simulator ready"),
     ("leg_controller", "leg_controller", ["-p", "leg:=FL", "--params-file", "{install}/leg_controller/share/leg_controller/config/ref.yaml"],
      "FL leg controller ready"),
+    ("tegotae_controller", "tegotae_controller", ["-p", "leg:=FL", "--params-file",
+                                                  "{install}/tegotae_controller/share/tegotae_controller/config/tegotae.yaml"],
+     "FL tegotae controller ready"),
     ("coordination", "ascending_coordination", [], "ascending coordination running"),
     ("perturbation", "lateral_push", ["-p", "leg:=HL"], "will push"),
     ("quadruped_recorder", "recorder", ["-p", "out:={tmp}/bag"], "recording"),
@@ -49,11 +52,13 @@ def installed(tmp_path_factory):
 
 def test_the_install_holds_copies_not_links_to_the_sources(installed):
     base, install, env = installed
-    for pkg, name in (("leg_controller", "ref.yaml"), ("leg_controller", "lng.yaml"), ("quadruped_sim", "sim.yaml")):
+    for pkg, name in (("leg_controller", "ref.yaml"), ("leg_controller", "lng.yaml"), ("quadruped_sim", "sim.yaml"),
+                      ("tegotae_controller", "tegotae.yaml")):
         f = install / pkg / "share" / pkg / "config" / name
         assert f.is_file() and not f.is_symlink()
-    where = subprocess.run(["python3", "-c", "import quadruped_sim, quadruped_trials.configuration as c; "
-                            "print(quadruped_sim.__file__); print(c.sim_file())"],
+    where = subprocess.run(["python3", "-c", "import quadruped_sim, quadruped_trials.configuration as c, "
+                            "quadruped_trials.experiments as e; "
+                            "print(quadruped_sim.__file__); print(c.sim_file()); print(e.__file__)"],
                            cwd=base, env=env, capture_output=True, text=True, check=True).stdout.split()
     assert all(w.startswith(str(install)) for w in where), where      # code and config from the copy
 

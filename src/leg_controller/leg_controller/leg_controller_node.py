@@ -65,7 +65,7 @@ class LegControllerNode(LifecycleNode):
         self.trigger_configure()
         if start["autostart"]:
             self.trigger_activate()
-        self.get_logger().info(f"{self.leg} {self.NAME} ready ("
+        self.get_logger().info(f"{self.leg} {self.NAME.replace('_', ' ')} ready ("
                                + (f"stance exit: {start['stance_exit']}, " if "stance_exit" in start else "")
                                + f"{'active' if self.active else 'inactive: waiting to be activated'})")
 

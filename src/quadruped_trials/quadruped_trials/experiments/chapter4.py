@@ -132,14 +132,14 @@ def fig4_15_adjusted(out, quick, workers):
           "T_sw of Sec 4.6.1, speeds 0.08-0.72 m/s. Here: Fig 4.11's adjustments for the thesis's period at T_sw "
           "(as fig4_10_adjusted), times Fig 4.14's, derived from the text: r = T_tot(beta^)/T_tot(0.75) measured on the "
           "Table 4.3 walk (" + ", ".join(f"{b:g}: {ratio[b]:.3f}" for b in betas) + "), c_spd = 1/r^2, dy_AEP^F x r.\n",
-          "| T_sw (s) | beta^ | c | dy_AEP fore (m) | fell | walk | T_tot (s) | gamma | beta HL | beta FL | I_r | speed (m/s) |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "| T_sw (s) | beta^ | c | dy_AEP fore (m) | fell | walk | T_tot (s) | gamma | beta HL | beta FL | I_r | speed (m/s) "
+          "| thesis |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     rows = []
     for (s, b), x, r in zip(points, sets, table):
         rows.append([s, b, x["c"], x["FL.dy_aep"], r["fell"], r["walk"], r["T_tot_s"], r["gamma"], r["beta_HL"],
                      r["beta_FL"], r["regularity_index"], r["speed_mps"]])
         md.append(f"| {s:g} | {b:g} | {x['c']:.3f} | {x['FL.dy_aep']:.4f} | {r['fell']} | {r['walk']} | "
-                  + " | ".join(_fmt(v) for v in rows[-1][6:]) + " |")
+                  + " | ".join(_fmt(v) for v in rows[-1][6:]) + " | a walk (0.08-0.72 m/s over all) |")
     walks = [r for r in rows if r[5]]
     if walks:
         md.append(f"\nWalks: {len(walks)} of {len(rows)}; speed {min(r[11] for r in walks):.3f}-"

@@ -135,7 +135,9 @@ def terrain_survival(out: Path, quick: bool, workers: int):
             curves[(name, pname, coord)] = (pts, th)
             every = largest_below_first_failure([(m, frac == 1.0) for m, frac in pts])
             half = next((m for m, frac in pts if frac < 0.5), None)
-            rows.append([name, unit, f"{pname} {'with' if coord else 'without'}", every, half, th])
+            sign = -1.0 if top < 0 else 1.0          # signed as Table 5.2 (down slopes negative)
+            rows.append([name, unit, f"{pname} {'with' if coord else 'without'}", sign * every,
+                         None if half is None else sign * half, th])
     fig, axs = plt.subplots(1, len(TERRAINS), figsize=(16, 3.4))
     for ax, name in zip(axs, TERRAINS):
         for pname, coord in CONDITIONS:
