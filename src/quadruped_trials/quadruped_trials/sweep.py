@@ -164,9 +164,18 @@ class Cache:
         tmp.replace(self.folder / f"{key}.json")
 
 
+def process_pool(workers: int):
+    """A local process pool whose workers start from a fresh interpreter (forkserver), not a fork of this
+    process: a fork of a process that has run rclpy / Fast DDS threads can crash in the child (seen: a
+    segfault in the garbage collector of a forked pytest worker)."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("forkserver"))
+
+
 def _local(configs, workers):
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-    with ProcessPoolExecutor(max_workers=workers) as ex:
+    from concurrent.futures import as_completed
+    with process_pool(workers) as ex:
         futures = {ex.submit(run_one, c): i for i, c in enumerate(configs)}
         for f in as_completed(futures):
             yield futures[f], f.result()

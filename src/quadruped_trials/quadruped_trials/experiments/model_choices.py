@@ -1,7 +1,6 @@
 """Not in the thesis's experiments: the model's open choices (ablation) and frozen leg controllers."""
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from quadruped_description.model import LEGS
@@ -79,7 +78,8 @@ def freeze(out: Path, quick: bool, workers: int):
     onsets = [4.0 + 0.049 * m for m in range(4 if quick else 8)]
     durations = (0.5, 1.0)
     jobs = [(leg, t, d, *v) for v in FREEZE_VARIANTS.values() for d in durations for leg in LEGS for t in onsets]
-    with ProcessPoolExecutor(max_workers=workers) as ex:
+    from ..sweep import process_pool
+    with process_pool(workers) as ex:
         fell = list(tqdm(ex.map(freeze_trial, jobs), total=len(jobs), desc="freeze trials", unit="trial"))
     per = len(LEGS) * len(onsets)
     rows, k = [], 0
