@@ -187,6 +187,7 @@ def test_inprocess_runner_matches_the_lockstep_graph(ref_walk):
     assert np.array_equal(graph["base"][gi], local["base"][li])       # bit for bit
     assert np.array_equal(graph["phi"][gi], local["phi"][li])
     assert np.array_equal(graph["f_n"][gi], local["f_n"][li])
+    assert np.array_equal(graph["power"][gi], local["power"][li])     # the joints' work, from /<LEG>/leg_state
 
 
 @pytest.mark.parametrize("composed", [False, True], ids=["processes", "composed"])
@@ -428,6 +429,7 @@ def test_a_tegotae_trial_through_the_graph(tmp_path):
     from quadruped_trials.configuration import legs_for
     ref = inprocess.run(legs_for(controllers=["tegotae"]), duration=20.0).summary()
     assert s["gamma"] == pytest.approx(ref["gamma"], abs=1e-9) and s["gait"] == ref["gait"]
+    assert s["cost_of_transport"] == pytest.approx(ref["cost_of_transport"], rel=1e-9) and s["cost_of_transport"] > 0
 
 
 def gm_gaits():

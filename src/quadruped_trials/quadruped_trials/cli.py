@@ -56,6 +56,10 @@ def print_summary(s: dict, file=None):
           + " ".join(f"{k} {fmt(v)}" for k, v in b.items()), file=file)
     print(f"  roll amplitude {fmt(s['roll_amplitude_rad'], '{:.4f}')} rad   I_r {fmt(s['regularity_index'], '{:.2f}')}"
           f"   speed {fmt(s['speed_mps'])} m/s   walk gait: {s.get('walk')}", file=file)
+    if "gait" in s:
+        print(f"  gait: {s['gait']} (touchdowns of FL, HR, FR after HL: "
+              + ", ".join(fmt(v, '{:.2f}') for v in (s.get("relative_phases") or {}).values())
+              + f" cycles)   cost of transport {fmt(s.get('cost_of_transport'), '{:.2f}')}", file=file)
 
 
 def cmd_trial(a):

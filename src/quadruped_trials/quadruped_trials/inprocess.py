@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import collections
 
-import numpy as np
-
 from coordination.ascending import FORELEGS
 from quadruped_description import frames
 from quadruped_description.model import LEGS
@@ -21,7 +19,7 @@ from quadruped_sim.world import World, WorldConfig
 from leg_controller.gait_metrics import fallen
 
 from .configuration import make_core
-from .series import Series
+from .series import Series, leg_power
 
 
 def run(leg_params: dict, world_config: WorldConfig | None = None, duration: float = 20.0,
@@ -88,7 +86,8 @@ def run(leg_params: dict, world_config: WorldConfig | None = None, duration: flo
             series.chi.append([o.chi for o in outs])
             series.base.append([bp[0], bp[1], bp[2], roll, pitch, yaw, vx])
             series.joints.append(list(state.position))
-            series.power.append(float(np.sum(np.abs(state.effort * state.velocity))))
+            series.power.append(float(sum(leg_power(state.effort[3 * i:3 * i + 3], state.velocity[3 * i:3 * i + 3])
+                                          for i in range(len(LEGS)))))
             ground = world.ground.height_at(bp[0])
             series.ground.append(ground)
             if stop_on_fall and fallen(bp[2] - ground, roll, pitch):

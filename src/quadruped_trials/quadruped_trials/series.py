@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from leg_controller import gait_metrics
-from quadruped_description.model import GRAVITY, LEGS, TOTAL_MASS
+from quadruped_description.model import GRAVITY, JOINTS, LEGS, TOTAL_MASS
 from quadruped_description.frames import world_velocity
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_runtime.stamps import to_ns
@@ -42,6 +42,11 @@ class Series:
         return out
 
 
+def leg_power(effort, velocity) -> float:
+    """One leg's mechanical power: the sum over its joints of |torque x joint speed| (W)."""
+    return sum(abs(e * w) for e, w in zip(effort, velocity))
+
+
 def cost_of_transport(a: dict, t_start: float):
     """Mechanical cost of transport from t_start: the work of the joints, sum of |torque x joint speed| over
     the control periods, per weight (TOTAL_MASS g) and forward distance. None without power samples or
@@ -67,6 +72,7 @@ class SeriesBuilder:
     """
     LEGS = LEGS
     TOPICS = tuple(f"/{leg}/phase_state" for leg in LEGS) + ("/odom",)
+    POWER_TOPICS = tuple(f"/{leg}/leg_state" for leg in LEGS)   # optional: the joints' power, for a bag
 
     def __init__(self):
         self.rows: dict[int, dict] = {}
@@ -80,6 +86,11 @@ class SeriesBuilder:
             quat = (q.x, q.y, q.z, q.w)
             row["odom"] = (p.x, p.y, p.z, world_velocity(quat, (lin.x, lin.y, lin.z))[0])
             row["rpy"] = roll_pitch_yaw(quat)
+        elif topic.endswith("/leg_state"):
+            v = dict(zip(msg.name, msg.position))
+            leg = topic.split("/")[1]
+            row["power_" + leg] = leg_power([v[f"{leg}_{j}/effort"] for j in JOINTS],
+                                            [v[f"{leg}_{j}/velocity"] for j in JOINTS])
         else:
             leg = topic.split("/")[1]
             row[leg] = dict(zip(msg.name, msg.position))
@@ -98,6 +109,11 @@ class SeriesBuilder:
             s.f_n.append([row[leg]["f_n"] for leg in self.LEGS])
             s.chi.append([row[leg]["chi"] for leg in self.LEGS])
             s.base.append([x, y, z, roll, pitch, yaw, vx])
+            power = [row.get("power_" + leg) for leg in self.LEGS]
+            if None not in power:
+                s.power.append(float(sum(power)))    # as the in-process runner sums: joint by joint, leg by leg
+        if len(s.power) != len(s.t):
+            s.power = []
         return s
 
 
@@ -106,7 +122,7 @@ def series_from_bag(bag) -> Series:
     from quadruped_recorder.bag import decoded
 
     b = SeriesBuilder()
-    for topic, _, msg in decoded(bag, set(SeriesBuilder.TOPICS)):
+    for topic, _, msg in decoded(bag, set(SeriesBuilder.TOPICS + SeriesBuilder.POWER_TOPICS)):
         b.add(topic, msg)
     s = b.series()
     if not s.t:
