@@ -29,8 +29,9 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
     from .. import figures, inprocess
     from ..configuration import legs_for as legs
 
-    omegas = [8.0, 12.5, 15.7, 20.0, 30.0] if quick else [6.0, 8.0, 10.0, 12.5, 15.7, 20.0, 25.0, 30.0, 40.0]
-    sigmas = [1.0, 3.0] if quick else [0.5, 1.0, 2.0, 3.0, 4.0, 6.0]
+    omegas = [8.0, 12.5, 15.7, 20.0, 30.0] if quick else [6.0, 8.0, 10.0, 12.5, 15.7, 20.0, 25.0, 30.0, 35.0, 40.0, 50.0,
+                                                           60.0]
+    sigmas = [1.0, 3.0] if quick else [0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0]
     judge = 5.0
     run = _trials(out, "tegotae_gaits", [("omega", omegas), ("sigma", sigmas), ("controller", ["tegotae"])], 20.0,
                   workers)
@@ -90,22 +91,23 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
         md.append("| - | - | - | - | - | - | no Tegotae run within 15 % of a thesis speed |")
     _write(out, "tegotae_gaits", header, rows, "\n".join(md) + "\n")
     # the gait map
-    fig, axs = plt.subplots(1, 2, figsize=(12, 4))
+    fig, axs = plt.subplots(1, 2, figsize=(13, 4), gridspec_kw={"wspace": 0.45})
     for r in run:
-        axs[0].scatter(r["omega"], r["sigma"], s=140, color=GAIT_COLOURS.get(r["gait"], "k"), marker="s")
+        axs[0].scatter(r["omega"], r["sigma"], s=70, color=GAIT_COLOURS.get(r["gait"], "k"), marker="s")
     for g, c in GAIT_COLOURS.items():
         if g in found:
             axs[0].scatter([], [], color=c, marker="s", label=g)
     axs[0].set_xlabel("omega (rad/s)")
     axs[0].set_ylabel("sigma (rad/(N s))")
     axs[0].set_title("Tegotae: gait by (omega, sigma), 20 s trials")
-    axs[0].legend(fontsize=8)
+    axs[0].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     for label, data, mk in (("Tegotae", run, "o"), ("thesis", thesis, "s")):
         pts = [(r["speed_mps"], r["cost_of_transport"]) for r in data if not r["fell"] and r["cost_of_transport"]]
         if pts:
             axs[1].plot(*zip(*sorted(pts)), mk, label=label)
     axs[1].set_xlabel("speed (m/s)")
-    axs[1].set_ylabel("cost of transport")
+    axs[1].set_ylabel("cost of transport (log)")
+    axs[1].set_yscale("log")
     axs[1].set_title("mechanical cost of transport")
     axs[1].grid(alpha=0.3)
     axs[1].legend(fontsize=8)
