@@ -25,7 +25,9 @@ def _save(fig, path):
 
 def _title(summary: dict) -> str:
     b = summary["beta"]
-    return (f"T_tot = {summary['T_tot_s']:.3f} s, gamma = {summary['gamma']:.3f}, beta = "
+    return ((f"{summary['label']}: " if summary.get("label") else "")
+            + (f"{summary['gait']}, " if summary.get("gait") else "")
+            + f"T_tot = {summary['T_tot_s']:.3f} s, gamma = {summary['gamma']:.3f}, beta = "
             + ", ".join(f"{leg} {b[leg]:.3f}" for leg in LEGS))
 
 

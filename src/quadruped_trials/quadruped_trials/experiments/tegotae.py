@@ -120,7 +120,7 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
             continue
         o, sg = points[len(points) // 2]
         series = inprocess.run(legs(sets={"omega": o, "sigma": sg}, controllers=["tegotae"]), duration=20.0)
-        summ = series.summary(t_start=judge)
+        summ = {**series.summary(t_start=judge), "label": f"Tegotae, omega {o:g} rad/s, sigma {sg:g} rad/(N s)"}
         figures.gait_diagram(series, summ, out / f"tegotae_gait_{g}.png")
     return rows
 
