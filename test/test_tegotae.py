@@ -102,3 +102,44 @@ def test_the_node_has_the_leg_controllers_interfaces(graph):
     refused = node.set_parameters([Parameter("sigma", value=-1.0)])[0]
     assert not refused.successful and "sigma" in refused.reason
     assert node.set_parameters([Parameter("omega", value=20.0)])[0].successful and node.controller.p["omega"] == 20.0
+
+
+def test_swaps_both_ways_keep_the_commanded_foot_continuous(monkeypatch):
+    """In-process, every leg handed from the thesis controller to a Tegotae one at t = 3 s and back at 5 s (as
+    the nodes do on activation: last phase state and command): in the swap period the commanded foot point moves
+    no more than twice the most it moves in a period of the thesis's own walk (1-3 s: 4.4 mm), and the robot does
+    not fall. Measured: 1.2 mm into Tegotae, 6.7 mm (one foot) back into the thesis's stance; without the blend
+    (take_over_blend 0) the Tegotae take-over jumps 30 mm and this fails."""
+    from leg_controller.controller import LegController
+    from quadruped_trials import inprocess
+
+    jumps = {"swap": [], "other": []}
+
+    class Handover:
+        def __init__(self, p):
+            self.thesis, self.tegotae = LegController(p), TegotaeController({"leg": p["leg"]})
+            self.cur, self.t, self.last, self.r = self.thesis, 0.0, None, None
+
+        def step(self, dt, theta, f_n, om=0.0, cm=0.0):
+            self.t += dt
+            swap = None
+            if self.cur is self.thesis and 3.0 <= self.t < 5.0:
+                swap = self.tegotae
+            elif self.cur is self.tegotae and self.t >= 5.0:
+                swap = self.thesis
+            if swap is not None:
+                o = self.last
+                swap.take_over(o.stance, o.phi, o.q_hat, o.qd_hat, o.f_n_lo, phi_aep=o.phi_aep)
+                self.cur = swap
+            self.last = self.cur.step(dt, theta, f_n, om, cm)
+            r = forward(self.last.q_hat)
+            if self.r is not None and (swap is not None or 1.0 < self.t < 3.0):    # the walk, after App. D's start-up
+                jumps["swap" if swap is not None else "other"].append(math.dist(r, self.r))
+            self.r = r
+            return self.last
+
+    monkeypatch.setattr(inprocess, "make_core", Handover)
+    series = inprocess.run(legs_for(), duration=7.0)
+    assert not series.summary()["fell"] and series.t[-1] >= 7.0 - 1e-9
+    assert len(jumps["swap"]) == 8                                      # 4 legs, 2 swaps
+    assert max(jumps["swap"]) <= 2.0 * max(jumps["other"]), (max(jumps["swap"]), max(jumps["other"]))
