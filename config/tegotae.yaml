@@ -1,7 +1,7 @@
 # Tegotae leg controllers (Owaki et al. 2013; Owaki & Ishiguro 2017) on the thesis's model:
 #   ros2 run tegotae_controller tegotae_controller --ros-args -p leg:=FL --params-file config/tegotae.yaml
 # The papers' robots are not this model, so their numbers do not carry over; these values were chosen once
-# and are kept fixed (docs/tegotae.md): the foot's path (L_str, h_sw, h_st) from a 96-trial grid as the one
+# and are kept fixed (docs/tegotae.md): the foot's path (L_str, h_sw, h_st) from a 48-trial grid as the one
 # that kept stepping 25 s from two starts; omega and sigma in the walk region `quadruped experiment
 # tegotae_gaits` found (results/tegotae_gaits.md), which walked from three starts and after a swap from the
 # thesis's walk.
