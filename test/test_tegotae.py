@@ -108,8 +108,9 @@ def test_swaps_both_ways_keep_the_commanded_foot_continuous(monkeypatch):
     """In-process, every leg handed from the thesis controller to a Tegotae one at t = 3 s and back at 5 s (as
     the nodes do on activation: last phase state and command): in the swap period the commanded foot point moves
     no more than twice the most it moves in a period of the thesis's own walk (1-3 s: 4.4 mm), and the robot does
-    not fall. Measured: 1.2 mm into Tegotae, 6.7 mm (one foot) back into the thesis's stance; without the blend
-    (take_over_blend 0) the Tegotae take-over jumps 30 mm and this fails."""
+    not fall. Measured: 1.2 mm into Tegotae, 6.7 mm back (FR, handed over at the end of its swing, loaded: the
+    thesis's touchdown starts the stance from the measured foot, r_TD); without the blend (take_over_blend 0) the
+    Tegotae take-over jumps 30 mm and this fails."""
     from leg_controller.controller import LegController
     from quadruped_trials import inprocess
 
