@@ -14,7 +14,9 @@ from quadruped_runtime.parameters import Param, validate_values
 from .transitions import STANCE_EXITS
 
 
-PARAMETERS = (
+# What every leg-controller node declares (leg_controller_node: lifecycle, lock-step with a modulating node);
+# another controller with the same node (tegotae_controller) declares these too.
+NODE_PARAMETERS = (
     Param("leg", "HL", "which leg this controller drives (fixed for the node's life)", choices=LEGS,
           read_only=True),
     Param("autostart", True, "activate at start-up (lifecycle); false: configure only and wait, inactive "
@@ -23,16 +25,23 @@ PARAMETERS = (
           "second period on, answer a state only once the modulation computed from the previous period has "
           "arrived, as the in-process runner does; without it for 0.5 s, go on with zero modulation",
           read_only=True),
+)
+# Table 4.3's PD gains per phase (Eq 4.12; the thesis controller scales the stance knee/ankle ones by c, Eq 4.17-4.18)
+GAIN_PARAMETERS = (
+    Param("kp_stance", list(STANCE_KP), "stance K_P hip, knee, ankle (N m/rad), Table 4.3", 0.0, 1000.0, length=3),
+    Param("kd_stance", list(STANCE_KD), "stance K_D hip, knee, ankle (N m s/rad), Table 4.3", 0.0, 20.0, length=3),
+    Param("kp_swing", [20.0, 10.0, 5.0], "swing K_P hip, knee, ankle (N m/rad), Table 4.3", 0.0, 1000.0, length=3),
+    Param("kd_swing", [0.40, 0.28, 0.20], "swing K_D hip, knee, ankle (N m s/rad), Table 4.3", 0.0, 20.0, length=3),
+)
+
+PARAMETERS = NODE_PARAMETERS + (
     Param("T_sw", 0.15, "nominal swing duration T^_sw (s), Eq 4.1", 0.0, 2.0, open_lo=True),
     Param("beta", 0.75, "nominal duty ratio beta^, Eq 4.1-4.2, 4.11; strictly inside (0, 1)", 0.0, 0.99, open_lo=True),
     Param("H", 0.18, "nominal body height H^ (m): hip to foot-sensor centre, Eq 4.6, 4.10", 0.10, 0.24),
     Param("L_str", 0.10, "nominal stride length L^_str (m), Eq 4.5, 4.9, 4.11", 0.0, 0.20),
     Param("dy_aep", 0.0, "AEP vertical offset Delta y_AEP (m), Eq 4.6 (Table 4.3: 0 hind, 0.01 fore)", -0.05, 0.05),
     Param("chi", 10.0, "stance-exit force threshold chi^ (N), Sec 4.4.3", 0.0, 100.0),
-    Param("kp_stance", list(STANCE_KP), "stance K_P hip, knee, ankle (N m/rad), Table 4.3", 0.0, 1000.0, length=3),
-    Param("kd_stance", list(STANCE_KD), "stance K_D hip, knee, ankle (N m s/rad), Table 4.3", 0.0, 20.0, length=3),
-    Param("kp_swing", [20.0, 10.0, 5.0], "swing K_P hip, knee, ankle (N m/rad), Table 4.3", 0.0, 1000.0, length=3),
-    Param("kd_swing", [0.40, 0.28, 0.20], "swing K_D hip, knee, ankle (N m s/rad), Table 4.3", 0.0, 20.0, length=3),
+    *GAIN_PARAMETERS,
     Param("c", 1.0, "knee/ankle stance stiffness coefficient c, Eq 4.17-4.18", 0.05, 10.0),
     Param("a1", 0.25, "vanishing rate a_1 of the lift-off speed in swing, App. C.1", 0.01, 1.0),
     Param("h_tc", 0.02, "toe clearance h_tc (m), App. C.1", 0.0, 0.08),
