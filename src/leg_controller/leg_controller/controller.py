@@ -13,7 +13,7 @@ from quadruped_description.model import LEG_LENGTHS
 
 from . import transitions
 from .gains import stance_gains
-from .oscillator import Oscillator
+from .oscillator import Oscillator, remap_phase
 from .params import validate
 from .stance import StanceTrajectory
 from .swing import SwingTrajectory
@@ -128,11 +128,8 @@ class LegController:
         controller's pi) is mapped by the fraction of the phase done.
         """
         p, osc = self.p, self.osc
-        if math.isfinite(phi_aep) and phi_aep != osc.phi_aep:
-            if stance:
-                phi = osc.phi_aep + (2 * math.pi - osc.phi_aep) * (phi - phi_aep) / max(2 * math.pi - phi_aep, 1e-9)
-            else:
-                phi = osc.phi_aep * phi / max(phi_aep, 1e-9)
+        if math.isfinite(phi_aep):
+            phi = remap_phase(stance, phi, phi_aep, osc.phi_aep)
         r = forward(q_cmd)
         eps = 1e-6
         r2 = forward([q + eps * qd for q, qd in zip(q_cmd, qd_cmd)])

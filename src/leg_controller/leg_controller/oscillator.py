@@ -21,6 +21,18 @@ def phi_aep(beta: float) -> float:
     return TWO_PI * (1.0 - beta)
 
 
+def remap_phase(stance: bool, phi: float, phi_aep_from: float, phi_aep_to: float) -> float:
+    """A phase of an oscillator whose swing ends at ``phi_aep_from`` as the same phase (swing or stance) and the
+    same fraction of it done for one whose swing ends at ``phi_aep_to`` (a swap between controllers with
+    another split, e.g. a Tegotae controller's pi). Unchanged when the splits agree."""
+    if phi_aep_from == phi_aep_to:
+        return phi
+    if stance:
+        frac = (phi - phi_aep_from) / max(TWO_PI - phi_aep_from, 1e-9)
+        return phi_aep_to + (TWO_PI - phi_aep_to) * min(max(frac, 0.0), 1.0 - 1e-9)
+    return phi_aep_to * min(max(phi / max(phi_aep_from, 1e-9), 0.0), 1.0 - 1e-9)
+
+
 class Oscillator:
     def __init__(self, T_sw: float, beta: float, stance: bool, phi: float):
         self.omega_hat = nominal_omega(T_sw, beta)

@@ -13,6 +13,7 @@ import math
 from quadruped_description.kinematics import forward, inverse
 
 from leg_controller.controller import Output, _reachable
+from leg_controller.oscillator import remap_phase
 
 from . import phase
 from .params import validate
@@ -22,24 +23,26 @@ from .target import foot_target
 def phase_from(stance: bool, phi: float, phi_aep: float) -> float:
     """The Tegotae phase equivalent to another controller's (stance, phi, phi_AEP): the same phase, and the
     same fraction of it done (swing [0, phi_AEP) -> [0, pi), stance [phi_AEP, 2 pi) -> [pi, 2 pi))."""
-    if stance:
-        frac = (phi - phi_aep) / max(2 * math.pi - phi_aep, 1e-9)
-        return math.pi + math.pi * min(max(frac, 0.0), 1.0 - 1e-9)
-    return math.pi * min(max(phi / max(phi_aep, 1e-9), 0.0), 1.0 - 1e-9)
+    return remap_phase(stance, phi, phi_aep, math.pi)
 
 
 class TegotaeController:
     def __init__(self, params: dict):
-        self.p = validate(params)
+        self._set(validate(params))
         self.leg = self.p["leg"]
         # App. D's start, as the thesis controller: right legs begin their swing, left legs their stance
         self.phi = 0.0 if self.leg[1] == "R" else math.pi
         self.f_n_lo = 0.0
-        self._blend = None        # (offset r, offset v, seconds left, seconds total) after a take-over
+        self._blend = None        # after a take-over: (foot offset from the Tegotae target, seconds left, total)
 
     def update(self, changes: dict):
         """Change parameters on the fly (ValueError if invalid, nothing changed then); all act at once."""
-        self.p = validate({**self.p, **changes})
+        self._set(validate({**self.p, **changes}))
+
+    def _set(self, p: dict):
+        self.p = p
+        self._gains = {True: (tuple(p["kp_stance"]), tuple(p["kd_stance"])),       # per half of the cycle
+                       False: (tuple(p["kp_swing"]), tuple(p["kd_swing"]))}
 
     @property
     def params(self) -> dict:
@@ -52,7 +55,8 @@ class TegotaeController:
         self.f_n_lo = f_n_lo
         r0 = forward(q_cmd)
         r_t, _ = self._target(0.0)
-        self._blend = ((r0[0] - r_t[0], r0[1] - r_t[1]), self.p["take_over_blend"])
+        total = self.p["take_over_blend"]
+        self._blend = ((r0[0] - r_t[0], r0[1] - r_t[1]), total, total) if total > 0 else None
 
     def _target(self, phi_dot):
         p = self.p
@@ -70,16 +74,12 @@ class TegotaeController:
         if lo:
             self.f_n_lo = f_n
         r, v = self._target(rate)
-        if self._blend is not None:
-            (ox, oy), left = self._blend
-            total = p["take_over_blend"]
-            w = left / total if total > 0 else 0.0
-            r = (r[0] + w * ox, r[1] + w * oy)
-            if total > 0:
-                v = (v[0] - ox / total, v[1] - oy / total)
-            left -= dt
-            self._blend = ((ox, oy), left) if left > 0 else None
+        if self._blend is not None:          # the offset shrinks linearly to zero over the blend
+            (ox, oy), left, total = self._blend
+            r = (r[0] + left / total * ox, r[1] + left / total * oy)
+            v = (v[0] - ox / total, v[1] - oy / total)
+            self._blend = ((ox, oy), left - dt, total) if left - dt > 0 else None
         q, qd = inverse(_reachable(r), v)
-        kp, kd = (p["kp_stance"], p["kd_stance"]) if stance else (p["kp_swing"], p["kd_swing"])
-        return Output(q, qd, tuple(kp), tuple(kd), stance, self.phi, rate, 0.0, td, lo, self.f_n_lo, f_n,
+        kp, kd = self._gains[stance]
+        return Output(q, qd, kp, kd, stance, self.phi, rate, 0.0, td, lo, self.f_n_lo, f_n,
                       0.0, p["omega"], math.pi)
