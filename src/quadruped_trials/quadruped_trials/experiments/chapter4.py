@@ -9,11 +9,16 @@ from leg_controller.gait_metrics import WALK_BAND
 
 from .common import _fmt, _trials, _write
 
-def _sweep(name, values, make_sets, xlabel, out, workers, thesis_note, duration=20.0, thesis=None):
-    """A Chapter 4 curve: one trial per value, the leg settings ``make_sets(value)`` (zipped axes)."""
+def curve(out, name, values, make_sets, workers, duration=20.0) -> list[dict]:
+    """The trials of a Chapter 4 curve, one per value with the leg settings ``make_sets(value)`` (zipped axes),
+    cached under NAME: another experiment asking for the same curve gets the same trials."""
     sets = [make_sets(v) for v in values]
-    axes = [(k, [s[k] for s in sets]) for k in sets[0]]
-    table = _trials(out, name, axes, duration, workers, zipped=True)
+    return _trials(out, name, [(k, [s[k] for s in sets]) for k in sets[0]], duration, workers, zipped=True)
+
+
+def _sweep(name, values, make_sets, xlabel, out, workers, thesis_note, duration=20.0, thesis=None):
+    """A Chapter 4 curve: its trials (``curve``), table and plot."""
+    table = curve(out, name, values, make_sets, workers, duration)
     head = f"| {xlabel} | fell | T_tot (s) | gamma | beta HL | beta FL | Theta (rad) | I_r | speed (m/s) |"
     if thesis:
         head += " thesis |"
@@ -91,9 +96,17 @@ def fig4_11_adjustments(T_sw: float) -> dict:
     return period_adjustments(thesis_period(T_sw))
 
 
+def fig4_10_adjusted_sets(T_sw: float) -> dict:
+    return {"T_sw": T_sw, **fig4_11_adjustments(T_sw)}
+
+
+def fig4_15_sets(beta: float) -> dict:
+    return {"beta": beta}
+
+
 def fig4_10_adjusted(out, quick, workers):
     vals = [0.10, 0.15, 0.25, 0.35] if quick else [0.10, 0.125, 0.15, 0.20, 0.25, 0.30, 0.35]
-    return _sweep("fig4_10_adjusted", vals, lambda v: {"T_sw": v, **fig4_11_adjustments(v)},
+    return _sweep("fig4_10_adjusted", vals, fig4_10_adjusted_sets,
                   "T_sw (s)", out, workers,
                   "Thesis (Fig 4.10): T_tot from 0.30 s (T_sw 0.10) to 0.88 s (T_sw 0.35), a walk with gamma ~ 0.20 "
                   "and beta 0.65-0.70, with the Fig 4.11 adjustments. Here with those adjustments derived from "
@@ -103,7 +116,7 @@ def fig4_10_adjusted(out, quick, workers):
 
 def fig4_15(out, quick, workers):
     vals = [0.55, 0.65, 0.75] if quick else [0.50, 0.55, 0.60, 0.65, 0.70, 0.75]
-    return _sweep("fig4_15", vals, lambda v: {"beta": v}, "beta^", out, workers,
+    return _sweep("fig4_15", vals, fig4_15_sets, "beta^", out, workers,
                   "Thesis (Fig 4.15, T_sw 0.15 s): speed rises as beta^ falls, up to ~0.5 m/s at beta^ 0.50 with "
                   "adjustments (0.08-0.72 m/s over all T_sw). Here without the adjustments (fig4_15_adjusted has them).")
 
@@ -116,7 +129,7 @@ def fig4_15(out, quick, workers):
 def fig4_15_adjusted(out, quick, workers):
     betas = [0.50, 0.60, 0.70, 0.75] if quick else [0.50, 0.55, 0.60, 0.65, 0.70, 0.75]
     swings = [0.15, 0.25, 0.35]
-    base = _trials(out, "fig4_15_periods", [("beta", betas)], 20.0, workers)
+    base = curve(out, "fig4_15", betas, fig4_15_sets, workers)         # Fig 4.15's own trials
     period = {b: r["T_tot_s"] for b, r in zip(betas, base)}
     ratio = {b: period[b] / period[0.75] for b in betas}
     points = [(s, b) for s in swings for b in betas]

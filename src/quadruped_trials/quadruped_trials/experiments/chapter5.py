@@ -168,24 +168,38 @@ def terrain_survival(out: Path, quick: bool, workers: int):
 PUSH_THESIS = {"phase exit": {leg: 4.5 for leg in LEGS},                   # "3-6 N at every timing"
                "load exit": {"HL": 2.0}, "load exit + coordination": {"HL": 25.0}}
 
+PUSH_ONSETS = ("push.cycle", [1, 2, 3, 4, 5])   # the 1st-5th swing onset of the timing leg after 5 s
+PUSH_TRIAL = 14.0                                # s
+
+
+def push_trials(out: Path, name: str, quick: bool, workers: int, extra=(), coordination: bool = False):
+    """The 5-onset push protocol: every timing leg, force and onset, 0.1 s toward the left, 14 s trials, cached
+    under push_NAME (push_survival and tegotae_push share the thesis controller's). Returns (forces, rows)."""
+    from ..sweep import parse_axis
+    forces = parse_axis("push.force=4:24:4" if quick else "push.force=2:30:2")
+    return forces[1], _trials(out, f"push_{name}", [("push.leg", list(LEGS)), forces, PUSH_ONSETS, *extra],
+                              PUSH_TRIAL, workers, coordination=coordination)
+
+
+def survival(rows, leg: str, forces, ok) -> list:
+    """[(force, fraction of the onsets where ok(row))] for pushes timed by ``leg``."""
+    out = []
+    for f in forces:
+        sel = [r for r in rows if r["push.leg"] == leg and r["push.force"] == f]
+        out.append((f, sum(bool(ok(r)) for r in sel) / len(sel)))
+    return out
+
+
 def push_survival(out: Path, quick: bool, workers: int):
     """Fig 5.4 as survival curves: for each force, pushes at the 1st to 5th swing onset of the timing leg
     after 5 s (each starts from another state of the cycle), and the fraction that survived (Sec 5.2.3:
     no fall, the walk persists); runs on quadruped sweep (cached in OUT/.cache)."""
-    from ..sweep import parse_axis
-
-    forces = parse_axis("push.force=4:24:4" if quick else "push.force=2:30:2")
-    cycles = ("push.cycle", [1, 2, 3, 4, 5])
     phi_tr = run_trial({"legs": legs_for(), "duration": 20.0, "phase_at_liftoff": True})["phi_tr"]   # as fig5_4
     rows, curves = [], {}
     for name, (extra, coord) in push_controllers(phi_tr).items():
-        table = _trials(out, f"push_{_slug(name)}", [("push.leg", list(LEGS)), forces, cycles] + extra, 14.0, workers,
-                        coordination=coord)
+        forces, table = push_trials(out, _slug(name), quick, workers, extra, coord)
         for leg in LEGS:
-            pts = []
-            for f in forces[1]:
-                ok = [bool(r["walk"]) for r in table if r["push.leg"] == leg and r["push.force"] == f]
-                pts.append((f, sum(ok) / len(ok)))
+            pts = survival(table, leg, forces, lambda r: r["walk"])
             curves[(name, leg)] = pts
             every = [f for f, frac in pts if frac == 1.0]
             last_all = largest_below_first_failure([(f, frac == 1.0) for f, frac in pts])
@@ -202,7 +216,7 @@ def push_survival(out: Path, quick: bool, workers: int):
     md = ["# Lateral pushes (Fig 5.4) as survival over 5 swing onsets\n",
           "Each force is applied for 0.1 s toward the left at the 1st, 2nd, ... 5th swing onset of the timing leg "
           "after 5 s (14 s trials); survived = no fall and the walk persists 2-6 s after the push (Sec 5.2.3). "
-          f"Forces {forces[1][0]:g} to {forces[1][-1]:g} N. Phase exit: phi_cnd = the measured phi_tr, "
+          f"Forces {forces[0]:g} to {forces[-1]:g} N. Phase exit: phi_cnd = the measured phi_tr, "
           + ", ".join(f"{k} {v:.4f}" for k, v in phi_tr.items()) + " rad (as fig5_4).\n",
           "| controller | leg | largest force survived at every onset, every force below too (N) | largest force survived "
           "at every onset (N) | first force survived at fewer than half the onsets (N) |", "|---|---|---|---|---|"]

@@ -8,7 +8,8 @@ from quadruped_description.model import LEGS
 
 from ..configuration import legs_for
 from ..trial import run_trial
-from .chapter4 import fig4_11_adjustments
+from .chapter4 import curve, fig4_10_adjusted_sets, fig4_15_sets
+from .chapter5 import PUSH_TRIAL, push_trials, survival
 from .common import _mean_of, _push_panels, _trials, _write, largest_below_first_failure
 
 # ------------------------------------------------------------------ the Tegotae controller (issue: beyond the thesis)
@@ -39,12 +40,9 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
     # the Fig 4.11 adjustments (as fig4_15 and fig4_10_adjusted)
     betas = [0.5, 0.55, 0.6, 0.65, 0.7, 0.75]
     swings = [0.10, 0.125, 0.20, 0.25]
-    sets = [{"beta": b} for b in betas] + [{"T_sw": t, **fig4_11_adjustments(t)} for t in swings]
-    keys = sorted({k for x in sets for k in x})
-    base = legs_for()
-    full = [{k: x.get(k, base["FL" if k.startswith("FL") else "FR" if k.startswith("FR") else "HL"][k.split(".")[-1]])
-             for k in keys} for x in sets]
-    thesis = _trials(out, "tegotae_gaits_thesis", [(k, [x[k] for x in full]) for k in keys], 20.0, workers, zipped=True)
+    sets = [fig4_15_sets(b) for b in betas] + [fig4_10_adjusted_sets(t) for t in swings]
+    thesis = (curve(out, "fig4_15", betas, fig4_15_sets, workers)                       # those curves' own trials
+              + curve(out, "fig4_10_adjusted", swings, fig4_10_adjusted_sets, workers))
     rows = []
     for r in run:
         rows.append(["tegotae", r["omega"], r["sigma"], r["gait"], r["fell"], r["T_tot_s"],
@@ -130,25 +128,19 @@ def tegotae_push(out: Path, quick: bool, workers: int):
     at the 1st-5th swing onset of each leg after 5 s, 14 s trials; survived = no fall, and (second table) the gait
     after the push is the one each controller walks without it (walk for the thesis's, the Tegotae's own class)."""
 
-    from ..sweep import parse_axis
-    forces = parse_axis("push.force=4:24:4" if quick else "push.force=2:30:2")
-    cycles = ("push.cycle", [1, 2, 3, 4, 5])
-    unpushed = {name: run_trial({"legs": legs_for(controllers=c), "duration": 14.0, "judge_from": 7.0})["gait"]
-                for name, c in (("thesis (load exit)", []), ("tegotae", ["tegotae"]))}
+    controllers = {"thesis (load exit)": ("load_exit", []), "tegotae": ("tegotae", ["tegotae"])}
+    unpushed = {name: run_trial({"legs": legs_for(controllers=c), "duration": PUSH_TRIAL, "judge_from": 7.0})["gait"]
+                for name, (_, c) in controllers.items()}
     rows, curves = [], {}
-    for name, c in (("thesis (load exit)", []), ("tegotae", ["tegotae"])):
-        table = _trials(out, f"tegotae_push_{'thesis' if c == [] else 'tegotae'}",
-                        [("push.leg", list(LEGS)), forces, cycles] + ([("controller", ["tegotae"])] if c else []), 14.0,
-                        workers)
+    for name, (slug, c) in controllers.items():     # the thesis's trials are push_survival's load-exit ones
+        forces, table = push_trials(out, slug, quick, workers, [("controller", c)] if c else [])
         for leg in LEGS:
-            pts = []
-            for f in forces[1]:
-                sel = [r for r in table if r["push.leg"] == leg and r["push.force"] == f]
-                pts.append((f, sum(not r["fell"] for r in sel) / len(sel),
-                            sum((not r["fell"]) and r["gait"] == unpushed[name] for r in sel) / len(sel)))
+            up = survival(table, leg, forces, lambda r: not r["fell"])
+            same = survival(table, leg, forces, lambda r: not r["fell"] and r["gait"] == unpushed[name])
+            pts = [(f, a, b) for (f, a), (_, b) in zip(up, same)]
             curves[(name, leg)] = pts
-            rows.append([name, leg, largest_below_first_failure([(f, up == 1.0) for f, up, _ in pts]),
-                         largest_below_first_failure([(f, same == 1.0) for f, _, same in pts])])
+            rows.append([name, leg, largest_below_first_failure([(f, a == 1.0) for f, a, _ in pts]),
+                         largest_below_first_failure([(f, b == 1.0) for f, _, b in pts])])
     def plot_leg(ax, leg):
         for name in unpushed:
             f, up, same = zip(*curves[(name, leg)])
@@ -158,7 +150,7 @@ def tegotae_push(out: Path, quick: bool, workers: int):
                  "Lateral pushes (Fig 5.4's protocol): thesis controller and Tegotae controller")
     md = ["# Lateral pushes (Fig 5.4's protocol): the thesis's load exit and the Tegotae controller\n",
           (tegotae_push.__doc__ or "").split("\n\n")[0].replace("\n    ", " ").strip()
-          + f" Forces {forces[1][0]:g}-{forces[1][-1]:g} N. Unpushed gaits (7-14 s): "
+          + f" Forces {forces[0]:g}-{forces[-1]:g} N. Unpushed gaits (7-14 s): "
           + ", ".join(f"{k} {v}" for k, v in unpushed.items()) + ".\n",
           "| controller | push timing leg | largest force with no fall at every onset, and below (N) | largest force "
           "keeping its gait at every onset, and below (N) |", "|---|---|---|---|"]
