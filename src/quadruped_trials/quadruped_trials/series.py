@@ -28,11 +28,9 @@ class Series:
     def arrays(self) -> dict:
         return {k: np.asarray(v) for k, v in self.__dict__.items()}
 
-    def summary(self, t_start: float = 3.0, t_end: float | None = None) -> dict:
-        """Gait metrics from t_start (and up to t_end, if given)."""
+    def summary(self, t_start: float = 3.0) -> dict:
+        """Gait metrics from t_start."""
         a = self.arrays()
-        if t_end is not None:
-            a = {k: v[a["t"] <= t_end] if len(v) == len(a["t"]) else v for k, v in a.items()}
         if len(a["t"]) == 0:
             raise ValueError("no samples recorded")
         out = gait_metrics.summarize(a["t"], a["stance"], a["base"][:, 3], a["base"][:, 0], a["base"][:, 2],
