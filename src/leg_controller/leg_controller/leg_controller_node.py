@@ -44,6 +44,7 @@ class LegControllerNode(LifecycleNode):
     ``step``, ``update``, ``params``, ``take_over`` returning controller.Output) is this class with other
     ``CORE``, ``PARAMETERS``, ``VALIDATE`` and ``NAME`` (tegotae_controller's node is)."""
     CORE, PARAMETERS, VALIDATE, NAME = LegController, PARAMETERS, staticmethod(validate), "leg_controller"
+    SHOWN = ("stance_exit",)      # the parameters its start-up line names
 
     def __init__(self, leg: str | None = None, node_name: str | None = None, **kwargs):
         overrides = list(kwargs.pop("parameter_overrides", []))
@@ -66,7 +67,7 @@ class LegControllerNode(LifecycleNode):
         if start["autostart"]:
             self.trigger_activate()
         self.get_logger().info(f"{self.leg} {self.NAME.replace('_', ' ')} ready ("
-                               + (f"stance exit: {start['stance_exit']}, " if "stance_exit" in start else "")
+                               + "".join(f"{k.replace('_', ' ')}: {start[k]}, " for k in self.SHOWN)
                                + f"{'active' if self.active else 'inactive: waiting to be activated'})")
 
     @property

@@ -16,6 +16,7 @@ from .params import PARAMETERS, validate
 
 class TegotaeControllerNode(base.LegControllerNode):
     CORE, PARAMETERS, VALIDATE, NAME = TegotaeController, PARAMETERS, staticmethod(validate), "tegotae_controller"
+    SHOWN = ("omega", "sigma")
 
 
 def main(args=None):
