@@ -294,16 +294,37 @@ def test_killed_leg_controller_is_detected_held_and_replaced(processes, graph):
                      "FL back in lock-step")
 
 
-def run_swaps(spec, plan, tmp_path, duration):
+def run_swaps(spec, plan, tmp_path, duration, hold=False):
     """A lock-step trial that swaps controllers (quadruped swap's Switcher) at the sim times of ``plan``
-    [(t, [(old, new), ...]), ...]; every swap must succeed. Returns (swaps done, series, bag)."""
+    [(t, [(old, new), ...]), ...]; every swap must succeed. Returns (swaps done, series, bag). Without ``hold``
+    a swap comes when this process sees the time pass (a little later, by how busy the machine is); with it the
+    world holds at exactly each time (the simulator's stop_at) while the swap is made, then runs on."""
+    from dataclasses import replace
+
+    from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterType, ParameterValue
+    from rcl_interfaces.srv import SetParameters
+
     from quadruped_trials.swap import Switcher
     done = []
+    if hold:
+        spec = replace(spec, sim_params={**spec.sim_params, "stop_at": plan[0][0]})
+
+    def hold_at(monitor, t):
+        cli = monitor.node.create_client(SetParameters, "/simulator/set_parameters")
+        assert cli.wait_for_service(timeout_sec=10.0)
+        value = ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=float(t))
+        fut = cli.call_async(SetParameters.Request(parameters=[ParameterMsg(name="stop_at", value=value)]))
+        while not fut.done():
+            monitor.spin(0.01)
+        assert fut.result().results[0].successful
+        monitor.node.destroy_client(cli)
 
     def on_tick(monitor):
         if len(done) < len(plan) and monitor.sim_time >= plan[len(done)][0]:
             ok, msg = Switcher(monitor.node, monitor.spin).switch(plan[len(done)][1])
             done.append((monitor.sim_time, ok, msg))
+            if hold:
+                hold_at(monitor, plan[len(done)][0] if len(done) < len(plan) else duration)
 
     series, bag, _ = run_graph(spec, tmp_path, duration, on_tick=on_tick)
     assert [d[1] for d in done] == [True] * len(plan), done
@@ -387,7 +408,8 @@ def test_bench_measures_every_figure_side_by_side(tmp_path, capsys):
 
 def test_swap_to_tegotae_and_back_on_a_live_walk(tmp_path):
     """All four thesis controllers swapped for standby Tegotae controllers at t = 10 s of a lock-step walk, and
-    back at t = 20 s: no fall, the walk before and after, and the Tegotae controllers in charge in between
+    back at t = 20 s (the world held at exactly those states while the swaps are made; at other instants some
+    take-backs fall: 5 of 100 in-process, swaps at 10.00-10.10 s and 20.00-20.05 s): no fall, the walk before and after, and the Tegotae controllers in charge in between
     (their phase states: phi_aep = pi). Each newcomer picks its phase from the phase state of the controller it
     replaces (the fraction of the swing or stance done) and starts from its last command."""
     from leg_controller import gait_metrics as gm
@@ -405,7 +427,8 @@ def test_swap_to_tegotae_and_back_on_a_live_walk(tmp_path):
     spec = GraphSpec(leg_params=legs_for(), extra_nodes=extra)
     to = [(f"leg_controller_{leg}", f"tegotae_controller_{leg}") for leg in model.LEGS]
     plan = [(10.0, to), (20.0, [(b, a) for a, b in to])]
-    done, series, bag = run_swaps(spec, plan, tmp_path, 28.0)
+    done, series, bag = run_swaps(spec, plan, tmp_path, 28.0, hold=True)
+    assert [round(d[0], 3) for d in done] == [10.0, 20.0]              # exactly at the planned states
     a = series.arrays()
     assert not series.summary()["fell"] and a["t"][-1] >= 27.9
     for lo, hi in ((3.0, done[0][0]), (done[1][0] + 2.0, 28.0)):

@@ -25,7 +25,8 @@ PARAMETERS = (
     Param("start_paused", False, "start paused (resume with the ~/pause service); lets a bring-up connect "
           "its recorder before the first step", read_only=True),
     Param("stop_at", 0.0, "hold the world at this sim time (s), still answering services; 0 = run on. "
-          "A trial sets it to its duration so that every recorder sees the same end", 0.0, 1e6),
+          "A trial sets it to its duration so that every recorder sees the same end; set later live, the world "
+          "runs on to it", 0.0, 1e6),
     Param("realtime_factor", 1.0, "sim seconds per wall second: free mode, the pace; lock-step, the most it may "
           "run (never ahead of R x the wall clock), 0 = as fast as the answers come (lock-step only)", 0.0, 100.0),
     Param("actuation_delay", 1.0, "free mode: control periods from a state to the period its command acts in "

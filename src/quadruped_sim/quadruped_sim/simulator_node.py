@@ -117,7 +117,7 @@ class Simulator(Node):
             self.delayed.delay_ns = round(self.values["actuation_delay"]) * self._h_ns
         if "mode" in changed or "realtime_factor" in changed:
             self._configure_mode()
-        if "wait_for_legs" in changed:
+        if "wait_for_legs" in changed or "stop_at" in changed:   # who is waited for, or a hold moved on
             self._try_step()
 
     def _configure_mode(self):
