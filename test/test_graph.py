@@ -282,10 +282,11 @@ def test_killed_leg_controller_is_detected_held_and_replaced(processes, graph):
                               qos.STATE)
     graph.spin_until(lambda: clock[0] >= 2.0, 120, "2 s of walking")
     legs["FL"].kill()
-    killed_at = time.monotonic()
     graph.spin_until(lambda: status.get("simulator: FL command", ({}, 0, ""))[0].get("lost") == "True", 30,
                      "FL reported lost")
-    assert time.monotonic() - killed_at < 0.5 + 1.5          # timeout + diagnostics latency
+    # declared lost at the timeout, as the simulator measured it (its watchdog runs every 0.05 s; a wall-clock
+    # bound taken in this process would time this busy machine's scheduling instead)
+    assert 0.5 <= float(status["simulator: FL command"][0]["lost_after_s"]) < 0.5 + 0.5
     assert status["simulator: FL command"][1] in (2, b"\x02")   # DiagnosticStatus.ERROR
     t_lost = clock[0]
     graph.spin_until(lambda: clock[0] >= t_lost + 0.5, 60, "stepping on without FL")

@@ -52,6 +52,7 @@ class Simulator(Node):
         self.paused = self.values["start_paused"]
         self.lockstep = Stepper(model.LEGS, self.values["wait_for_legs"])   # who has answered what
         self.rejected = {leg: {} for leg in model.LEGS}   # reason kind -> count
+        self.silent_for = {leg: 0.0 for leg in model.LEGS}  # wall seconds without an answer when last declared lost
         self.last_reason = {leg: "" for leg in model.LEGS}
         self._logged_reasons = {leg: set() for leg in model.LEGS}
         self.steps_published = 0
@@ -300,6 +301,7 @@ class Simulator(Node):
             return
         self.lockstep.lose(late)
         for leg in late:
+            self.silent_for[leg] = waited
             if self.values["lost_leg"] == "stand":
                 self.world.stand(model.LEGS.index(leg))
             held = "holding it in the App. D posture" if self.values["lost_leg"] == "stand" else "holding its last command"
@@ -379,7 +381,8 @@ class Simulator(Node):
             else:
                 st.level, st.message = DiagnosticStatus.WARN, "no controller yet"
             st.values = [KeyValue(key="registered", value=str(leg in self.lockstep.registered)),
-                         KeyValue(key="lost", value=str(leg in self.lockstep.lost))]
+                         KeyValue(key="lost", value=str(leg in self.lockstep.lost)),
+                         KeyValue(key="lost_after_s", value=f"{self.silent_for[leg]:.3f}")]
             st.values += [KeyValue(key=f"rejected: {k}", value=str(v)) for k, v in self.rejected[leg].items()]
             arr.status.append(st)
         st = DiagnosticStatus(name="simulator: lock-step", hardware_id="quadruped_sim",
