@@ -1,5 +1,6 @@
 """quadruped sweep: axes, grids, the cache (resume, re-run for free), and Dask against the local pool."""
 import csv
+from pathlib import Path
 
 import pytest
 
@@ -52,6 +53,41 @@ def test_a_stopped_sweep_resumes_and_a_repeated_one_runs_nothing(tmp_path):
         table = list(csv.DictReader(f))
     assert [float(r["c"]) for r in table] == [0.8, 1.0, 1.2] and all(r["gamma"] for r in table)
     assert out.with_suffix(".png").stat().st_size > 1000
+
+
+def test_a_row_made_by_other_code_is_run_again(tmp_path):
+    config = sweep.trial_config({"c": 1.0}, duration=1.0)
+    key = sweep.key_of(config)
+    old = sweep.Cache(tmp_path, code="0" * 16)
+    old.put(key, config, {**{m: None for m in sweep.METRICS}, "gamma": 99.0})
+    assert old.get(key)["gamma"] == 99.0                      # the code that made it reads it back
+    now = sweep.Cache(tmp_path)
+    assert now.code == sweep.code_version() != "0" * 16
+    assert now.get(key) is None and now.stale == 1
+    rows = sweep.run_sweep([("c", [1.0])], tmp_path / "s", duration=1.0, workers=1, cache_dir=tmp_path,
+                           progress=False, plot=False)
+    assert rows[0]["gamma"] != 99.0 and sweep.Cache(tmp_path).get(key) == {k: rows[0][k] for k in sweep.METRICS}
+
+
+def test_the_code_version_covers_every_module_a_trial_runs():
+    """A fresh interpreter runs one trial (a push, a Tegotae leg): every module of ours it loaded is hashed."""
+    import subprocess
+    import sys
+    version = sweep.code_version()
+    assert len(version) == 16 and version == sweep.code_version()
+    src = str(Path(__file__).resolve().parent.parent / "src")
+    probe = (
+        "import sys, os\n"
+        "from quadruped_trials import sweep\n"
+        "sweep.run_one(sweep.trial_config({'c': 1.0, 'push.force': 5.0, 'terrain.type': 'fore_step', 'terrain.height': 0.01},"
+        " duration=0.2, coordination=True, controllers=['HL=tegotae']))\n"
+        "for name, m in list(sys.modules.items()):\n"
+        "    f = getattr(m, '__file__', None)\n"
+        f"    if f and os.path.realpath(f).startswith({src!r}): print(name)\n")
+    loaded = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout.split()
+    assert "quadruped_sim.world" in loaded and "tegotae_controller.controller" in loaded
+    covered = lambda m: any(m == c or m.startswith(c + ".") for c in sweep.TRIAL_CODE)  # noqa: E731
+    assert [m for m in loaded if not covered(m) and m != "quadruped_trials"] == []
 
 
 @pytest.mark.graph

@@ -14,14 +14,17 @@ Axes (``--set``, repeatable):
 Every trial runs in the in-process runner (the lock-step graph's trajectory, bit for bit) and gives
 one row of gait metrics. Rows are cached by the trial's full configuration (a JSON file per trial,
 named by its SHA-256), so a sweep that was stopped resumes where it stopped, and running it again
-costs nothing. The backends: a local process pool (default), or Dask distributed (``--dask
+costs nothing. Each row also records the version of the code that ran it (``code_version``: a hash of
+the source that makes a trial's outcome); a row from other code is run again, not reused. The backends: a local process pool (default), or Dask distributed (``--dask
 [ADDRESS]``: a running scheduler, or with no address a LocalCluster on 127.0.0.1), one trial per
 task, rows streamed back as they finish; both give the same rows.
 """
 from __future__ import annotations
 
 import csv
+import functools
 import hashlib
+import importlib.util
 import itertools
 import json
 import math
@@ -115,6 +118,29 @@ def key_of(config: dict) -> str:
     return hashlib.sha256(json.dumps(config, sort_keys=True, default=str).encode()).hexdigest()
 
 
+# What a trial's outcome is made of besides its configuration: the packages and modules that run it and
+# compute its row (not the CLI, the figures or the experiments' tables).
+TRIAL_CODE = ("quadruped_description", "quadruped_runtime", "quadruped_sim", "leg_controller", "tegotae_controller",
+              "coordination", "perturbation", "quadruped_trials.configuration", "quadruped_trials.inprocess",
+              "quadruped_trials.series", "quadruped_trials.trial", "quadruped_trials.sweep")
+
+
+@functools.cache
+def code_version() -> str:
+    """SHA-256 (16 hex digits) over the source files of TRIAL_CODE: a cached row made by other code is stale."""
+    h = hashlib.sha256()
+    for name in TRIAL_CODE:
+        spec = importlib.util.find_spec(name)
+        if spec is None or spec.origin is None:
+            raise RuntimeError(f"code_version: cannot find {name}")
+        roots = spec.submodule_search_locations
+        files = sorted(f for d in roots for f in Path(d).rglob("*.py")) if roots else [Path(spec.origin)]
+        for f in files:
+            h.update(f"{name}/{f.name}\0".encode())
+            h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+
 def run_one(config: dict) -> dict:
     """One trial (picklable, for a process pool or a Dask worker): its gait metrics."""
     from .trial import run_trial
@@ -144,23 +170,32 @@ def _mean(xs):
 
 
 class Cache:
-    """One JSON file per trial in ``folder``, named by its configuration's SHA-256."""
+    """One JSON file per trial in ``folder``, named by its configuration's SHA-256, holding the row and the
+    ``code_version`` that made it. A row from other code, with older columns or torn by a kill is a miss."""
 
-    def __init__(self, folder: Path):
+    def __init__(self, folder: Path, code: str | None = None):
         self.folder = Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
+        self.code = code or code_version()
+        self.stale = 0           # misses because the row was made by other code
 
     def get(self, key: str):
         f = self.folder / f"{key}.json"
         try:
-            metrics = json.loads(f.read_text())["metrics"] if f.exists() else None
-        except (ValueError, KeyError):
+            entry = json.loads(f.read_text()) if f.exists() else None
+            metrics = entry["metrics"] if entry else None
+        except (ValueError, KeyError, TypeError):
             return None          # a file torn by a kill: run that trial again
-        return metrics if metrics is not None and set(METRICS) <= set(metrics) else None   # older columns: again
+        if metrics is None or not set(METRICS) <= set(metrics):
+            return None          # older columns: again
+        if entry.get("code") != self.code:
+            self.stale += 1
+            return None
+        return metrics
 
     def put(self, key: str, config: dict, metrics: dict):
         tmp = self.folder / f"{key}.json.tmp"
-        tmp.write_text(json.dumps({"config": config, "metrics": metrics}, default=str))
+        tmp.write_text(json.dumps({"config": config, "code": self.code, "metrics": metrics}, default=str))
         tmp.replace(self.folder / f"{key}.json")
 
 
@@ -225,6 +260,9 @@ def run_sweep(axes, out: Path, pattern="ref", duration=10.0, coordination=False,
     rows = [cache.get(k) for k in keys]
     todo = [i for i, r in enumerate(rows) if r is None]
     workers = workers or os.cpu_count() or 1
+    if cache.stale and progress:
+        tqdm.write(f"{out.name}: {cache.stale} cached rows were made by other code (code_version "
+                   f"{cache.code} now): running them again")
     if todo:
         backend = _dask([configs[i] for i in todo], dask, workers) if dask is not None else \
             _local([configs[i] for i in todo], workers)
