@@ -295,7 +295,7 @@ def decoded(bag, topics=None):
 def add_messages(bag, topic: str, type_name: str, messages, qos: list | None = None):
     """Rewrite a finalised bag with one more topic: ``messages`` are (log_ns, cdr bytes), merged with
     the bag's own by log time; metadata.yaml and the MCAP's metadata follow."""
-    rewrite(bag, (topic, type_name, qos or qos_yaml(True, False, 100), messages))
+    rewrite(bag, (topic, type_name, qos or qos_yaml(True, False, 1000), messages))
 
 
 def rewrite(bag, extra=None):

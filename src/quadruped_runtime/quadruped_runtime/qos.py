@@ -2,10 +2,12 @@
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 # Every control and state topic: reliable (a bag must hold every message), volatile, and a
-# history deep enough (100 samples = 0.2 s of sim time) that a subscriber that falls behind for
-# a moment (the recorder) loses nothing. A controller started late gets the state it must answer
+# history deep enough (1000 samples = 2 s of sim time) that a subscriber that falls behind for
+# a moment (the recorder) loses nothing: with 100 (0.2 s), a recorder stalled on a busy 2-core CI
+# machine lost 8 of the 10 001 /FL/leg_state samples of a 20 s lock-step walk. Keep-last, not
+# keep-all: a slow reader must never block the simulator's publish. A controller started late gets the state it must answer
 # because the simulator re-publishes the current state while it waits (docs/interfaces.md).
-STATE = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
+STATE = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                    durability=DurabilityPolicy.VOLATILE)
 COMMAND = STATE
 # What a controller reads each period: only the newest sample matters. A reader that fell behind
