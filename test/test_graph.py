@@ -81,6 +81,24 @@ def test_report_on_the_bag_gives_the_trial_summary_and_figures(ref_walk, tmp_pat
         assert rep[k] == live[k], k
     for name in ("gait_diagram", "roll", "foot_forces", "phases", "trunk"):
         assert (tmp_path / f"{name}.png").stat().st_size > 10_000
+    assert rep["samples_missing"] == live["samples_missing"] == 0
+
+
+def test_report_on_a_bag_with_lost_messages_says_how_many_periods_are_missing(ref_walk, tmp_path, capsys):
+    from quadruped_recorder.bag import BagWriter, read_messages
+    records = list(read_messages(ref_walk["bag"]))
+    w = BagWriter(tmp_path / "bag", reorder_window_ns=0)
+    for topic, schema, _, _ in records:
+        if topic not in w.topics:
+            w.add_topic(topic, schema.name, [])
+    dropped = {10_000_000_000 + k * 2_000_000 for k in range(5)}          # /odom of 10.000-10.008 s
+    for topic, _, t, data in records:
+        if not (topic == "/odom" and t in dropped):
+            w.write(topic, data, t)
+    w.close()
+    assert cli(["report", str(tmp_path / "bag"), "--out", str(tmp_path / "report")]) == 0
+    assert json.loads((tmp_path / "report" / "summary.json").read_text())["samples_missing"] == 5
+    assert "incomplete: 5 control periods lack one of the four phase states or /odom" in capsys.readouterr().out
 
 
 def test_bag_has_every_topic_with_its_schema_plain_mcap(ref_walk):

@@ -60,6 +60,9 @@ def print_summary(s: dict, file=None):
         print(f"  gait: {s['gait']} (touchdowns of FL, HR, FR after HL: "
               + ", ".join(fmt(v, '{:.2f}') for v in (s.get("relative_phases") or {}).values())
               + f" cycles)   cost of transport {fmt(s.get('cost_of_transport'), '{:.2f}')}", file=file)
+    if s.get("samples_missing"):
+        print(f"  incomplete: {s['samples_missing']} control periods lack one of the four phase states or /odom "
+              "(lock-step: lost messages; free-running: states a controller skipped); metrics over the rest", file=file)
 
 
 def cmd_trial(a):

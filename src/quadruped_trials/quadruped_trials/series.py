@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from leg_controller import gait_metrics
-from quadruped_description.model import GRAVITY, JOINTS, LEGS, TOTAL_MASS
+from quadruped_description.model import CONTROL_PERIOD, GRAVITY, JOINTS, LEGS, TOTAL_MASS
 from quadruped_description.frames import world_velocity
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_runtime.stamps import to_ns
@@ -37,7 +37,18 @@ class Series:
                                      pitch=a["base"][:, 4], t_start=t_start,
                                      ground_z=a["ground"] if len(a["ground"]) == len(a["t"]) else None)
         out["cost_of_transport"] = cost_of_transport(a, t_start) if not out["fell"] else None
+        out["samples_missing"] = samples_missing(a["t"])
         return out
+
+
+def samples_missing(t, period: float = CONTROL_PERIOD) -> int:
+    """Control periods between the first and the last sample that have no sample (a bag that lost messages; free-
+    running, a state some controller skipped): 0 for a complete series. Its metrics are computed over what is
+    there."""
+    if len(t) < 2:
+        return 0
+    steps = np.rint(np.diff(np.asarray(t, dtype=float)) / period).astype(int)
+    return int(np.sum(np.maximum(steps - 1, 0)))
 
 
 def leg_power(effort, velocity) -> float:
