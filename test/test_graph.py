@@ -416,7 +416,7 @@ def test_bench_measures_every_figure_side_by_side(tmp_path, capsys):
     for layout in ("nodes", "roles"):           # the free-running row: every statistic present
         f = res[f"free_{layout}"]
         assert 0 < f["rtf"] < 1.1 and f["answer_latency_p99_ms"] >= f["answer_latency_p50_ms"] > 0, f
-        assert f["on_time_pct"] + f["late_pct"] + f["missing_pct"] == pytest.approx(100.0)
+        assert f["on_time_pct"] + f["late_pct"] + f["missing_pct"] == pytest.approx(100.0, abs=1e-3)  # each rounded to 6 digits (/diagnostics)
     c = res["graphs"]["c"]
     assert set(c["cpu_ms_per_period"]) >= {"simulator", "recorder", "leg_controller_FL", "ascending_coordination"}
     assert c["deliveries_per_period"] > c["publishes_per_period"] > 10

@@ -94,7 +94,7 @@ def test_free_running_trial_walks_and_reports_its_timing(tmp_path, capsys):
               "missing_pct", "on_time_pct"):
         assert k in t and t[k] == t[k], k                     # present and not NaN
     assert 0.4 < t["realtime_factor_achieved"] < 0.53
-    assert t["on_time_pct"] + t["late_pct"] + t["missing_pct"] == pytest.approx(100.0)
+    assert t["on_time_pct"] + t["late_pct"] + t["missing_pct"] == pytest.approx(100.0, abs=1e-3)  # each rounded to 6 digits (/diagnostics)
     assert s["cpu_ms_per_period"]["simulator"] > 0
     assert "answer latency" in capsys.readouterr().out
 
