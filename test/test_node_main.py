@@ -10,9 +10,10 @@ import pytest
 SCRIPT = textwrap.dedent("""
     import os, signal, sys, time
     from rclpy.node import Node
-    from quadruped_runtime.node_main import run
+    from quadruped_runtime.node_main import UNINTERRUPTED, run
 
     SIGNAL = sys.argv[1] == "signal"
+    GUARDED = sys.argv[1] == "guarded"
     ERROR = {"RuntimeError": RuntimeError, "ValueError": ValueError}[sys.argv[2]]
 
     class Probe(Node):
@@ -21,6 +22,12 @@ SCRIPT = textwrap.dedent("""
             self.create_timer(0.01, self.tick)
 
         def tick(self):
+            if GUARDED:      # a message being written to a bag when Ctrl-C comes
+                with UNINTERRUPTED:
+                    os.kill(os.getpid(), signal.SIGINT)
+                    time.sleep(0.2)
+                    print("the block finished", flush=True)
+                print("not reached: the interrupt comes at the end of the block", flush=True)
             if not SIGNAL:
                 raise ERROR("a real fault")
             try:
@@ -42,6 +49,12 @@ def test_an_error_raised_after_sigint_is_a_clean_stop(error):
     p = run_probe("signal", error)
     assert p.returncode == 0, p.stderr
     assert "on_exit ran" in p.stdout
+
+
+def test_sigint_inside_an_uninterrupted_block_stops_the_node_after_the_block():
+    p = run_probe("guarded", "RuntimeError")
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.split() == "the block finished on_exit ran".split(), p.stdout
 
 
 def test_a_runtime_error_without_a_signal_is_a_failure():

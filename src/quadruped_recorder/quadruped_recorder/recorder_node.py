@@ -4,7 +4,8 @@ Subscribes (serialized, no deserialisation) to every topic of the graph as it ap
 with QoS adapted to the publishers' offers as rosbag2 does, and writes a rosbag2-style
 MCAP bag (quadruped_recorder.bag). Log times are sim time: the message's own header stamp
 where its type starts with a Header (and /clock), else the node's sim clock at receipt. SIGINT / SIGTERM finalise the
-bag (summary, index, metadata.yaml).
+bag (summary, index, metadata.yaml); a message being written when SIGINT comes is finished first, so
+metadata.yaml counts what the file holds.
 """
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from quadruped_runtime.parameters import Param
 from quadruped_runtime.qos import LEAN_SUB
-from quadruped_runtime.node_main import default_sim_time, run
+from quadruped_runtime.node_main import UNINTERRUPTED, default_sim_time, run
 from quadruped_runtime.ros_parameters import declare
 
 from .bag import BagWriter, qos_yaml, schema_text, stamp_of
@@ -153,7 +154,9 @@ class Recorder(Node):
                 return
             self._previous[topic] = data
         t = stamp_of(data) if stamped else None
-        self.bag.write(topic, data, t if t is not None else self.get_clock().now().nanoseconds)
+        t = t if t is not None else self.get_clock().now().nanoseconds
+        with UNINTERRUPTED:          # a Ctrl-C waits for the message to be in the bag and counted
+            self.bag.write(topic, data, t)
 
     def recording(self) -> set[str]:
         return {n for n, s in self._subs.items() if s is not None}
@@ -185,7 +188,11 @@ class Recorder(Node):
 
 
 def _finalise(node):
-    node.close()
+    try:
+        with UNINTERRUPTED:
+            node.close()
+    except KeyboardInterrupt:
+        pass         # a second Ctrl-C while the bag was finalised: it is, and the recorder exits as asked
     print(f"recorder: bag finalised: {node.bag.dir} ({node.bag.count} messages, {node.bag.late} of them later "
           "than the reorder window)", file=sys.stderr)
 

@@ -16,8 +16,34 @@ def loopback_defaults(environ) -> dict:
     return {k: v for k, v in LOOPBACK_DEFAULTS.items() if not environ.get(k)}
 
 
+class Uninterrupted:
+    """``with UNINTERRUPTED:`` a block that SIGINT must not cut in the middle (a message half written to a
+    bag: counted but not in the file, or taken from the reorder buffer but not written). The
+    KeyboardInterrupt of remember_sigint's handler is raised at the end of the block instead. A plain
+    class, not a generator: the recorder enters it for every message."""
+
+    def __init__(self):
+        self.depth = 0
+        self.pending = False
+
+    def __enter__(self):
+        self.depth += 1
+
+    def __exit__(self, kind, value, tb):
+        self.depth -= 1
+        if self.depth == 0 and self.pending:
+            self.pending = False
+            if kind is None:
+                raise KeyboardInterrupt
+        return False
+
+
+UNINTERRUPTED = Uninterrupted()
+
+
 def remember_sigint() -> tuple[list, object]:
-    """Install a SIGINT handler that records the signal, then raises KeyboardInterrupt as Python's does.
+    """Install a SIGINT handler that records the signal, then raises KeyboardInterrupt as Python's does
+    (at the end of an ``UNINTERRUPTED`` block, when it comes inside one).
 
     SIGINT raises KeyboardInterrupt wherever the main thread is. Inside rclpy's C++ message
     conversion pybind11 turns it into another exception (a RuntimeError: "Unable to convert call
@@ -27,6 +53,9 @@ def remember_sigint() -> tuple[list, object]:
 
     def on_sigint(signum, frame):
         interrupted.append(signum)
+        if UNINTERRUPTED.depth:
+            UNINTERRUPTED.pending = True
+            return
         raise KeyboardInterrupt
 
     return interrupted, signal.signal(signal.SIGINT, on_sigint)
