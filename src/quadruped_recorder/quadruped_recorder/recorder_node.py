@@ -70,6 +70,7 @@ class Recorder(Node):
         self.skip_repeats = v["skip_repeats"]
         self._previous = {}          # topic -> the last message's bytes (skip_repeats)
         self.repeats = 0
+        self.newest = {}             # sim-stamped topic -> the newest stamp received (on /diagnostics)
         self.wanted = {t for t in v["topics"] if t}
         try:
             self.declared = dict(item.split("=", 1) for item in v["types"] if item)
@@ -154,6 +155,8 @@ class Recorder(Node):
                 return
             self._previous[topic] = data
         t = stamp_of(data) if stamped else None
+        if t is not None:
+            self.newest[topic] = max(t, self.newest.get(topic, -1))
         t = t if t is not None else self.get_clock().now().nanoseconds
         with UNINTERRUPTED:          # a Ctrl-C waits for the message to be in the bag and counted
             self.bag.write(topic, data, t)
@@ -179,6 +182,8 @@ class Recorder(Node):
                      KeyValue(key="matched", value=str(self.matched())),
                      KeyValue(key="messages", value=str(self.bag.received)),
                      KeyValue(key="written out of time order", value=str(self.bag.late))]
+        # how far each sim-stamped topic has come: a trial stops its publishers only once these reach its last state
+        st.values += [KeyValue(key=f"newest_ns {t}", value=str(ns)) for t, ns in sorted(self.newest.items())]
         arr = DiagnosticArray(status=[st])
         arr.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(arr)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -202,6 +203,7 @@ class Monitor:
         self._mod_subs = []
         self.registered: set[str] = set()
         self.recorder_matched = False     # the recorder's subscriptions have matched every publisher
+        self.recorder_newest: dict[str, int] = {}   # topic -> the newest stamp the recorder has (its /diagnostics)
         self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, deep)
 
     def _on_odom(self, msg):
@@ -215,6 +217,8 @@ class Monitor:
         for st in msg.status:
             if st.name == "recorder":
                 self.recorder_matched = any(kv.key == "matched" and kv.value == "True" for kv in st.values)
+                self.recorder_newest.update({kv.key.split(" ", 1)[1]: int(kv.value) for kv in st.values
+                                             if kv.key.startswith("newest_ns ")})
             if st.name.startswith("simulator: ") and st.name.endswith(" command"):
                 leg = st.name.split()[1]
                 if any(kv.key == "registered" and kv.value == "True" for kv in st.values):
@@ -323,7 +327,20 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
         end = time.monotonic() + 10.0
         while not monitor.fallen and monitor.odom_ns < round(duration * 1e9) and time.monotonic() < end:
             monitor.spin(0.05)
-        monitor.spin(0.5)
+        # and stop the publishers only once the recorder has the last state on every state topic, and in lock-step
+        # every answer to it (a sample that DDS still repairs would be lost with its writer: seen, the last 0.3 s
+        # of one leg's phase states); the recorder says how far each topic has come on /diagnostics, once a second.
+        # (Free-running, a controller may never answer the last state.)
+        last, end = monitor.odom_ns, time.monotonic() + 6.0
+        answers = ("joint_command", "phase_state") if spec.sim_params.get("mode", "lockstep") == "lockstep" else ()
+        tail = ["/odom"] + [f"/{leg}/{t}" for leg in LEGS for t in ("leg_state",) + answers]
+        while time.monotonic() < end and any(monitor.recorder_newest.get(t, -1) < last for t in tail):
+            monitor.spin(0.05)
+        behind = [t for t in tail if monitor.recorder_newest.get(t, -1) < last]
+        if behind:
+            print(f"trial: the recorder had not received the last state ({last * 1e-9:.3f} s) on "
+                  f"{', '.join(behind)} after 6 s; the bag ends earlier there", file=sys.stderr)
+        monitor.spin(0.2)
     finally:
         try:
             graph.stop()
