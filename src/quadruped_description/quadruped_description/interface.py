@@ -61,6 +61,11 @@ def unpack_leg_state(values) -> tuple[tuple[float, float, float], float]:
     return (values[0], values[3], values[6]), values[9]
 
 
+def unpack_leg_effort(values) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    """(joint speeds, joint torques) from values in the order of leg_state_labels()."""
+    return (values[1], values[4], values[7]), (values[2], values[5], values[8])
+
+
 class CommandError(ValueError):
     """A joint command that must not reach the actuators."""
 

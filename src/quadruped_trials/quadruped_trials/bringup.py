@@ -57,11 +57,15 @@ class GraphSpec:
     foxglove: int | None = None  # serve the live graph to the Foxglove app on this port (127.0.0.1)
     layout: str = "nodes"    # "nodes": a process per node; "roles": the four leg controllers in one process
 
+    @property
+    def lockstep(self) -> bool:
+        return self.sim_params.get("mode", "lockstep") == "lockstep"
+
     def sim_overrides(self) -> dict:
         """The simulator's overrides: a lock-step trial runs as fast as its answers come
         (realtime_factor 0) unless it asks for a real-time cap."""
         p = dict(self.sim_params)
-        if p.get("mode", "lockstep") == "lockstep":
+        if self.lockstep:
             p.setdefault("realtime_factor", 0.0)
         return p
 
@@ -332,8 +336,9 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
         # of one leg's phase states); the recorder says how far each topic has come on /diagnostics, once a second.
         # (Free-running, a controller may never answer the last state.)
         last, end = monitor.odom_ns, time.monotonic() + 6.0
-        answers = ("joint_command", "phase_state") if spec.sim_params.get("mode", "lockstep") == "lockstep" else ()
-        tail = ["/odom"] + [f"/{leg}/{t}" for leg in LEGS for t in ("leg_state",) + answers]
+        topics_of = (interface.leg_state_topic,) + ((interface.command_topic, interface.phase_state_topic)
+                                                     if spec.lockstep else ())
+        tail = ["/odom"] + [topic(leg) for leg in LEGS for topic in topics_of]
         while time.monotonic() < end and any(monitor.recorder_newest.get(t, -1) < last for t in tail):
             monitor.spin(0.05)
         behind = [t for t in tail if monitor.recorder_newest.get(t, -1) < last]

@@ -6,7 +6,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from leg_controller import gait_metrics
-from quadruped_description.model import CONTROL_PERIOD, GRAVITY, JOINTS, LEGS, TOTAL_MASS
+from quadruped_description.interface import leg_state_topic, phase_state_topic, unpack_leg_effort
+from quadruped_description.model import CONTROL_PERIOD, GRAVITY, LEGS, TOTAL_MASS
 from quadruped_description.frames import world_velocity
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_runtime.stamps import to_ns
@@ -80,8 +81,8 @@ class SeriesBuilder:
     Duplicates (a re-published state) replace.
     """
     LEGS = LEGS
-    TOPICS = tuple(f"/{leg}/phase_state" for leg in LEGS) + ("/odom",)
-    POWER_TOPICS = tuple(f"/{leg}/leg_state" for leg in LEGS)   # optional: the joints' power, for a bag
+    TOPICS = tuple(phase_state_topic(leg) for leg in LEGS) + ("/odom",)
+    POWER_TOPICS = tuple(leg_state_topic(leg) for leg in LEGS)   # optional: the joints' power, for a bag
 
     def __init__(self):
         self.rows: dict[int, dict] = {}
@@ -96,10 +97,8 @@ class SeriesBuilder:
             row["odom"] = (p.x, p.y, p.z, world_velocity(quat, (lin.x, lin.y, lin.z))[0])
             row["rpy"] = roll_pitch_yaw(quat)
         elif topic.endswith("/leg_state"):
-            v = dict(zip(msg.name, msg.position))
-            leg = topic.split("/")[1]
-            row["power_" + leg] = leg_power([v[f"{leg}_{j}/effort"] for j in JOINTS],
-                                            [v[f"{leg}_{j}/velocity"] for j in JOINTS])
+            velocity, effort = unpack_leg_effort(msg.position)
+            row["power_" + topic.split("/")[1]] = leg_power(effort, velocity)
         else:
             leg = topic.split("/")[1]
             row[leg] = dict(zip(msg.name, msg.position))
