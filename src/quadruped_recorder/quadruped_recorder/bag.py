@@ -158,6 +158,9 @@ class _FlushedFile:
         self._f.flush()
         return n
 
+    def flush(self):
+        self._f.flush()
+
     def tell(self) -> int:
         return self._f.tell()
 
@@ -177,7 +180,7 @@ class BagWriter:
     """
 
     def __init__(self, path, compression: str = "zstd", chunk_size: int = 256 * 1024,
-                 reorder_window_ns: int = 500_000_000):
+                 reorder_window_ns: int = 500_000_000, chunk_period_ns: int = 250_000_000):
         self.dir = Path(path)
         if self.dir.exists() and any(self.dir.iterdir()):
             raise FileExistsError(f"bag directory {self.dir} exists and is not empty; refusing to overwrite it")
@@ -186,7 +189,12 @@ class BagWriter:
         self._f = _FlushedFile(self.dir / self.file_name)
         comp = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}[compression]
         self.compression = compression
-        self._w = Writer(self._f, chunk_size=chunk_size, compression=comp)
+        # a chunk ends at chunk_size bytes or once it spans chunk_period_ns of log time, whichever comes first,
+        # so a SIGKILL loses at most the reorder window and one chunk period (`on_disk` counts the rest)
+        self.chunk_size, self.chunk_period = chunk_size, chunk_period_ns
+        self._w = Writer(self._f, chunk_size=1 << 62, compression=comp)
+        self._chunk = (0, 0, None)   # the open chunk: messages, bytes, first log time
+        self.on_disk = 0             # messages in finished chunks (readable after a SIGKILL)
         self._w.start(profile="ros2", library="quadruped_recorder (mcap python)")
         self._schemas: dict[str, int] = {}
         self.topics: dict[str, dict] = {}   # topic -> {id, type, qos, count}
@@ -241,6 +249,13 @@ class BagWriter:
         self._w.add_message(channel_id=t["id"], log_time=log_ns, data=data, publish_time=log_ns,
                             sequence=t["count"])
         self._written_ns = max(self._written_ns, log_ns)
+        n, size, start = self._chunk
+        n, size, start = n + 1, size + len(data), log_ns if start is None else start
+        if size >= self.chunk_size or log_ns - start >= self.chunk_period:
+            self._w.flush()          # the chunk goes to the file (and the OS) now
+            self.on_disk += n
+            n, size, start = 0, 0, None
+        self._chunk = (n, size, start)
         self.first_ns = log_ns if self.first_ns is None else min(self.first_ns, log_ns)
         self.last_ns = log_ns if self.last_ns is None else max(self.last_ns, log_ns)
 

@@ -181,6 +181,7 @@ class Recorder(Node):
         st.values = [KeyValue(key="topics", value=str(len(self.recording()))),
                      KeyValue(key="matched", value=str(self.matched())),
                      KeyValue(key="messages", value=str(self.bag.received)),
+                     KeyValue(key="on_disk", value=str(self.bag.on_disk)),   # in finished chunks: survive a SIGKILL
                      KeyValue(key="written out of time order", value=str(self.bag.late))]
         # how far each sim-stamped topic has come: a trial stops its publishers only once these reach its last state
         st.values += [KeyValue(key=f"newest_ns {t}", value=str(ns)) for t, ns in sorted(self.newest.items())]

@@ -207,15 +207,31 @@ class LeanExecutor(Executor):
 
 
 def make_executor(context=None, batch: float = 0.0) -> Executor:
-    """The executor every project node spins on: LeanExecutor, or rclpy's own with QUADRUPED_EXECUTOR=stock.
+    """The executor every project node spins on: rclpy's EventsExecutor (C++), or with
+    ``QUADRUPED_EXECUTOR=lean`` this module's LeanExecutor, ``=stock`` rclpy's SingleThreadedExecutor.
 
-    ``batch`` > 0 (wall seconds), for nodes off the lock-step path (the recorder, monitors): after
-    handling what one wait found, sleep that long, then take every message a ready subscription
-    holds. Far fewer wake-ups for the same messages; each message waits up to ``batch`` longer.
+    ``batch`` > 0 (wall seconds, LeanExecutor only), for nodes off the lock-step path (the recorder,
+    monitors): after handling what one wait found, sleep that long, then take every message a ready
+    subscription holds. Far fewer wake-ups for the same messages; each message waits up to ``batch`` longer.
     """
-    kind = os.environ.get("QUADRUPED_EXECUTOR", "lean")
+    kind = os.environ.get("QUADRUPED_EXECUTOR", "events")
+    if kind == "events":
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor(context=context)
     if kind == "stock":
         return SingleThreadedExecutor(context=context)
     if kind != "lean":
-        raise ValueError(f"QUADRUPED_EXECUTOR={kind!r}: expected 'lean' or 'stock'")
+        raise ValueError(f"QUADRUPED_EXECUTOR={kind!r}: expected 'events', 'lean' or 'stock'")
     return LeanExecutor(context=context, batch=batch)
+
+
+def spin_forever(executor) -> None:
+    """``executor.spin()``, through ``spin_once`` with a bounded wait.
+
+    rclpy 7.1.6's EventsExecutor never fires a timer inside ``spin()`` or ``spin_once()`` without a
+    timeout (its event queue waits with no deadline and the timers' due times are not consulted:
+    measured, 0 of 40 ticks of a 50 ms steady timer in 10 s), while ``spin_once(timeout_sec)`` fires
+    them on time. That is what stopped a process-per-node graph on it: the simulator's re-publish
+    timer never ran, so a controller started after the first state never got one to answer."""
+    while executor.context.ok():
+        executor.spin_once(timeout_sec=1.0)

@@ -75,7 +75,8 @@ def run(factory, name: str, args=None, on_exit=None):
 
     RCLError = _impl.RCLError
 
-    from .executor import make_executor
+    from .executor import make_executor, spin_forever
+    from .intra_process import for_nodes
 
     interrupted, _ = remember_sigint()      # before rclpy.init: rclpy chains to it
     os.environ.update(loopback_defaults(os.environ))     # before rclpy.init reads it
@@ -93,7 +94,12 @@ def run(factory, name: str, args=None, on_exit=None):
         executor = make_executor(batch=max(getattr(n, "batch_period", 0.0) for n in nodes))
         for n in nodes:
             executor.add_node(n)
-        executor.spin()
+        intra = for_nodes(executor, nodes)     # a container: its nodes talk in-process
+        try:
+            spin_forever(executor)
+        finally:
+            if intra is not None:
+                intra.close()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception as e:

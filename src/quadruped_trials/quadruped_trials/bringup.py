@@ -307,6 +307,7 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
                 raise RuntimeError(f"the graph did not come up within {bring_up_timeout} s (logs: {graph.log_dir})")
             monitor.spin(0.1)
         wait_registered(monitor, spec, bring_up_timeout, graph.check_alive, graph.log_dir)
+        wait_recorded(monitor, spec, bring_up_timeout, graph.check_alive, graph.log_dir)
         monitor.set_paused(False)
         t0 = time.monotonic()
         cpu0 = graph.cpu_seconds()
@@ -360,6 +361,7 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
     from rclpy.parameter import Parameter
 
     from quadruped_runtime.executor import make_executor
+    from quadruped_runtime.intra_process import for_nodes
 
     from coordination.coordination_node import CoordinationNode
     from quadruped_sim.simulator_node import Simulator
@@ -374,6 +376,7 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
     sim_values.update(spec.sim_overrides(), stop_at=duration, start_paused=True)
     nodes = []
     ex = make_executor(ctx)
+    intra = None
     try:
         nodes.append(Simulator(context=ctx, parameter_overrides=[Parameter(k, value=v) for k, v in sim_values.items()]))
         nodes.append(Recorder(context=ctx, parameter_overrides=[Parameter("out", value=str(bag_dir)),
@@ -386,6 +389,7 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
             nodes.append(CoordinationNode(context=ctx))
         for n in nodes + [monitor.node]:
             ex.add_node(n)
+        intra = for_nodes(ex, nodes + [monitor.node])      # one process: in-process delivery
         monitor._ex = ex
         sim, rec = nodes[0], nodes[1]
         topics = expected_topics(spec)
@@ -405,6 +409,8 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
         monitor.spin(0.5)
         round_trips = list(sim.round_trips)
     finally:
+        if intra is not None:
+            intra.close()
         for n in nodes:
             if isinstance(n, Recorder):
                 n.close()
@@ -433,6 +439,33 @@ def wait_registered(monitor, spec: GraphSpec, timeout: float, check_alive=lambda
             monitor.spin(0.7)
     finally:
         monitor.watch_modulation(False)
+
+
+def first_state_topics(spec: GraphSpec) -> list[str]:
+    """The topics that carry the held first state (t = 0) and its answers while the bring-up waits: the
+    simulator re-publishes that state, and the controllers and the coordination re-send their answers."""
+    return [t for t in interface.graph_topics(FORELEGS if spec.coordination else ()) if t != "/diagnostics"]
+
+
+def wait_recorded(monitor, spec: GraphSpec, timeout: float, check_alive=lambda: None, log_dir=None):
+    """Until the recorder has the first state and every answer to it on every topic (its /diagnostics).
+
+    The recorder's subscription matching a publisher (what ``Recorder.matched`` sees) does not mean the
+    publisher has matched the subscription: discovery runs separately at each end, and a reliable writer
+    sends only to the readers it knows. On a slow machine a leg controller's first answers (t = 0, 2 ms)
+    were lost that way, so two runs of one trial recorded different messages. A message received from
+    every writer is the proof that each one has matched; the held state is re-published meanwhile."""
+    topics = first_state_topics(spec)
+    end = time.monotonic() + timeout
+    while True:
+        missing = [t for t in topics if monitor.recorder_newest.get(t, -1) < 0]
+        if not missing:
+            return
+        check_alive()
+        if time.monotonic() > end:
+            raise RuntimeError(f"the recorder had no message on {', '.join(missing)} within {timeout} s "
+                               f"(logs: {log_dir})")
+        monitor.spin(0.1)
 
 
 def topics_ready(recorder, topics) -> bool:
