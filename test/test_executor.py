@@ -1,25 +1,77 @@
-"""LeanExecutor: a drop-in for rclpy's SingleThreadedExecutor (timers, subscriptions,
-services, clients, futures, coroutine callbacks), and its batched mode drains every queue."""
+"""The executors: rclpy's EventsExecutor (every node's default) and LeanExecutor, a drop-in for rclpy's
+SingleThreadedExecutor (timers, subscriptions, services, clients, futures, coroutine callbacks), whose
+batched mode drains every queue; spin_forever fires timers on the EventsExecutor."""
 import time
 
 import pytest
+import rclpy
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from std_msgs.msg import Int32
 from std_srvs.srv import Trigger
 
-from quadruped_runtime.executor import LeanExecutor, make_executor
+from quadruped_runtime.executor import LeanExecutor, make_executor, spin_forever
 
 
-def test_the_graph_fixture_runs_on_the_lean_executor(graph):
-    assert isinstance(graph.executor, LeanExecutor)
+def test_the_graph_fixture_runs_on_the_nodes_executor(graph, monkeypatch):
+    from rclpy.experimental import EventsExecutor
+    assert type(graph.executor) is type(EventsExecutor(context=graph.context))
+    monkeypatch.setenv("QUADRUPED_EXECUTOR", "lean")
+    assert isinstance(make_executor(graph.context), LeanExecutor)
 
 
-def test_timers_subscriptions_services_clients_and_coroutines(graph):
+@pytest.mark.parametrize("kind", ["events", "lean"])
+def test_spin_forever_fires_timers_until_shutdown(kind, monkeypatch):
+    """rclpy 7.1.6's EventsExecutor.spin() never fires a timer (0 ticks in 10 s, measured); spin_forever does."""
+    monkeypatch.setenv("QUADRUPED_EXECUTOR", kind)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    node = Node("spin_probe", context=ctx)
+    ticks = []
+
+    def tick():
+        ticks.append(1)
+        if len(ticks) == 5:
+            ctx.try_shutdown()
+    node.create_timer(0.02, tick, clock=Clock(clock_type=ClockType.STEADY_TIME))
+    ex = make_executor(ctx)
+    ex.add_node(node)
+    try:
+        spin_forever(ex)              # returns once the context is shut down
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    assert len(ticks) == 5
+
+
+@pytest.mark.parametrize("kind", ["events", "lean"])
+def test_timers_subscriptions_services_clients(kind, graph, monkeypatch):
+    monkeypatch.setenv("QUADRUPED_EXECUTOR", kind)
+    graph.executor = make_executor(graph.context)
+    node = graph.add(Node, "exec_probe")
+    got, ticks = [], []
+
+    def on_msg(msg):
+        got.append(msg.data)
+
+    _exercise(graph, node, on_msg, got, ticks)
+
+
+def test_lean_runs_coroutine_callbacks(graph, monkeypatch):
+    """LeanExecutor hands a coroutine callback to rclpy's Task machinery. (rclpy 7.1.6's EventsExecutor
+    never awaits a coroutine subscription callback: none of the project's nodes has one.)"""
+    monkeypatch.setenv("QUADRUPED_EXECUTOR", "lean")
+    graph.executor = make_executor(graph.context)
     node = graph.add(Node, "exec_probe")
     got, ticks = [], []
 
     async def on_msg(msg):            # a coroutine callback goes through rclpy's Task machinery
         got.append(msg.data)
+
+    _exercise(graph, node, on_msg, got, ticks)
+
+
+def _exercise(graph, node, on_msg, got, ticks):
 
     node.create_subscription(Int32, "/exec_probe", on_msg, 10)
     pub = node.create_publisher(Int32, "/exec_probe", 10)

@@ -233,17 +233,33 @@ def test_second_run_reproduces_the_trajectory(ref_walk, tmp_path):
     assert len(common) > 1900 and np.array_equal(a["base"][ai], b["base"][bi])
 
 
-def _start_recorder_on_free_sim(processes, out):
+def _start_recorder_on_free_sim(processes, graph, out, on_disk=100):
+    """A free-running simulator and a recorder, until the recorder reports ``on_disk`` messages in finished
+    chunks (its /diagnostics): an event, not a wall-clock wait, so that a slow machine gets there too."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rclpy.node import Node
+
+    from quadruped_runtime import qos
+
     processes.start("quadruped_sim", "simulator", "-p", "mode:=free", name="simulator")
     rec = processes.start("quadruped_recorder", "recorder", "-p", f"out:={out}", "-p", "chunk_size_kib:=16",
                           name="recorder")
-    time.sleep(6.0)
-    return rec
+    seen = [0]
+
+    def on_diag(msg):
+        for st in msg.status:
+            if st.name == "recorder":
+                seen[0] = max(seen[0], *(int(kv.value) for kv in st.values if kv.key == "on_disk"))
+
+    probe = graph.add(Node, "bag_probe")
+    probe.create_subscription(DiagnosticArray, "/diagnostics", on_diag, qos.COMMAND)
+    graph.spin_until(lambda: seen[0] >= on_disk, 120, f"the recorder to report {on_disk} messages on disk")
+    return rec, seen[0]
 
 
-def test_sigint_finalises_the_bag(processes, tmp_path):
+def test_sigint_finalises_the_bag(processes, graph, tmp_path):
     out = tmp_path / "bag"
-    rec = _start_recorder_on_free_sim(processes, out)
+    rec, _ = _start_recorder_on_free_sim(processes, graph, out)
     assert processes.stop(rec, signal.SIGINT) == 0
     with open(next(out.glob("*.mcap")), "rb") as f:
         summary = make_reader(f).get_summary()
@@ -253,11 +269,12 @@ def test_sigint_finalises_the_bag(processes, tmp_path):
     assert meta["message_count"] == summary.statistics.message_count
 
 
-def test_sigkill_leaves_a_bag_readable_up_to_the_last_chunk(processes, tmp_path):
+def test_sigkill_leaves_a_bag_readable_up_to_the_last_chunk(processes, graph, tmp_path):
+    """Every message the recorder reported on disk (in finished chunks) before a SIGKILL can be read."""
     from mcap.stream_reader import StreamReader
     from mcap.records import Message
     out = tmp_path / "bag"
-    rec = _start_recorder_on_free_sim(processes, out)
+    rec, on_disk = _start_recorder_on_free_sim(processes, graph, out)
     rec.kill()
     rec.wait(10)
     n = 0
@@ -267,7 +284,7 @@ def test_sigkill_leaves_a_bag_readable_up_to_the_last_chunk(processes, tmp_path)
                 n += isinstance(r, Message)
         except Exception:
             pass  # the torn tail
-    assert n > 100
+    assert n >= on_disk >= 100
     series = None
     try:
         series = series_from_bag(out)

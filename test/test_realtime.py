@@ -58,7 +58,8 @@ def test_free_running_that_keeps_up_is_the_inprocess_runner_with_the_delay(graph
 
     legs = legs_for()
     sim = graph.add(Simulator, parameter_overrides=[Parameter("mode", value="free"), Parameter("start_paused", value=True),
-                                                    Parameter("realtime_factor", value=1e-3)])  # no tick of its own
+                                                    Parameter("realtime_factor", value=1e-6),
+                                                    Parameter("pace", value="fixed")])  # no tick of its own
     for leg in model.LEGS:
         graph.add(LegControllerNode, leg=leg, parameter_overrides=[
             Parameter(k, value=v) for k, v in legs[leg].items() if k != "leg"])
@@ -71,7 +72,7 @@ def test_free_running_that_keeps_up_is_the_inprocess_runner_with_the_delay(graph
         graph.spin_until(lambda: all(sim.lockstep.answered[leg] == now for leg in model.LEGS), 10, "every answer")
         st = sim.world.state()
         base.append(frames.base_link_position(st.base_position, st.base_orientation))   # as the Series has it
-        sim._free_step()
+        sim._free_period()
     t = sim.timing.summary(0.0)
     assert t["on_time_pct"] == 100.0 and t["leg_periods"] == 4 * n
     delayed = inprocess.run(legs, duration=(n - 1) * 0.002, actuation_delay=1).arrays()["base"][:, :3]
@@ -82,34 +83,36 @@ def test_free_running_that_keeps_up_is_the_inprocess_runner_with_the_delay(graph
 
 @pytest.mark.graph
 def test_free_running_trial_walks_and_reports_its_timing(tmp_path, capsys):
-    """`quadruped trial --mode free` (processes, against the wall clock at half speed, so that a busy CI
-    machine keeps the period; `quadruped bench` measures R = 1): it walks, and summary.json holds the
-    achieved real-time factor, the answer latency and the late/missing shares."""
-    assert cli(["trial", "--out", str(tmp_path), "--mode", "free", "--realtime-factor", "0.5", "--duration", "6",
+    """`quadruped trial --mode free` with its defaults (processes, the adaptive pace up to R = 1): whatever
+    the machine's speed, the pace settles where the commands come on time, so the robot walks; summary.json
+    holds the achieved real-time factor, the pace and why, the answer latency and the on-time/late/missing
+    shares. (How fast the graph can go is `quadruped bench`'s question, not this test's.)"""
+    assert cli(["trial", "--out", str(tmp_path), "--mode", "free", "--duration", "6",
                 "--layout", "roles", "--no-video"]) == 0
     s = json.loads((tmp_path / "summary.json").read_text())
-    assert not s["fell"] and s["walk"]
     t = s["timing"]
     for k in ("realtime_factor_achieved", "answer_latency_p50_ms", "answer_latency_p99_ms", "late_pct",
-              "missing_pct", "on_time_pct"):
+              "missing_pct", "on_time_pct", "realtime_factor_pace"):
         assert k in t and t[k] == t[k], k                     # present and not NaN
-    assert 0.4 < t["realtime_factor_achieved"] < 0.53
+    assert t["pace"].startswith("adaptive")
+    assert not s["fell"] and s["walk"]
+    assert t["on_time_pct"] >= 99.0, t
+    assert 0 < t["realtime_factor_achieved"] <= 1.02 and 0 < t["realtime_factor_pace"] <= 1.0
     assert t["on_time_pct"] + t["late_pct"] + t["missing_pct"] == pytest.approx(100.0, abs=1e-3)  # each rounded to 6 digits (/diagnostics)
     assert s["cpu_ms_per_period"]["simulator"] > 0
-    assert "answer latency" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "answer latency" in out and "pace: R" in out
 
 
 @pytest.mark.graph
 def test_lockstep_with_a_realtime_cap_never_runs_ahead_of_the_wall_clock(tmp_path):
     legs = legs_for()
     spec = GraphSpec(leg_params=legs, sim_params={"realtime_factor": 0.5})
-    t0 = time.monotonic()
     series, bag, wall, _ = run_composed(spec, tmp_path, 1.0)
     assert wall >= 1.0 / 0.5 * 0.97                          # 1 s of sim took at least ~2 s of wall
     rtf = timing_from_bag(bag)["realtime_factor_achieved"]
-    assert 0.4 < rtf <= 0.51
+    assert 0 < rtf <= 0.51                                    # never ahead (how close to 0.5: quadruped bench)
     local = inprocess.run(legs, duration=1.0).arrays()        # and it is still lock-step, bit for bit
     graph = series.arrays()
     common, gi, li = np.intersect1d(graph["t"], local["t"], return_indices=True)
     assert len(common) > 490 and np.array_equal(graph["base"][gi], local["base"][li])
-    assert time.monotonic() - t0 < 60

@@ -280,7 +280,8 @@ class BagWriter:
             "files": [{"path": self.file_name, "starting_time": {"nanoseconds_since_epoch": first},
                        "duration": {"nanoseconds": duration}, "message_count": self.count}],
             "custom_data": {"compression_inside_mcap": self.compression}, "ros_distro": "jazzy"}}
-        return yaml.safe_dump(info, sort_keys=False)
+        # libyaml's emitter: the pure-Python one took ~40 ms a write, every 2 s, inside the recording process
+        return yaml.dump(info, Dumper=getattr(yaml, "CSafeDumper", yaml.SafeDumper), sort_keys=False)
 
     def close(self):
         if self.closed:

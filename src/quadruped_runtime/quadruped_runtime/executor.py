@@ -234,4 +234,7 @@ def spin_forever(executor) -> None:
     them on time. That is what stopped a process-per-node graph on it: the simulator's re-publish
     timer never ran, so a controller started after the first state never got one to answer."""
     while executor.context.ok():
-        executor.spin_once(timeout_sec=1.0)
+        try:
+            executor.spin_once(timeout_sec=1.0)
+        except ExternalShutdownException:
+            return           # the context was shut down (rclpy.shutdown, a signal): as spin() ends

@@ -41,6 +41,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSCompatibility, qos_che
 from rclpy.serialization import deserialize_message, serialize_message
 from rclpy.subscription import Subscription
 
+from .cdr import zero_padding
+
 import os
 
 _GROUPS: list["IntraProcess"] = []
@@ -81,7 +83,7 @@ class _Route:
             self.external = self.group.subscribed_elsewhere(self.pub.topic_name)
         if self.external or not self.plain:
             return False
-        data = msg if isinstance(msg, bytes) else serialize_message(msg)
+        data = msg if isinstance(msg, bytes) else zero_padding(msg, serialize_message(msg))   # as DDS carries it
         for sub in self.locals:
             self.group.put(sub, data)
         return True

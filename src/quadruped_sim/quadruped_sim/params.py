@@ -29,6 +29,9 @@ PARAMETERS = (
           "runs on to it", 0.0, 1e6),
     Param("realtime_factor", 1.0, "sim seconds per wall second: free mode, the pace; lock-step, the most it may "
           "run (never ahead of R x the wall clock), 0 = as fast as the answers come (lock-step only)", 0.0, 100.0),
+    Param("pace", "adaptive", "free mode: 'adaptive' runs at the highest R up to realtime_factor at which the "
+          "commands come on time (>= 99 %), lowering and raising it while it runs; 'fixed' holds realtime_factor "
+          "(quadruped_sim/pace.py)", choices=("adaptive", "fixed")),
     Param("actuation_delay", 1.0, "free mode: control periods from a state to the period its command acts in "
           "(the command answering period k acts from period k + d; lock-step has none); see quadruped_sim/timing.py",
           0.0, 50.0),

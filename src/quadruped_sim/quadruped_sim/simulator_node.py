@@ -36,6 +36,7 @@ try:
     from tf2_msgs.msg import TFMessage
 except ImportError:          # not installable from PyPI: no live /tf (docs/interfaces.md)
     TFMessage = None
+from .pace import Pacer
 from .timing import DelayedCommands, PeriodStats
 from .world import World
 
@@ -116,7 +117,7 @@ class Simulator(Node):
             self.world.config.torque_limit = changed["torque_limit"]
         if "actuation_delay" in changed:
             self.delayed.delay_ns = round(self.values["actuation_delay"]) * self._h_ns
-        if "mode" in changed or "realtime_factor" in changed:
+        if "mode" in changed or "realtime_factor" in changed or "pace" in changed:
             self._configure_mode()
         if "wait_for_legs" in changed or "stop_at" in changed:   # who is waited for, or a hold moved on
             self._try_step()
@@ -129,9 +130,15 @@ class Simulator(Node):
             self._pace_timer = None
         self._pace_origin = (self._steady.now().nanoseconds, self.world.time_ns)
         R = self.values["realtime_factor"]
+        free = self.values["mode"] == "free"
+        self.pacer = Pacer(self.world.config.control_period, R, free and self.values["pace"] == "adaptive") \
+            if free else None
         if R > 0:
-            tick = self._free_step if self.values["mode"] == "free" else self._try_step
+            # free-running, the timer is re-armed after each period for the next one's due time (self.pacer)
+            tick = self._on_pace_tick if free else self._try_step
             self._pace_timer = self.create_timer(self.world.config.control_period / R, tick, clock=self._steady)
+            if free:
+                self.pacer.start(self._wall())
         self.timing.running(False, self._wall())
         self.timing.running(not self.paused, self._wall())
 
@@ -249,6 +256,8 @@ class Simulator(Node):
         if not self.paused:
             self._stepped_at = self._steady.now().nanoseconds
             self._pace_origin = (self._stepped_at, self.world.time_ns)
+            if self.pacer is not None:
+                self.pacer.start(self._wall())
             self._try_step()
         return response
 
@@ -260,14 +269,32 @@ class Simulator(Node):
             self.round_trips.append((self._steady.now().nanoseconds - self._published_at) * 1e-9)
             self._step()
 
-    def _free_step(self):
+    def _on_pace_tick(self):
+        """Free-running: the pace timer. Start the period that is due, then re-arm for the next one."""
         if self.paused or self._holds():
             return
+        now = self._wall()
+        if self.pacer.wait(now) > 0:
+            return                        # ahead of its period (a timer re-armed before a change of R)
+        on_time = self._free_period()
+        changed = self.pacer.counted(len(self.lockstep.registered), len(on_time & self.lockstep.registered))
+        if changed:
+            self.get_logger().info(changed, throttle_duration_sec=2.0)
+        self.pacer.ticked(now)
+        if self._pace_timer is not None:          # the next period's due time: never early, never bunched
+            self._pace_timer.timer_period_ns = max(10_000, round(self.pacer.wait(self._wall()) * 1e9))
+            self._pace_timer.reset()
+
+    def _free_period(self) -> set:
+        """One free-running control period: the commands due act, the world steps; returns the legs on time."""
+        if self._holds():
+            return set()
         act, on_time = self.delayed.due(self.world.time_ns)
         for leg, command in act.items():
             self.world.set_command(model.LEGS.index(leg), *command)
         self.timing.period(self.lockstep.registered, on_time)
         self._step()
+        return on_time
 
     def _holds(self) -> bool:
         """The world holds at stop_at (its timing stops running there)."""
@@ -389,6 +416,9 @@ class Simulator(Node):
                               level=DiagnosticStatus.OK, message=self.values["mode"])
         st.values = [KeyValue(key="sim_time_s", value=f"{self.world.time:.3f}"),
                      KeyValue(key="paused", value=str(self.paused))]
+        if self.pacer is not None:      # free-running: the pace in force and why
+            st.values += [KeyValue(key="realtime_factor_pace", value=f"{self.pacer.r:.6g}"),
+                          KeyValue(key="pace", value=self.pacer.reason)]
         st.values += [KeyValue(key=k, value=f"{v:.6g}") for k, v in self.timing.summary(self._wall()).items()]
         arr.status.append(st)
         self.pub_diag.publish(arr)

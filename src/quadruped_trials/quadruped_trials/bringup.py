@@ -182,7 +182,7 @@ class Monitor:
     registered (/diagnostics), and the simulator's pause service. The trial's data is the bag:
     the Series comes from it once the recorder has finalised it (series_from_bag)."""
 
-    def __init__(self):
+    def __init__(self, follow_odom: bool = True):
         import rclpy
         from diagnostic_msgs.msg import DiagnosticArray
         from nav_msgs.msg import Odometry
@@ -201,7 +201,8 @@ class Monitor:
         self.fallen = False
         deep = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
         self.node.create_subscription(Clock, "/clock", self._on_clock, deep, event_callbacks=qos.LEAN_SUB)
-        self.node.create_subscription(Odometry, "/odom", self._on_odom, deep, event_callbacks=qos.LEAN_SUB)
+        if follow_odom:       # (a composed trial reads its simulator directly)
+            self.node.create_subscription(Odometry, "/odom", self._on_odom, deep, event_callbacks=qos.LEAN_SUB)
         self.pause = self.node.create_client(SetBool, "/simulator/pause")
         self.modulated: set[str] = set()   # forelegs whose modulation for the first period was seen
         self._mod_subs = []
@@ -335,11 +336,15 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
         # and stop the publishers only once the recorder has the last state on every state topic, and in lock-step
         # every answer to it (a sample that DDS still repairs would be lost with its writer: seen, the last 0.3 s
         # of one leg's phase states); the recorder says how far each topic has come on /diagnostics, once a second.
-        # (Free-running, a controller may never answer the last state.)
+        # Every topic has the last state (the simulator publishes all of them at stop_at); free-running, a
+        # controller may never answer it. (Without /joint_states here, a slow machine lost its last sample,
+        # and the clip of the walk's last 3 s had 75 frames instead of 76.)
         last, end = monitor.odom_ns, time.monotonic() + 6.0
-        topics_of = (interface.leg_state_topic,) + ((interface.command_topic, interface.phase_state_topic)
-                                                     if spec.lockstep else ())
-        tail = ["/odom"] + [topic(leg) for leg in LEGS for topic in topics_of]
+        # Stopped on a fall (paused between overview periods), only the per-period topics have it.
+        overview = ("/clock", "/joint_states", "/imu", "/trunk_rpy")
+        tail = [t for t in first_state_topics(spec)
+                if (spec.lockstep or t == "/odom" or t in overview or t.endswith("/leg_state"))
+                and not (monitor.fallen and t in overview)]
         while time.monotonic() < end and any(monitor.recorder_newest.get(t, -1) < last for t in tail):
             monitor.spin(0.05)
         behind = [t for t in tail if monitor.recorder_newest.get(t, -1) < last]
@@ -368,9 +373,12 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
 
     from quadruped_recorder.recorder_node import Recorder
 
+    if spec.extra_nodes:
+        raise ValueError("a composed trial runs the project's own nodes in this process; extra_nodes "
+                         f"({', '.join(n[0] for n in spec.extra_nodes)}) need a process each: use run_graph")
     out_dir = Path(out_dir)
     bag_dir = out_dir / "bag"
-    monitor = Monitor()
+    monitor = Monitor(follow_odom=False)
     ctx = monitor.context
     sim_values = sim_file_values()
     sim_values.update(spec.sim_overrides(), stop_at=duration, start_paused=True)
@@ -387,6 +395,14 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
                 Parameter(k, value=v) for k, v in spec.leg_overrides(leg).items()]))
         if spec.coordination:
             nodes.append(CoordinationNode(context=ctx))
+        if spec.push:
+            from perturbation.lateral_push_node import LateralPushNode
+            nodes.append(LateralPushNode(context=ctx, parameter_overrides=[
+                Parameter(k, value=float(v) if isinstance(v, int) and not isinstance(v, bool) else v)
+                for k, v in spec.push.items()]))
+        if spec.foxglove is not None:
+            from quadruped_view.foxglove_node import FoxgloveView
+            nodes.append(FoxgloveView(context=ctx, parameter_overrides=[Parameter("port", value=float(spec.foxglove))]))
         for n in nodes + [monitor.node]:
             ex.add_node(n)
         intra = for_nodes(ex, nodes + [monitor.node])      # one process: in-process delivery

@@ -65,6 +65,11 @@ def print_summary(s: dict, file=None):
               "(lock-step: lost messages; free-running: states a controller skipped); metrics over the rest", file=file)
 
 
+LAYOUTS = ("nodes", "roles", "composed")
+LAYOUT_WORDS = {"nodes": "a process per node", "roles": "the four leg controllers in one process, the other nodes "
+                "each in their own", "composed": "every node in this process on one executor, in-process delivery"}
+
+
 def cmd_trial(a):
     from tqdm import tqdm
 
@@ -77,6 +82,8 @@ def cmd_trial(a):
             sets.append(f"sim.mode={a.mode}")
         if a.realtime_factor is not None:
             sets.append(f"sim.realtime_factor={a.realtime_factor}")
+            if (a.mode or "lockstep") == "free":
+                sets.append("sim.pace=fixed")          # an explicit R is held as asked
         legs, sim_sets, config = resolve(a.pattern, a.config, sets, a.controller)
     except (ValueError, FileNotFoundError) as e:
         print(f"quadruped trial: {e}", file=sys.stderr)
@@ -92,8 +99,10 @@ def cmd_trial(a):
     except ValueError as e:
         print(f"quadruped trial: {e}", file=sys.stderr)
         return 2
-    spec = GraphSpec(leg_params=legs, sim_params=sim_sets, coordination=a.coordination, layout=a.layout, push=push,
-                     foxglove=a.foxglove)
+    composed = a.layout == "composed"
+    spec = GraphSpec(leg_params=legs, sim_params=sim_sets, coordination=a.coordination,
+                     layout="nodes" if composed else a.layout, push=push, foxglove=a.foxglove)
+    print(f"layout: {a.layout} ({LAYOUT_WORDS[a.layout]})", file=sys.stderr)
     if a.foxglove is not None:
         print(f"live view: open ws://127.0.0.1:{a.foxglove} in the Foxglove app", file=sys.stderr)
     cpu = {}
@@ -102,7 +111,7 @@ def cmd_trial(a):
     with tqdm(total=a.duration, unit="sim s", bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s "
               "[{elapsed}<{remaining}]", mininterval=0.5 if sys.stderr.isatty() else 10.0) as bar:
         try:
-            if a.composed:
+            if composed:
                 series, bag_dir, wall, _ = run_composed(spec, out, a.duration)
                 bar.update(a.duration)
             else:
@@ -122,6 +131,7 @@ def cmd_trial(a):
     from .transforms import add_tf
     add_tf(bag_dir)                       # /tf for 3D viewers (no tf2_msgs here: computed from the bag)
     summary = series.summary()
+    summary["layout"] = a.layout
     summary["wall_duration_s"] = wall
     summary["real_time_factor"] = summary["sim_duration_s"] / wall if wall > 0 else None
     summary["timing"] = timing_from_bag(bag_dir)
@@ -206,6 +216,12 @@ def print_timing(s: dict, file=None):
         if t.get("leg_periods"):
             print(f"  free-running periods: on time {t['on_time_pct']:.2f} %, late {t['late_pct']:.2f} %, "
                   f"missing {t['missing_pct']:.2f} %", file=file)
+            if "pace" in t:
+                print(f"  pace: R {t['realtime_factor_pace']:.3f} at the end ({t['pace']})", file=file)
+            if t["on_time_pct"] < 99.0:
+                print(f"  WARNING: {100 - t['on_time_pct']:.1f} % of the commands came late or not at all: the legs "
+                      "acted on older commands than the actuation delay allows, so this is not the walk the graph "
+                      "computes when it keeps up; let the pace adapt (no --realtime-factor) or lower R", file=file)
     cpu = s.get("cpu_ms_per_period")
     if cpu:
         print("  CPU per 2 ms period (ms): " + ", ".join(f"{k} {v:.2f}" for k, v in cpu.items())
@@ -355,11 +371,12 @@ def main(argv=None):
     t.add_argument("--realtime-factor", type=float, default=None, metavar="R",
                    help="sim seconds per wall second: free mode's pace (default 1); lock-step's cap "
                         "(default 0 = as fast as possible)")
-    t.add_argument("--layout", choices=("nodes", "roles"), default="nodes",
-                   help="nodes: a process per node (default); roles: the four leg controllers in one process "
-                        "(composition by role), the other nodes each in their own")
-    t.add_argument("--composed", action="store_true",
-                   help="every node in this one process on one executor (faster) instead of a process per node")
+    t.add_argument("--layout", choices=LAYOUTS, default="composed",
+                   help="nodes: a process per node, as `ros2 run` gives; roles: the four leg controllers "
+                        "in one process (composition by role), the other nodes each in their own; composed: every "
+                        "node in this process on one executor, delivering in-process (the default: the fastest)")
+    t.add_argument("--composed", action="store_const", const="composed", dest="layout",
+                   help="= --layout composed")
     t.set_defaults(fn=cmd_trial)
     r = sub.add_parser("report", help="recompute summary.json and the figures from a bag")
     r.add_argument("bag")

@@ -156,6 +156,7 @@ def timing_from_bag(bag) -> dict:
         try:
             out[kv.key] = float(kv.value)
         except ValueError:
-            pass
+            if kv.key == "pace":         # free-running: why the pace is what it is
+                out[kv.key] = kv.value
     out.pop("sim_time_s", None)
     return out
