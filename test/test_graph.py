@@ -394,11 +394,12 @@ def test_swap_controllers_mid_walk_is_bumpless(tmp_path):
         assert len(g) >= 3 and 0.125 <= g.mean() <= 0.375, (lo, hi, g)
 
 
-def test_ctrl_c_stops_every_process_and_leaves_a_finalised_bag(tmp_path):
+@pytest.mark.parametrize("layout", ["nodes", "composed"])
+def test_ctrl_c_stops_every_process_and_leaves_a_finalised_bag(layout, tmp_path):
     import os
     import subprocess
     out = tmp_path / "run"
-    p = subprocess.Popen(["quadruped", "trial", "--out", str(out), "--duration", "20"],
+    p = subprocess.Popen(["quadruped", "trial", "--out", str(out), "--duration", "20", "--layout", layout],
                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
     try:
         end = time.monotonic() + 120
@@ -411,8 +412,9 @@ def test_ctrl_c_stops_every_process_and_leaves_a_finalised_bag(tmp_path):
     finally:
         if p.poll() is None:
             p.kill()
-    pids = [int(line.split()[0]) for line in (out / "logs" / "pids.txt").read_text().splitlines()]
-    assert len(pids) == 6                                   # simulator, recorder, 4 leg controllers
+    pids = [int(line.split()[0]) for line in (out / "logs" / "pids.txt").read_text().splitlines()] \
+        if layout == "nodes" else []
+    assert len(pids) == (6 if layout == "nodes" else 0)     # simulator, recorder, 4 leg controllers; or none
     for pid in pids:
         with pytest.raises(ProcessLookupError):
             os.kill(pid, 0)
@@ -425,21 +427,23 @@ def test_bench_measures_every_figure_side_by_side(tmp_path, capsys):
     out = tmp_path / "bench.json"
     assert cli(["bench", "--seconds", "0.5", "--free-seconds", "1.0", "--out", str(out)]) == 0
     res = json.loads(out.read_text())
-    for k in ("a_world", "b_inprocess", "c_graph", "c_roles", "d_bare", "e_composed", "f_bare_composed",
-              "d0_bare_stock", "f0_bare_composed_stock"):
+    for k in ("a_world", "b_inprocess", "c_graph", "c_roles", "d_bare", "e_composed", "e_composed_dds",
+              "f_bare_composed", "f_bare_composed_dds"):
         assert 0 < res[k] < 1000, k
     assert res["ratio_c_d"] == res["c_graph"] / res["d_bare"]
+    assert res["ratio_e_b"] == res["e_composed"] / res["b_inprocess"]
     assert all(v > 0 for v in res["rtt_ms"].values()), res["rtt_ms"]
-    for layout in ("nodes", "roles"):           # the free-running row: every statistic present
+    for layout in ("composed", "roles", "nodes"):   # the free-running row: every statistic present
         f = res[f"free_{layout}"]
-        assert 0 < f["rtf"] < 1.1 and f["answer_latency_p99_ms"] >= f["answer_latency_p50_ms"] > 0, f
+        assert 0 < f["rtf"] < 1.1 and 0 < f["pace"] <= 1.0, f
+        assert f["answer_latency_p99_ms"] >= f["answer_latency_p50_ms"] > 0, f
         assert f["on_time_pct"] + f["late_pct"] + f["missing_pct"] == pytest.approx(100.0, abs=1e-3)  # each rounded to 6 digits (/diagnostics)
     c = res["graphs"]["c"]
     assert set(c["cpu_ms_per_period"]) >= {"simulator", "recorder", "leg_controller_FL", "ascending_coordination"}
     assert c["deliveries_per_period"] > c["publishes_per_period"] > 10
-    assert set(res["targets"]) >= {"c_graph", "e_composed", "ratio_b_a", "free_rtf", "free_on_time_pct"}
+    assert set(res["targets"]) >= {"ratio_e_b", "ratio_c_d", "ratio_b_a", "free_on_time_pct"}
     printed = capsys.readouterr().out
-    assert "(c)/(d)" in printed and "(e)/(f)" in printed and "(b)/(a)" in printed and "free-running" in printed
+    assert "(c)/(d)" in printed and "(e)/(b)" in printed and "(b)/(a)" in printed and "free-running" in printed
 
 
 def test_swap_to_tegotae_and_back_on_a_live_walk(tmp_path):

@@ -216,13 +216,30 @@ def make_executor(context=None, batch: float = 0.0) -> Executor:
     """
     kind = os.environ.get("QUADRUPED_EXECUTOR", "events")
     if kind == "events":
-        from rclpy.experimental import EventsExecutor
-        return EventsExecutor(context=context)
+        return _events_executor(context)
     if kind == "stock":
         return SingleThreadedExecutor(context=context)
     if kind != "lean":
         raise ValueError(f"QUADRUPED_EXECUTOR={kind!r}: expected 'events', 'lean' or 'stock'")
     return LeanExecutor(context=context, batch=batch)
+
+
+def _events_executor(context):
+    """rclpy.experimental.EventsExecutor, made as it makes it, except that Python's faulthandler is enabled
+    only where stderr is a real file (under pytest's capture, ``faulthandler.enable()`` raises)."""
+    import faulthandler
+
+    import rclpy
+    from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+
+    context = context if context is not None else rclpy.get_default_context()
+    try:
+        faulthandler.enable()
+    except (AttributeError, ValueError, OSError):    # io.UnsupportedOperation is an OSError and a ValueError
+        pass
+    ex = _rclpy.EventsExecutor(context)
+    context.on_shutdown(ex.wake)
+    return ex
 
 
 def spin_forever(executor) -> None:

@@ -8,14 +8,15 @@
     deliveries per period
 (d) the bare message pattern of (c): one publisher, four echo processes, wait for all four
 (e) the graph of (c) composed: every node still its own node, all in one process on one
-    executor
-(f) the bare pattern of (e), in one process
-(d0), (f0) the bare patterns again on rclpy's own SingleThreadedExecutor (the issue's baselines)
-free-running: the REF walk against the wall clock at R = 1 (both layouts): achieved real-time
-    factor, answer latency, on-time / late / missing periods, the gait against lock-step's
+    executor, delivering in-process (quadruped_runtime.intra_process); (e0) the same through DDS
+(f) the bare pattern of (e), in one process, in-process; (f0) through DDS
+free-running: the REF walk against the wall clock at the default pace (adaptive, R <= 1), in the
+    three layouts: achieved real-time factor, the pace, answer latency, on-time / late / missing
+    periods, the gait against lock-step's
 Real-time factor = sim seconds per wall second at the 2 ms control period. Every node spins
-on the executor chosen by QUADRUPED_EXECUTOR (quadruped_runtime.executor; default
-'lean'), the bare patterns (d), (f) too, so that each ratio compares like with like.
+on the executor chosen by QUADRUPED_EXECUTOR (quadruped_runtime.executor; default 'events',
+rclpy's EventsExecutor; 'lean'; 'stock'), the bare patterns (d), (f) too, so that each ratio
+compares like with like. The targets are ratios: absolute figures depend on the machine.
 """
 from __future__ import annotations
 
@@ -124,11 +125,13 @@ class _Pinger:
 def echo_main(leg):
     """A bare echo process (used by bench (d))."""
     import rclpy
-    from quadruped_runtime.executor import make_executor
+    from quadruped_runtime.executor import make_executor, spin_forever
     rclpy.init()
     node = _echo_node(None, leg)
+    ex = make_executor()
+    ex.add_node(node)
     try:
-        rclpy.spin(node, make_executor())
+        spin_forever(ex)
     except BaseException:
         pass
     finally:
@@ -159,10 +162,12 @@ def bench_bare(steps: int, composed: bool):
     import rclpy
     from quadruped_runtime.executor import make_executor
 
+    from quadruped_runtime.intra_process import for_nodes
+
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     ex = make_executor(ctx)
-    procs, nodes = [], []
+    procs, nodes, intra = [], [], None
     try:
         pinger = _Pinger(ctx)
         ex.add_node(pinger.node)
@@ -171,6 +176,7 @@ def bench_bare(steps: int, composed: bool):
                 n = _echo_node(ctx, leg)
                 nodes.append(n)
                 ex.add_node(n)
+            intra = for_nodes(ex, [pinger.node] + nodes)     # like (e): in-process unless QUADRUPED_INTRA_PROCESS=0
         else:
             for leg in LEGS:
                 procs.append(subprocess.Popen([sys.executable, "-m", "quadruped_trials.bench", "--echo", leg],
@@ -181,6 +187,8 @@ def bench_bare(steps: int, composed: bool):
                     and all(pinger.node.count_publishers(f"/bench/{leg}/answer") >= 1 for leg in LEGS))
         return _drive(ctx, ex, pinger, steps, ready)
     finally:
+        if intra is not None:
+            intra.close()
         for p in procs:
             p.terminate()
             try:
@@ -258,18 +266,34 @@ def executor(kind: str):
             os.environ["QUADRUPED_EXECUTOR"] = old
 
 
+@contextlib.contextmanager
+def intra_process(on: bool):
+    """Nodes started meanwhile deliver in-process among the nodes of one process (on) or only through DDS."""
+    old = os.environ.get("QUADRUPED_INTRA_PROCESS")
+    os.environ["QUADRUPED_INTRA_PROCESS"] = "1" if on else "0"
+    try:
+        yield
+    finally:
+        if old is None:
+            del os.environ["QUADRUPED_INTRA_PROCESS"]
+        else:
+            os.environ["QUADRUPED_INTRA_PROCESS"] = old
+
+
 def _pct(x, q):
     return float(np.percentile(np.asarray(x) * 1e3, q)) if x else float("nan")
 
 
-TARGETS = {"c_graph": ">= 1.0", "c_roles": "", "e_composed": ">= 1.5", "ratio_b_a": ">= 0.9",
-           "free_rtf": ">= 0.98", "free_on_time_pct": ">= 99", "free_gamma_diff": "<= 0.03", "free_I_r": ">= 3"}
+# ratios of one run (absolute figures depend on the machine's speed); the free-running walk at the default pace
+TARGETS = {"ratio_e_b": ">= 0.7", "ratio_c_d": ">= 0.8", "ratio_b_a": ">= 0.9", "free_on_time_pct": ">= 99",
+           "free_gamma_diff": "<= 0.03", "free_I_r": ">= 3"}
+FREE_LAYOUTS = ("composed", "roles", "nodes")
 
 
-def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = None, free_seconds: float = 20.0):
+def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = None, free_seconds: float = 10.0):
     import tempfile
 
-    kind = kind or os.environ.get("QUADRUPED_EXECUTOR", "lean")
+    kind = kind or os.environ.get("QUADRUPED_EXECUTOR", "events")
     res, rtt, graphs = {"executor": kind}, {}, {}
     steps = int(seconds / CONTROL_PERIOD)
     tmp = Path(tempfile.mkdtemp(prefix="quadruped-bench-"))
@@ -285,37 +309,42 @@ def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = N
         print("measuring (d) bare pattern, processes ...", flush=True)
         res["d_bare"], r = bench_bare(steps, False)
         rtt["d"] = (_pct(r, 50), _pct(r, 99))
-        print("measuring (e) full graph composed in one process ...", flush=True)
+        print("measuring (e) full graph composed in one process, in-process delivery ...", flush=True)
         graphs["e"] = bench_graph(seconds, tmp / "e", composed=True)
-        print("measuring (f) bare pattern, one process ...", flush=True)
+        print("measuring (e0) the same through DDS ...", flush=True)
+        with intra_process(False):
+            graphs["e_dds"] = bench_graph(seconds, tmp / "e_dds", composed=True)
+        print("measuring (f) bare pattern, one process, in-process delivery ...", flush=True)
         res["f_bare_composed"], r = bench_bare(steps, True)
         rtt["f"] = (_pct(r, 50), _pct(r, 99))
-        for layout in ("nodes", "roles"):
-            print(f"measuring free-running REF at R = 1, {free_seconds:g} s, layout {layout} ...", flush=True)
+        with intra_process(False):
+            print("measuring (f0) the same through DDS ...", flush=True)
+            res["f_bare_composed_dds"], _ = bench_bare(steps, True)
+        for layout in FREE_LAYOUTS:
+            print(f"measuring free-running REF at the default pace (adaptive, R <= 1), {free_seconds:g} s, layout "
+                  f"{layout} ...", flush=True)
             graphs[f"free_{layout}"] = bench_graph(free_seconds, tmp / f"free_{layout}", layout=layout,
-                                                   coordination=False, sim_params={"mode": "free",
-                                                                                   "realtime_factor": 1.0})
-    if kind != "stock":
-        with executor("stock"):
-            print("measuring (d0), (f0) the bare patterns on rclpy's SingleThreadedExecutor ...", flush=True)
-            res["d0_bare_stock"], _ = bench_bare(steps, False)
-            res["f0_bare_composed_stock"], _ = bench_bare(steps, True)
-    res["c_graph"], res["c_roles"], res["e_composed"] = (graphs[k]["rtf"] for k in ("c", "c_roles", "e"))
-    rtt.update({k: graphs[k]["rtt_ms"] for k in ("c", "c_roles", "e")})
+                                                   composed=layout == "composed", coordination=False,
+                                                   sim_params={"mode": "free"})
+    res["c_graph"], res["c_roles"], res["e_composed"], res["e_composed_dds"] = (
+        graphs[k]["rtf"] for k in ("c", "c_roles", "e", "e_dds"))
+    rtt.update({k: graphs[k]["rtt_ms"] for k in ("c", "c_roles", "e", "e_dds")})
     res["ratio_c_d"] = res["c_graph"] / res["d_bare"]
     res["ratio_e_f"] = res["e_composed"] / res["f_bare_composed"]
+    res["ratio_e_b"] = res["e_composed"] / res["b_inprocess"]
     res["ratio_b_a"] = res["b_inprocess"] / res["a_world"]
     res["rtt_ms"] = {f"{k}_{q}": v[i] for k, v in rtt.items() for i, q in enumerate(("p50", "p99"))}
     from . import inprocess
     from .configuration import legs_for
     lockstep_gamma = inprocess.run(legs_for(), duration=free_seconds).summary()["gamma"]
-    for layout in ("nodes", "roles"):
+    for layout in FREE_LAYOUTS:
         g = graphs[f"free_{layout}"]
-        res[f"free_{layout}"] = {"rtf": g["timing"].get("realtime_factor_achieved"),
-                                 "answer_latency_p50_ms": g["timing"].get("answer_latency_p50_ms"),
-                                 "answer_latency_p99_ms": g["timing"].get("answer_latency_p99_ms"),
-                                 "on_time_pct": g["timing"].get("on_time_pct"), "late_pct": g["timing"].get("late_pct"),
-                                 "missing_pct": g["timing"].get("missing_pct"), "fell": g["gait"]["fell"],
+        t = g["timing"]
+        res[f"free_{layout}"] = {"rtf": t.get("realtime_factor_achieved"), "pace": t.get("realtime_factor_pace"),
+                                 "answer_latency_p50_ms": t.get("answer_latency_p50_ms"),
+                                 "answer_latency_p99_ms": t.get("answer_latency_p99_ms"),
+                                 "on_time_pct": t.get("on_time_pct"), "late_pct": t.get("late_pct"),
+                                 "missing_pct": t.get("missing_pct"), "fell": g["gait"]["fell"],
                                  "gamma": g["gait"]["gamma"], "gamma_diff": abs(g["gait"]["gamma"] - lockstep_gamma),
                                  "I_r": g["gait"]["regularity_index"]}
     res["lockstep_gamma"] = lockstep_gamma
@@ -323,14 +352,15 @@ def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = N
     res["targets"] = TARGETS
     rows = [("(a) PyBullet stepping alone", "a_world", ""),
             ("(b) in-process controller loop", "b_inprocess", ""),
-            ("(c) graph, a process per node, lock-step", "c_graph", TARGETS["c_graph"]),
+            ("(c) graph, a process per node, lock-step", "c_graph", ""),
             ("(c') graph, leg controllers in one process", "c_roles", ""),
             ("(d) bare pattern, processes", "d_bare", ""),
-            ("(e) graph composed, one process", "e_composed", TARGETS["e_composed"]),
-            ("(f) bare pattern, one process", "f_bare_composed", ""),
-            ("(c)/(d)", "ratio_c_d", ""), ("(e)/(f)", "ratio_e_f", ""), ("(b)/(a)", "ratio_b_a", TARGETS["ratio_b_a"]),
-            ("(d0) bare pattern, processes, rclpy executor", "d0_bare_stock", ""),
-            ("(f0) bare pattern, one process, rclpy executor", "f0_bare_composed_stock", "")]
+            ("(e) graph composed, in-process delivery", "e_composed", ""),
+            ("(e0) graph composed, through DDS", "e_composed_dds", ""),
+            ("(f) bare pattern, one process, in-process", "f_bare_composed", ""),
+            ("(f0) bare pattern, one process, through DDS", "f_bare_composed_dds", ""),
+            ("(e)/(b)", "ratio_e_b", TARGETS["ratio_e_b"]), ("(c)/(d)", "ratio_c_d", TARGETS["ratio_c_d"]),
+            ("(e)/(f)", "ratio_e_f", ""), ("(b)/(a)", "ratio_b_a", TARGETS["ratio_b_a"])]
     print(f"\nexecutor: {kind}\n{'measurement':<48} {'real-time factor':>16}  target")
     for name, key, target in rows:
         if key in res:
@@ -343,15 +373,15 @@ def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = N
             print(f"({key}) CPU per 2 ms period (ms): " + ", ".join(f"{k} {v:.2f}" for k, v in g["cpu_ms_per_period"].items())
                   + f"; total {sum(g['cpu_ms_per_period'].values()):.2f}; publishes {g['publishes_per_period']:.1f}, "
                   f"deliveries {g['deliveries_per_period']:.1f} per period")
-    print(f"\nfree-running REF, R = 1, {free_seconds:g} s (lock-step gamma {lockstep_gamma:.3f}); targets: RTF "
-          f"{TARGETS['free_rtf']}, on time {TARGETS['free_on_time_pct']} %, |d gamma| {TARGETS['free_gamma_diff']}, "
+    print(f"\nfree-running REF at the default pace, {free_seconds:g} s (lock-step gamma {lockstep_gamma:.3f}); "
+          f"targets: on time {TARGETS['free_on_time_pct']} %, |d gamma| {TARGETS['free_gamma_diff']}, "
           f"I_r {TARGETS['free_I_r']}, no fall")
-    for layout in ("nodes", "roles"):
+    for layout in FREE_LAYOUTS:
         f = res[f"free_{layout}"]
-        print(f"  layout {layout:<5}: RTF {f['rtf']:.3f}, latency p50 {f['answer_latency_p50_ms']:.2f} ms p99 "
-              f"{f['answer_latency_p99_ms']:.2f} ms, on time {f['on_time_pct']:.2f} %, late {f['late_pct']:.2f} %, "
-              f"missing {f['missing_pct']:.2f} %, gamma {f['gamma']:.3f} (|d| {f['gamma_diff']:.3f}), "
-              f"I_r {f['I_r']:.2f}, fell {f['fell']}")
+        print(f"  layout {layout:<8}: RTF {f['rtf']:.3f} (pace {f['pace']:.3f}), latency p50 "
+              f"{f['answer_latency_p50_ms']:.2f} ms p99 {f['answer_latency_p99_ms']:.2f} ms, on time "
+              f"{f['on_time_pct']:.2f} %, late {f['late_pct']:.2f} %, missing {f['missing_pct']:.2f} %, gamma "
+              f"{f['gamma']:.3f} (|d| {f['gamma_diff']:.3f}), I_r {f['I_r']:.2f}, fell {f['fell']}")
     res["machine"] = {"cpus": os.cpu_count()}
     path = Path(out_file) if out_file else Path("bench.json")
     path.write_text(json.dumps(res, indent=2, default=float) + "\n")

@@ -423,9 +423,9 @@ def main(argv=None):
     bn = sub.add_parser("bench", help="real-time factors of the graph and its limits, side by side")
     bn.add_argument("--out", default="bench.json", help="JSON output (default bench.json)")
     bn.add_argument("--seconds", type=float, default=5.0, help="sim seconds per measurement")
-    bn.add_argument("--free-seconds", type=float, default=20.0, help="sim seconds of each free-running walk (default 20)")
-    bn.add_argument("--executor", choices=("lean", "stock"), default=None,
-                    help="what every node spins on (default: $QUADRUPED_EXECUTOR, else lean)")
+    bn.add_argument("--free-seconds", type=float, default=10.0, help="sim seconds of each free-running walk (default 10)")
+    bn.add_argument("--executor", choices=("events", "lean", "stock"), default=None,
+                    help="what every node spins on (default: $QUADRUPED_EXECUTOR, else events)")
     bn.set_defaults(fn=cmd_bench)
     a = p.parse_args(argv)
     return a.fn(a)
