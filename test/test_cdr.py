@@ -55,3 +55,24 @@ def test_the_bytes_are_those_dds_delivers():
         ours = zero_padding(m, serialize_message(m))
         assert ours == got[i], type(m).__name__
         assert deserialize_message(ours, type(m)) == m
+
+
+def test_a_template_packs_the_bytes_a_message_object_serializes_to():
+    from std_msgs.msg import Header
+
+    from quadruped_runtime.cdr import Template
+    t = Template(Odometry(header=Header(frame_id="odom"), child_frame_id="base_link"))
+    t.stamp(3_000_000_007)
+    t.pack("pose.pose.position.x", "7d", 1.0, 2.0, 3.0, 0.1, 0.2, 0.3, 0.9)
+    t.pack("twist.twist.angular.x", "3d", -1.0, -2.0, -3.0)
+    m = Odometry(header=Header(frame_id="odom"), child_frame_id="base_link")
+    m.header.stamp.sec, m.header.stamp.nanosec = 3, 7
+    p = m.pose.pose
+    p.position.x, p.position.y, p.position.z = 1.0, 2.0, 3.0
+    p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w = 0.1, 0.2, 0.3, 0.9
+    a = m.twist.twist.angular
+    a.x, a.y, a.z = -1.0, -2.0, -3.0
+    assert t.data() == zero_padding(m, serialize_message(m))
+    j = Template(JointState(name=["a", "bc"], position=[0.0] * 2, velocity=[0.0] * 2, effort=[0.0] * 2))
+    j.pack("velocity", "2d", 4.0, 5.0)
+    assert deserialize_message(j.data(), JointState).velocity.tolist() == [4.0, 5.0]

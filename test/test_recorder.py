@@ -20,24 +20,23 @@ def other():
         g.close()
 
 
-def _publisher_node(graph, name, msg_type):
+def _publisher_node(graph, name, msg_type, topic="/FL/joint_command"):
     from rclpy.node import Node
 
     class P(Node):
         def __init__(self, **kw):
             super().__init__(name, **kw)
-            self.pub = self.create_publisher(msg_type, "/FL/joint_command", qos.COMMAND)
+            self.pub = self.create_publisher(msg_type, topic, qos.COMMAND)
     return graph.add(P)
 
 
 def test_an_intruder_type_does_not_take_the_topic_from_the_declared_one(graph, other, tmp_path):
     """A std_msgs/String publisher on /FL/joint_command, present before the recorder starts and before
-    the real publisher: the bag records the declared JointState, every one of them, and says why."""
+    the real publisher: the bag records the graph's own JointState (declared by default, as `ros2 run
+    quadruped_recorder recorder` starts it), every one of them, and says why."""
     intruder = _publisher_node(other, "intruder", String)
     graph.spin_for(0.3)
-    rec = graph.add(Recorder, parameter_overrides=[
-        Parameter("out", value=str(tmp_path / "bag")),
-        Parameter("types", value=["/FL/joint_command=sensor_msgs/msg/JointState"])])
+    rec = graph.add(Recorder, parameter_overrides=[Parameter("out", value=str(tmp_path / "bag"))])  # types: the graph's
     graph.spin_for(0.3)
     assert "/FL/joint_command" not in rec.recording()          # only the intruder's type so far: wait
     real = _publisher_node(graph, "leg_controller_FL", JointState)
@@ -58,13 +57,13 @@ def test_an_intruder_type_does_not_take_the_topic_from_the_declared_one(graph, o
 
 
 def test_without_a_declared_type_a_topic_with_two_types_is_not_recorded(graph, other, tmp_path):
-    _publisher_node(other, "intruder", String)
-    _publisher_node(graph, "leg_controller_FL", JointState)
+    _publisher_node(other, "intruder", String, topic="/not_the_graphs")     # a topic outside the interface
+    _publisher_node(graph, "someone", JointState, topic="/not_the_graphs")
     graph.spin_for(0.3)
     rec = graph.add(Recorder, parameter_overrides=[Parameter("out", value=str(tmp_path / "bag"))])
-    graph.spin_until(lambda: (rec._discover() or True) and "/FL/joint_command" in rec.problems, 10,
+    graph.spin_until(lambda: (rec._discover() or True) and "/not_the_graphs" in rec.problems, 10,
                      "the conflict reported")
-    assert "/FL/joint_command" not in rec.recording() and "not recorded" in rec.problems["/FL/joint_command"]
+    assert "/not_the_graphs" not in rec.recording() and "not recorded" in rec.problems["/not_the_graphs"]
     rec.close()
 
 

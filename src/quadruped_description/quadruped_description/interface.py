@@ -163,3 +163,13 @@ def graph_topics(modulated=()) -> dict:
                   phase_state_topic(leg): joint_state})
     t.update({modulation_topic(leg): joint_state for leg in modulated})
     return t
+
+
+PUSH_TOPICS = {"/trunk_wrench": "geometry_msgs/msg/WrenchStamped",
+               "/lateral_push/applied": "geometry_msgs/msg/WrenchStamped"}
+
+
+def declared_topics() -> dict:
+    """{topic: type} of everything the graph's nodes publish, the coordination and the push included: what a
+    recorder records each topic as unless told otherwise."""
+    return {**graph_topics(("FL", "FR")), **PUSH_TOPICS, "/robot_description": "std_msgs/msg/String"}

@@ -17,6 +17,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from quadruped_description import interface
 from quadruped_runtime.parameters import Param
 from quadruped_runtime.qos import LEAN_SUB
 from quadruped_runtime.node_main import UNINTERRUPTED, default_sim_time, run
@@ -29,7 +30,11 @@ PARAMETERS = (
     Param("topics", [""], "topics to record; [''] = every topic", read_only=True),
     Param("types", [""], "the type each topic must be recorded as, 'TOPIC=pkg/msg/Type' (a topic published "
           "with several types is recorded as its declared one; without a declaration it is not recorded, as "
-          "rosbag2 does); [''] = none declared", read_only=True),
+          "rosbag2 does); [''] = the graph's own interface (docs/interfaces.md), so that a stray publisher of "
+          "another type on one of its topics never takes the topic over; declarations given here add to it and "
+          "win", read_only=True),
+    Param("chunk_period", 0.25, "a chunk is also finished once it spans this much log (sim) time, so that a "
+          "SIGKILL loses at most this and the reorder window (0.5 s)", 0.01, 10.0, read_only=True),
     Param("compression", "zstd", "chunk compression", choices=("zstd", "lz4", "none")),
     Param("chunk_size_kib", 256.0, "uncompressed chunk size (KiB): at most this much is lost to a SIGKILL",
           16.0, 65536.0, read_only=True),
@@ -73,13 +78,15 @@ class Recorder(Node):
         self.newest = {}             # sim-stamped topic -> the newest stamp received (on /diagnostics)
         self.wanted = {t for t in v["topics"] if t}
         try:
-            self.declared = dict(item.split("=", 1) for item in v["types"] if item)
+            given = dict(item.split("=", 1) for item in v["types"] if item)
         except ValueError:
             raise ValueError(f"recorder: types {v['types']!r}: each item must be TOPIC=pkg/msg/Type") from None
+        self.declared = {**interface.declared_topics(), **given}
         self._warned = set()          # (topic, types) already reported
         self.problems = {}            # topic -> what is wrong with it (on /diagnostics)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self.bag = BagWriter(v["out"], v["compression"], int(v["chunk_size_kib"] * 1024))
+        self.bag = BagWriter(v["out"], v["compression"], int(v["chunk_size_kib"] * 1024),
+                             chunk_period_ns=round(v["chunk_period"] * 1e9))
         self._subs = {}
         self._types = {}              # topic -> the type it is recorded as
         steady = Clock(clock_type=ClockType.STEADY_TIME)

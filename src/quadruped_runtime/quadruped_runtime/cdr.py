@@ -14,6 +14,8 @@ wide string), the bytes are returned as they are.
 """
 from __future__ import annotations
 
+import struct
+
 from rosidl_parser.definition import (AbstractNestedType, AbstractSequence, AbstractString, AbstractWString, Array,
                                       BasicType, NamespacedType)
 
@@ -40,17 +42,22 @@ def _align(off: int, a: int, gaps: list) -> int:
     return off + pad
 
 
-def _walk(value, t, off: int, gaps: list) -> int:
+def _walk(value, t, off: int, gaps: list, path: str = "", leaves: dict | None = None) -> int:
+    """The offset after ``value`` (of rosidl type ``t``) placed at ``off``; its padding gaps appended to
+    ``gaps`` and, with ``leaves``, the offset of each number (or first number of an array) by field path."""
     if isinstance(t, BasicType):
         a = _SIZE[t.typename]
-        return _align(off, a, gaps) + a
+        off = _align(off, a, gaps)
+        if leaves is not None:
+            leaves[path] = off
+        return off + a
     if isinstance(t, AbstractWString):
         raise _Unknown(t)
     if isinstance(t, AbstractString):
         return _align(off, 4, gaps) + 4 + len(value.encode()) + 1
     if isinstance(t, NamespacedType):
         for slot, st in _fields(type(value)):
-            off = _walk(getattr(value, slot), st, off, gaps)
+            off = _walk(getattr(value, slot), st, off, gaps, f"{path}.{slot[1:]}" if path else slot[1:], leaves)
         return off
     if isinstance(t, AbstractNestedType):
         if isinstance(t, AbstractSequence):
@@ -62,20 +69,28 @@ def _walk(value, t, off: int, gaps: list) -> int:
         vt = t.value_type
         if isinstance(vt, BasicType):            # contiguous: one alignment for them all
             a = _SIZE[vt.typename]
-            return _align(off, a, gaps) + a * len(value)
-        for v in value:
-            off = _walk(v, vt, off, gaps)
+            off = _align(off, a, gaps)
+            if leaves is not None:
+                leaves[path] = off
+            return off + a * len(value)
+        for i, v in enumerate(value):
+            off = _walk(v, vt, off, gaps, f"{path}[{i}]", leaves)
         return off
     raise _Unknown(t)
 
 
+def _layout(msg, leaves=None):
+    gaps: list = []
+    end = 0
+    for slot, t in _fields(type(msg)):
+        end = _walk(getattr(msg, slot), t, end, gaps, slot[1:], leaves)
+    return end, gaps
+
+
 def zero_padding(msg, data: bytes) -> bytes:
     """``data`` (``serialize_message(msg)``) with every CDR padding byte set to zero."""
-    gaps: list = []
     try:
-        end = 0
-        for slot, t in _fields(type(msg)):
-            end = _walk(getattr(msg, slot), t, end, gaps)
+        end, gaps = _layout(msg)
     except (_Unknown, KeyError, AttributeError, TypeError):
         return data
     size = 4 + end                    # as Fast DDS sends it: no padding after the last field
@@ -85,3 +100,31 @@ def zero_padding(msg, data: bytes) -> bytes:
     for start, n in gaps:
         out[4 + start:4 + start + n] = bytes(n)
     return bytes(out)
+
+
+class Template:
+    """A message whose shape never changes (the same strings, the same sequence lengths) as the CDR bytes
+    Fast DDS would carry, with named places for its numbers: ``pack`` writes numbers into the bytes,
+    ``data()`` returns them. What the simulator publishes every period costs a few struct packs instead
+    of rclpy's conversion of a message object (Odometry: ~150 us here, most of it its two covariance
+    arrays). Field paths as in Python: 'header.stamp.sec', 'pose.pose.position.x' (the first of the
+    numbers that follow it contiguously), 'position' (a sequence's first element)."""
+
+    def __init__(self, prototype):
+        from rclpy.serialization import serialize_message
+
+        self.offsets: dict[str, int] = {}
+        end, _ = _layout(prototype, self.offsets)
+        self._buf = bytearray(zero_padding(prototype, serialize_message(prototype)))
+        if len(self._buf) != 4 + end:
+            raise ValueError(f"{type(prototype).__name__}: a layout this module does not know")
+
+    def pack(self, path: str, fmt: str, *values):
+        """``struct.pack_into('<' + fmt)`` the values at the field ``path``."""
+        struct.pack_into("<" + fmt, self._buf, 4 + self.offsets[path], *values)
+
+    def stamp(self, ns: int, path: str = "header.stamp.sec"):
+        self.pack(path, "iI", ns // 1_000_000_000, ns % 1_000_000_000)
+
+    def data(self) -> bytes:
+        return bytes(self._buf)

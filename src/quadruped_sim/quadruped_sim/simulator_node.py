@@ -17,7 +17,7 @@ from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import Imu, JointState
-from std_msgs.msg import String
+from std_msgs.msg import Header, String
 from std_srvs.srv import SetBool, Trigger
 
 from quadruped_description import frames, interface, model
@@ -27,6 +27,7 @@ from quadruped_runtime.node_main import default_sim_time, run
 from quadruped_description.orientation import roll_pitch_yaw, rotate_inverse, specific_force
 from quadruped_runtime.ros_parameters import declare
 
+from quadruped_runtime.cdr import Template
 from quadruped_runtime.codec import LabelledCodec
 from quadruped_runtime.lockstep import Stepper, Verdict
 
@@ -87,14 +88,14 @@ class Simulator(Node):
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(SetBool, "~/pause", self._on_pause)
 
-        self._msg_joints = JointState(name=list(model.JOINT_NAMES))
-        self._msg_odom = Odometry()
-        self._msg_odom.header.frame_id = frames.ODOM
-        self._msg_odom.child_frame_id = frames.BASE
-        self._msg_imu = Imu()
-        self._msg_imu.header.frame_id = frames.BASE
-        self._msg_rpy = Vector3Stamped()
-        self._msg_rpy.header.frame_id = frames.ODOM
+        # the state messages as CDR templates (quadruped_runtime.cdr.Template): numbers packed into fixed bytes
+        n = len(model.JOINT_NAMES)
+        self._tpl_joints = Template(JointState(name=list(model.JOINT_NAMES), position=[0.0] * n,
+                                               velocity=[0.0] * n, effort=[0.0] * n))
+        self._tpl_odom = Template(Odometry(header=Header(frame_id=frames.ODOM), child_frame_id=frames.BASE))
+        self._tpl_imu = Template(Imu(header=Header(frame_id=frames.BASE)))
+        self._tpl_rpy = Template(Vector3Stamped(header=Header(frame_id=frames.ODOM)))
+        self._tpl_clock = Template(ClockMsg())
 
         self.create_timer(0.05, self._watchdog, clock=self._steady)
         self.create_timer(1.0, self._publish_diagnostics, clock=self._steady)
@@ -349,39 +350,37 @@ class Simulator(Node):
             j = slice(3 * i, 3 * i + 3)
             pub.publish(codec.encode(s.time_ns, interface.pack_leg_state(s.position[j], s.velocity[j],
                                                                          s.effort[j], s.foot_force[i])))
-        o = self._msg_odom
-        o.header.stamp = t
-        p = o.pose.pose.position        # REP-105: base_link in odom; its twist in base_link
-        p.x, p.y, p.z = frames.base_link_position(s.base_position, s.base_orientation)
-        q = o.pose.pose.orientation
-        q.x, q.y, q.z, q.w = s.base_orientation
-        lin, ang = o.twist.twist.linear, o.twist.twist.angular
-        (lin.x, lin.y, lin.z), (ang.x, ang.y, ang.z) = frames.base_link_twist(
-            s.base_orientation, s.base_linear_velocity, s.base_angular_velocity)
-        self.pub_odom.publish(o)
+        # REP-105: base_link in odom; its twist in base_link
+        position = frames.base_link_position(s.base_position, s.base_orientation)
+        o = self._tpl_odom
+        o.stamp(s.time_ns)
+        o.pack("pose.pose.position.x", "7d", *position, *s.base_orientation)     # position, then orientation
+        o.pack("twist.twist.linear.x", "6d", *(v for xyz in frames.base_link_twist(
+            s.base_orientation, s.base_linear_velocity, s.base_angular_velocity) for v in xyz))
+        self.pub_odom.publish(o.data())
         if self._due(s.time_ns, "overview_period"):
             if self.pub_tf is not None:
-                self.pub_tf.publish(TFMessage(transforms=transforms(t, p, q, s.position)))
-            m = self._msg_joints
-            m.header.stamp = t
-            m.position = s.position.tolist()
-            m.velocity = s.velocity.tolist()
-            m.effort = s.effort.tolist()
-            self.pub_joints.publish(m)
-            imu = self._msg_imu
-            imu.header.stamp = t
-            imu.orientation = q
-            w = imu.angular_velocity
-            w.x, w.y, w.z = rotate_inverse(s.base_orientation, s.base_angular_velocity)
-            a = imu.linear_acceleration
-            a.x, a.y, a.z = specific_force(s.base_orientation, s.base_linear_acceleration, model.GRAVITY)
-            self.pub_imu.publish(imu)
-            r = self._msg_rpy
-            r.header.stamp = t
-            r.vector.x, r.vector.y, r.vector.z = roll_pitch_yaw(s.base_orientation)
-            self.pub_rpy.publish(r)
+                self.pub_tf.publish(TFMessage(transforms=transforms(t, position, s.base_orientation, s.position)))
+            m, n = self._tpl_joints, len(s.position)
+            m.stamp(s.time_ns)
+            m.pack("position", f"{n}d", *s.position)
+            m.pack("velocity", f"{n}d", *s.velocity)
+            m.pack("effort", f"{n}d", *s.effort)
+            self.pub_joints.publish(m.data())
+            imu = self._tpl_imu
+            imu.stamp(s.time_ns)
+            imu.pack("orientation.x", "4d", *s.base_orientation)
+            imu.pack("angular_velocity.x", "3d", *rotate_inverse(s.base_orientation, s.base_angular_velocity))
+            imu.pack("linear_acceleration.x", "3d",
+                     *specific_force(s.base_orientation, s.base_linear_acceleration, model.GRAVITY))
+            self.pub_imu.publish(imu.data())
+            r = self._tpl_rpy
+            r.stamp(s.time_ns)
+            r.pack("vector.x", "3d", *roll_pitch_yaw(s.base_orientation))
+            self.pub_rpy.publish(r.data())
         if self._due(s.time_ns, "clock_period"):
-            self.pub_clock.publish(ClockMsg(clock=t))
+            self._tpl_clock.stamp(s.time_ns, "clock.sec")
+            self.pub_clock.publish(self._tpl_clock.data())
         self._last_state_ns = s.time_ns
         self._published_at = self._steady.now().nanoseconds
         self.timing.published(s.time_ns, self._published_at * 1e-9)
@@ -438,8 +437,8 @@ class Simulator(Node):
 
 
 def transforms(stamp, position, orientation, joint_angles) -> list:
-    """geometry_msgs/TransformStamped of odom -> base_link (``position``, ``orientation``: /odom's pose)
-    and of every URDF joint (quadruped_description.frames), for /tf."""
+    """geometry_msgs/TransformStamped of odom -> base_link (``position`` (x, y, z), ``orientation``
+    (x, y, z, w): /odom's pose) and of every URDF joint (quadruped_description.frames), for /tf."""
     from geometry_msgs.msg import TransformStamped
 
     def one(parent, child, xyz, quat):
@@ -449,8 +448,7 @@ def transforms(stamp, position, orientation, joint_angles) -> list:
         tr.x, tr.y, tr.z = (float(v) for v in xyz)
         ro.x, ro.y, ro.z, ro.w = (float(v) for v in quat)
         return m
-    base = one(frames.ODOM, frames.BASE, (position.x, position.y, position.z),
-               (orientation.x, orientation.y, orientation.z, orientation.w))
+    base = one(frames.ODOM, frames.BASE, position, orientation)
     return [base] + [one(*tf) for tf in frames.joint_transforms(joint_angles)]
 
 

@@ -283,8 +283,7 @@ def expected_topics(spec: GraphSpec) -> dict:
     """{topic: type} of the trial's graph."""
     t = interface.graph_topics(FORELEGS if spec.coordination else ())
     if spec.push:
-        t.update({"/trunk_wrench": "geometry_msgs/msg/WrenchStamped",
-                  "/lateral_push/applied": "geometry_msgs/msg/WrenchStamped"})
+        t.update(interface.PUSH_TOPICS)
     return t
 
 
