@@ -65,3 +65,13 @@ def test_the_adaptive_pace_starts_low_doubles_and_steps_back_at_the_first_late_w
     for _ in range(10):
         p.counted(4, 4)                  # from now on, raises are by 5 % after `hold` windows
     assert p.r == pytest.approx(0.25)
+
+
+def test_a_world_that_steps_slower_than_asked_sets_the_pace_it_achieves():
+    p = Pacer(H, 1.0, adaptive=True, window=10, start=1.0)
+    t = 0.0
+    for _ in range(25):                  # every command on time, but a period takes 4 ms of wall time
+        p.counted(4, 4)
+        p.ticked(t)
+        t += 2 * H
+    assert p.r == pytest.approx(0.5) and "cannot step faster" in p.reason

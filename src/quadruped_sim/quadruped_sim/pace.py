@@ -18,7 +18,9 @@ robot fell. Two rules keep that from happening silently:
   out). From then on R is lowered as soon as a window falls short of ``target`` (to R x the share on
   time, by at least ``shrink``), and raised by ``grow`` after ``hold`` windows on time; a raise that
   fails doubles the wait before the next one (up to 8x), so the pace settles just below the highest R
-  at which the graph answers on time. ``reason`` says why R is what it is. With a fixed pace R is held
+  at which the graph answers on time. A window in which the world itself stepped slower than 0.9 R
+  (every command on time, the process simply cannot step faster: one process holding the whole graph)
+  sets R to what it achieved. ``reason`` says why R is what it is. With a fixed pace R is held
   as asked, and the late and missing shares say how well the graph kept it.
 """
 from __future__ import annotations
@@ -37,6 +39,9 @@ class Pacer:
         self.hold_base = self.hold = hold
         self.r_min = min(r_min, realtime_factor)
         self.due = None              # wall s at which the next period starts
+        self._window_wall = None     # wall s at which the current window's first period started
+        self._periods = 0            # periods in the current window
+        self._now = 0.0              # wall s of the latest period
         self._n = self._ok = 0       # commands due / on time in the current window
         self._good = 0               # windows all on time since the last change
         self._probing = False        # the last change was a raise
@@ -54,6 +59,10 @@ class Pacer:
 
     def ticked(self, now: float) -> None:
         """A period started at ``now``: schedule the next one, without catching up after a late tick."""
+        if self._window_wall is None:
+            self._window_wall = now
+        self._periods += 1
+        self._now = now
         period = self.h / self.r
         due = self.due if self.due is not None else now
         self.due = due + period if now - due < 0.5 * period else now + period
@@ -71,6 +80,19 @@ class Pacer:
         share = self._ok / self._n
         self._n = self._ok = 0
         old = self.r
+        # the world itself may not keep R (the process cannot step that fast, every command on time
+        # nonetheless): then R is what it achieved, so that the pace reported is the pace run
+        achieved = None
+        if self._window_wall is not None and self._periods > 1 and self._now > self._window_wall:
+            achieved = (self._periods - 1) * self.h / (self._now - self._window_wall)
+        self._window_wall, self._periods = None, 0
+        if achieved is not None and share >= self.target and achieved < 0.9 * self.r:
+            self.r = max(self.r_min, achieved)
+            self._slow_start, self._probing, self._good = False, False, 0
+            self.reason = (f"adaptive: every command on time, but the world stepped at R = {achieved:.3g} here "
+                           f"(asked {old:.3g}): the process cannot step faster")
+            self.changes += 1
+            return self.reason
         if share < self.target and self._slow_start:
             self.r, self._slow_start = max(self.r_min, self.r / 2), False
             self.reason = (f"adaptive: {100 * (1 - share):.1f} % of the commands of a window came late at "
