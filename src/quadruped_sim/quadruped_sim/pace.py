@@ -28,7 +28,7 @@ from __future__ import annotations
 
 class Pacer:
     def __init__(self, control_period: float, realtime_factor: float, adaptive: bool, window: int = 50,
-                 target: float = 0.99, grow: float = 1.05, shrink: float = 0.9, hold: int = 10,
+                 target: float = 0.99, grow: float = 1.05, shrink: float = 0.85, hold: int = 20,
                  r_min: float = 0.01, start: float | None = None):
         self.h = control_period
         self.r_max = realtime_factor

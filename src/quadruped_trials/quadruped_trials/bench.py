@@ -253,31 +253,27 @@ def bench_graph(seconds: float, out: Path, composed: bool = False, layout: str =
 
 
 @contextlib.contextmanager
-def executor(kind: str):
-    """Every node started meanwhile (in this process or a child) spins on ``kind``."""
-    old = os.environ.get("QUADRUPED_EXECUTOR")
-    os.environ["QUADRUPED_EXECUTOR"] = kind
+def _environment(name: str, value: str):
+    """Every node started meanwhile (in this process or a child) sees ``name=value``."""
+    old = os.environ.get(name)
+    os.environ[name] = value
     try:
         yield
     finally:
         if old is None:
-            del os.environ["QUADRUPED_EXECUTOR"]
+            del os.environ[name]
         else:
-            os.environ["QUADRUPED_EXECUTOR"] = old
+            os.environ[name] = old
 
 
-@contextlib.contextmanager
+def executor(kind: str):
+    """Every node started meanwhile spins on ``kind`` (quadruped_runtime.executor.make_executor)."""
+    return _environment("QUADRUPED_EXECUTOR", kind)
+
+
 def intra_process(on: bool):
     """Nodes started meanwhile deliver in-process among the nodes of one process (on) or only through DDS."""
-    old = os.environ.get("QUADRUPED_INTRA_PROCESS")
-    os.environ["QUADRUPED_INTRA_PROCESS"] = "1" if on else "0"
-    try:
-        yield
-    finally:
-        if old is None:
-            del os.environ["QUADRUPED_INTRA_PROCESS"]
-        else:
-            os.environ["QUADRUPED_INTRA_PROCESS"] = old
+    return _environment("QUADRUPED_INTRA_PROCESS", "1" if on else "0")
 
 
 def _pct(x, q):
