@@ -57,13 +57,11 @@ def test_live_tf_transforms_are_the_bags():
     """The TransformStamped list the simulator publishes on /tf where tf2_msgs exists (a stock Jazzy
     install) holds what the bag's TFMessage records hold."""
     from builtin_interfaces.msg import Time
-    from geometry_msgs.msg import Point, Quaternion
 
     from quadruped_sim.simulator_node import transforms
     from quadruped_view.tf import tf_message
     angles = [0.3, 2.0, 1.9] * 4
-    live = transforms(Time(sec=1, nanosec=5), Point(x=0.1, y=0.0, z=0.19), Quaternion(x=0.0, y=0.0, z=0.0, w=1.0),
-                      angles)
+    live = transforms(Time(sec=1, nanosec=5), (0.1, 0.0, 0.19), (0.0, 0.0, 0.0, 1.0), angles)
     rec = tf_message(1_000_000_005, (0.1, 0.0, 0.19), (0.0, 0.0, 0.0, 1.0), angles)["transforms"]
     assert len(live) == len(rec) == 17
     for a, b in zip(live, rec):
