@@ -183,15 +183,19 @@ def test_tf_in_the_bag_places_every_link_and_rosbags_reads_every_message(ref_wal
     assert all(b >= a for a, b in zip(times, times[1:]))
 
 
-def test_two_runs_of_a_trial_record_the_same_messages(tmp_path):
-    """Apart from the wall-clock-timed topics, two runs of one trial give the same bag: the state the
-    simulator re-publishes while the bring-up waits (and its re-sent answers) is recorded once."""
+@pytest.mark.parametrize("composed", [False, True], ids=["processes", "composed"])
+def test_two_runs_of_a_trial_record_the_same_messages(composed, tmp_path):
+    """Apart from the wall-clock-timed topics, two runs of one trial give the same bag, byte for byte: the
+    state the simulator re-publishes while the bring-up waits (and its re-sent answers) is recorded once,
+    every publisher has matched the recorder before the walk starts, and in one process the messages
+    delivered in-process are the bytes DDS would carry (zeroed CDR padding)."""
     from quadruped_recorder.bag import read_messages
     legs = load([str(Path(CONFIG) / "ref.yaml")])
     wall_timed = {"/rosout", "/parameter_events", "/diagnostics"}
     runs = []
     for k in range(2):
-        _, bag, _ = run_graph(GraphSpec(leg_params=legs), tmp_path / str(k), 1.0)
+        spec = GraphSpec(leg_params=legs)
+        bag = (run_composed(spec, tmp_path / str(k), 1.0) if composed else run_graph(spec, tmp_path / str(k), 1.0))[1]
         runs.append(sorted((topic, t, data) for topic, _, t, data in read_messages(bag) if topic not in wall_timed
                            and not topic.endswith("/transition_event")))
     assert len(runs[0]) > 5000 and runs[0] == runs[1]
