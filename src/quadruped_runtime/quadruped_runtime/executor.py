@@ -1,4 +1,8 @@
-"""A leaner single-threaded executor for the lock-step graph (needs rclpy).
+"""The executors the project's nodes spin on (needs rclpy): ``make_executor`` gives rclpy's C++
+EventsExecutor (the default), this module's LeanExecutor (``QUADRUPED_EXECUTOR=lean``) or rclpy's
+SingleThreadedExecutor (``=stock``); ``spin_forever`` spins any of them (docs/benchmark.md).
+
+LeanExecutor, a leaner single-threaded executor for the lock-step graph:
 
 rclpy 7.1.6's SingleThreadedExecutor runs one callback per wait: for every message it
 rebuilds the wait set from every entity of every node (through an ExitStack), wraps the
