@@ -9,6 +9,8 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>quadruped_runtime</exec_depend>
+  <exec_depend>quadruped_description</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <!-- From PyPI, not from rosdep (requirements.txt pins them): pip install mcap mcap-ros2-support zstandard -->
   <test_depend>python3-pytest</test_depend>

@@ -12,6 +12,7 @@
   <exec_depend>quadruped_runtime</exec_depend>
   <exec_depend>quadruped_sim</exec_depend>
   <exec_depend>leg_controller</exec_depend>
+  <exec_depend>tegotae_controller</exec_depend>
   <exec_depend>coordination</exec_depend>
   <exec_depend>perturbation</exec_depend>
   <exec_depend>quadruped_recorder</exec_depend>

@@ -105,7 +105,7 @@ MAX_STEP_PERIODS = 5
 class Answerer:
     def __init__(self, period_ns: int, wait_for_modulation: bool = False, max_step_ns: int | None = -1):
         self.period_ns = period_ns       # dt of the first answer (no previous state)
-        # the longest step (default MAX_STEP_PERIODS periods; None: no limit, the first round's rule)
+        # the longest step (default MAX_STEP_PERIODS periods; None: no limit, the whole gap)
         self.max_step_ns = MAX_STEP_PERIODS * period_ns if max_step_ns == -1 else max_step_ns
         self.last_ns = None              # the last state answered (or passed while inactive)
         # stamp of the last modulation: None = no coordination running; -1 = expected, none yet

@@ -1,11 +1,14 @@
 """`quadruped`: walking trials, reports, bag info, experiments and the benchmark.
 
     quadruped trial --out DIR [--duration S] [--pattern ref|lng|fst] [--config FILE ...] [--set KEY=VALUE ...]
+                    [--layout composed|nodes|roles] [--mode lockstep|free] [--realtime-factor R] [--push LEG:F]
     quadruped report BAG [--out DIR]
     quadruped bag info BAG
     quadruped experiment NAME [--quick] [--out DIR] [--jobs N]
     quadruped bench [--out FILE]
     quadruped video BAG [--out FILE.gif|FILE.mp4] [--from S] [--to S]
+    quadruped sweep ...                 (a grid of in-process trials, cached; --dask)
+    quadruped swap OLD:NEW ...          (swap leg controllers on a live graph)
 """
 from __future__ import annotations
 

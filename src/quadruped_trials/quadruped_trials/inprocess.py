@@ -4,7 +4,7 @@ It calls exactly what the nodes call, in the same order, with the same numbers (
 lock-step graph carries float64 values unchanged), and follows the same lock-step protocol
 (quadruped_runtime.lockstep: each leg's Answerer gives its dt and waits for the previous
 period's modulation; the Stepper lets the world advance), so it reproduces a lock-step graph
-trial bit for bit (test_inprocess_matches_graph). Used by the experiments, for speed.
+trial bit for bit (test_graph.py::test_inprocess_runner_matches_the_lockstep_graph). Used by the experiments, for speed.
 """
 from __future__ import annotations
 
