@@ -402,15 +402,24 @@ def test_swap_controllers_mid_walk_is_bumpless(tmp_path):
 def test_ctrl_c_stops_every_process_and_leaves_a_finalised_bag(layout, tmp_path):
     import os
     import subprocess
+    import yaml
     out = tmp_path / "run"
-    p = subprocess.Popen(["quadruped", "trial", "--out", str(out), "--duration", "20", "--layout", layout],
-                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
+
+    def recorded() -> int:
+        try:
+            return yaml.safe_load((out / "bag" / "metadata.yaml").read_text())[
+                "rosbag2_bagfile_information"]["message_count"]
+        except (OSError, TypeError, KeyError, yaml.YAMLError):
+            return 0
+    # a trial far longer than the test, interrupted once its bag holds messages: an event, on any machine
+    with open(tmp_path / "trial.log", "w") as log:
+        p = subprocess.Popen(["quadruped", "trial", "--out", str(out), "--duration", "600", "--layout", layout],
+                             stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     try:
-        end = time.monotonic() + 120
-        while not (out / "bag" / "metadata.yaml").exists() or time.monotonic() < end - 100:
-            assert time.monotonic() < end and p.poll() is None
+        end = time.monotonic() + 300
+        while recorded() < 100:
+            assert time.monotonic() < end and p.poll() is None, (tmp_path / "trial.log").read_text()[-2000:]
             time.sleep(0.5)
-        time.sleep(3.0)
         p.send_signal(signal.SIGINT)
         assert p.wait(60) == 130
     finally:
