@@ -63,7 +63,9 @@ class _Route:
 
     def _resolve(self):
         pub, topic = self.pub, self.pub.topic_name
-        self.locals = [s for s in self.group.subscriptions()
+        # a transient-local publisher (late joiners get its last sample) always publishes through DDS
+        self.locals = [] if pub.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL else [
+                       s for s in self.group.subscriptions()
                        if s.topic_name == topic and s.msg_type is pub.msg_type
                        and qos_check_compatible(pub.qos_profile, s.qos_profile)[0] != QoSCompatibility.ERROR]
         # a callback that takes a MessageInfo gets its messages through DDS (there is no sample to describe)
@@ -116,6 +118,7 @@ class IntraProcess:
         self._fifo = collections.deque()          # (subscription, [bytes]) in publish order
         self._inbox: dict[Subscription, tuple] = {}   # per subscription: (its waiting entries, keep-last depth)
         self._scheduled = False
+        self._alive = (-1, set())                  # (_VERSION, the subscriptions of the nodes then)
         self.delivered = 0                         # messages handed over in-process
         _install()
         _GROUPS.append(self)
@@ -174,7 +177,9 @@ class IntraProcess:
     def _drain(self):
         self._scheduled = False
         fifo = self._fifo
-        alive = set(self.subscriptions())
+        if self._alive[0] != _VERSION[0]:      # recomputed only when subscriptions or nodes changed
+            self._alive = (_VERSION[0], set(self.subscriptions()))
+        alive = self._alive[1]
         for _ in range(len(fifo)):        # what was queued when this task started; later ones get a task of their own
             sub, entry = fifo.popleft()
             data = entry[0]
@@ -204,8 +209,7 @@ _plain_publish = Publisher.publish
 
 def _publish(self, msg):
     route = _route_of(self) if _GROUPS else None
-    if route is not None and route.pub.qos_profile.durability != DurabilityPolicy.TRANSIENT_LOCAL \
-            and isinstance(msg, (self.msg_type, bytes)) and route.deliver(msg):
+    if route is not None and isinstance(msg, (self.msg_type, bytes)) and route.deliver(msg):
         return
     _plain_publish(self, msg)
 

@@ -287,9 +287,8 @@ class Simulator(Node):
             self._pace_timer.reset()
 
     def _free_period(self) -> set:
-        """One free-running control period: the commands due act, the world steps; returns the legs on time."""
-        if self._holds():
-            return set()
+        """One free-running control period: the commands due act, the world steps; returns the legs on time.
+        (Its caller, the pace tick, has checked that the world does not hold.)"""
         act, on_time = self.delayed.due(self.world.time_ns)
         for leg, command in act.items():
             self.world.set_command(model.LEGS.index(leg), *command)
