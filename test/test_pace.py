@@ -38,6 +38,7 @@ def test_the_adaptive_pace_falls_while_commands_are_late_and_rises_back_when_the
     for _ in range(50):                  # the raise fails: back down, and the next raise waits twice as long
         p.counted(4, 3)
     assert p.r == pytest.approx(0.525 * 0.75)
+    assert p.lowerings == 2              # counted for summary.json: the late share was answered
     r = p.r
     for _ in range(50 * 19):
         p.counted(4, 4)

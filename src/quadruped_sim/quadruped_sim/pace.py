@@ -46,6 +46,7 @@ class Pacer:
         self._good = 0               # windows all on time since the last change
         self._probing = False        # the last change was a raise
         self.changes = 0
+        self.lowerings = 0           # times R was lowered because a window came short of target
         self.reason = (f"adaptive: starting at R = {self.r:g} (ceiling {self.r_max:g})" if adaptive
                        else f"fixed: R = {self.r:g} as asked")
 
@@ -93,6 +94,8 @@ class Pacer:
                            f"(asked {old:.3g}): the process cannot step faster")
             self.changes += 1
             return self.reason
+        if share < self.target:
+            self.lowerings += 1
         if share < self.target and self._slow_start:
             self.r, self._slow_start = max(self.r_min, self.r / 2), False
             self.reason = (f"adaptive: {100 * (1 - share):.1f} % of the commands of a window came late at "

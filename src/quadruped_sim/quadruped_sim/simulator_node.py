@@ -416,7 +416,8 @@ class Simulator(Node):
                      KeyValue(key="paused", value=str(self.paused))]
         if self.pacer is not None:      # free-running: the pace in force and why
             st.values += [KeyValue(key="realtime_factor_pace", value=f"{self.pacer.r:.6g}"),
-                          KeyValue(key="pace", value=self.pacer.reason)]
+                          KeyValue(key="pace", value=self.pacer.reason),
+                          KeyValue(key="pace_lowerings", value=str(self.pacer.lowerings))]
         st.values += [KeyValue(key=k, value=f"{v:.6g}") for k, v in self.timing.summary(self._wall()).items()]
         arr.status.append(st)
         self.pub_diag.publish(arr)
