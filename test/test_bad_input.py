@@ -29,7 +29,7 @@ def test_a_good_live_change_reaches_the_simulator(graph):
 def test_any_exception_in_a_set_request_becomes_a_refusal(graph):
     sim = graph.add(Simulator)
 
-    sim.lockstep = None      # _on_params touches the lock-step state: AttributeError inside the request
+    sim.stepper = None      # _on_params touches the lock-step state: AttributeError inside the request
     r = sim.set_parameters([Parameter("torque_limit", value=10.0)])[0]
     assert not r.successful and "AttributeError" in r.reason
     assert sim.get_parameter("torque_limit").value == 20.0
@@ -105,7 +105,7 @@ def test_a_lost_leg_is_held_in_the_app_d_posture(graph):
     leg = graph.add(LegControllerNode, leg="HL")
     graph.spin_until(lambda: sim.world.time >= 0.1, 60, "0.1 s of lock-step")
     leg.trigger_deactivate()
-    graph.spin_until(lambda: "HL" in sim.lockstep.lost, 10, "HL declared lost")
+    graph.spin_until(lambda: "HL" in sim.stepper.lost, 10, "HL declared lost")
     q, _ = inverse((0.0, 0.18), (0.0, 0.0))
     assert np.allclose(sim.world.q_hat[:3], q) and np.all(sim.world.qd_hat[:3] == 0)
     assert tuple(sim.world.kp[:3]) == model.STANCE_KP and tuple(sim.world.kd[:3]) == model.STANCE_KD

@@ -15,7 +15,13 @@ def test_every_parameter_is_documented():
 
 def test_parameter_tables_are_current():
     from quadruped_trials.docgen import tables
-    assert tables() in DOC, "run: python -m quadruped_trials.docgen docs/interfaces.md"
+    assert tables() in DOC, "run: python -m quadruped_trials.docgen docs"
+
+
+def test_summary_schema_is_current():
+    from quadruped_trials.docgen import summary_doc
+    assert summary_doc() == (Path(__file__).parent.parent / "docs" / "summary.md").read_text(), \
+        "run: python -m quadruped_trials.docgen docs"
 
 
 def test_every_topic_is_documented():

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from leg_controller import gait_metrics as gm
+from quadruped_analysis import gait_metrics as gm
 
 DT = 0.002
 

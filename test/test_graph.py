@@ -17,7 +17,7 @@ from quadruped_description import model
 from quadruped_trials import inprocess
 from quadruped_trials.bringup import GraphSpec, run_composed, run_graph
 from quadruped_trials.cli import main as cli
-from quadruped_trials.series import series_from_bag
+from quadruped_analysis.series import series_from_bag
 from test_sim_node import Commander
 
 from conftest import CONFIG
@@ -374,7 +374,7 @@ def run_swaps(spec, plan, tmp_path, duration, hold=False):
 def test_swap_controllers_mid_walk_is_bumpless(tmp_path):
     """Swap FL at t = 5 s and all four at t = 10 s of a 20 s lock-step trial (standby controllers
     with the same parameters): no fall, walk gait before, between and after."""
-    from leg_controller import gait_metrics as gm
+    from quadruped_analysis import gait_metrics as gm
     from quadruped_trials.bringup import ros_value
 
     legs = load([str(Path(CONFIG) / "ref.yaml")])
@@ -465,7 +465,7 @@ def test_swap_to_tegotae_and_back_on_a_live_walk(tmp_path):
     take-backs fall: 5 of 100 in-process, swaps at 10.00-10.10 s and 20.00-20.05 s): no fall, the walk before and after, and the Tegotae controllers in charge in between
     (their phase states: phi_aep = pi). Each newcomer picks its phase from the phase state of the controller it
     replaces (the fraction of the swing or stance done) and starts from its last command."""
-    from leg_controller import gait_metrics as gm
+    from quadruped_analysis import gait_metrics as gm
     from quadruped_trials.bringup import ros_value
     from quadruped_trials.configuration import legs_for
 
@@ -509,5 +509,5 @@ def test_a_tegotae_trial_through_the_graph(tmp_path):
 
 
 def gm_gaits():
-    from leg_controller.gait_metrics import GAITS
+    from quadruped_analysis.gait_metrics import GAITS
     return set(GAITS) | {"irregular"}

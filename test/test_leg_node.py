@@ -46,7 +46,7 @@ def test_one_leg_answers_every_state(graph):
     sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["HL"])])
     leg = graph.add(LegControllerNode, leg="HL")
     graph.spin_until(lambda: sim.world.time >= 0.2, 60, "0.2 s of lock-step")
-    assert sim.lockstep.registered == {"HL"} and not sim.rejected["HL"]
+    assert sim.stepper.registered == {"HL"} and not sim.rejected["HL"]
     assert leg.answerer.last_ns in (sim.world.time_ns, sim.world.time_ns - 2_000_000)
 
 
@@ -61,7 +61,7 @@ def test_lifecycle_deactivate_cleanup_and_back(graph):
     graph.spin_until(lambda: sim.world.time >= 0.1, 60, "0.1 s of lock-step")
     leg.trigger_deactivate()
     assert leg._state_machine.current_state[1] == "inactive" and not leg.active
-    graph.spin_until(lambda: "HL" in sim.lockstep.lost, 10, "HL declared lost once it no longer answers")
+    graph.spin_until(lambda: "HL" in sim.stepper.lost, 10, "HL declared lost once it no longer answers")
     sent = leg.last_answer[0]
     graph.spin_for(0.3)
     assert leg.last_answer[0] == sent                         # nothing new sent
@@ -78,7 +78,7 @@ def test_lifecycle_deactivate_cleanup_and_back(graph):
     assert leg.controller.r_cmd == fresh.r_cmd
     leg.trigger_activate()
     assert leg._state_machine.current_state[1] == "active"
-    graph.spin_until(lambda: "HL" not in sim.lockstep.lost, 10, "HL back in lock-step")
+    graph.spin_until(lambda: "HL" not in sim.stepper.lost, 10, "HL back in lock-step")
     t = sim.world.time
     graph.spin_until(lambda: sim.world.time >= t + 0.05, 30, "lock-step on with the re-activated controller")
 

@@ -10,7 +10,7 @@ from quadruped_trials import inprocess
 from quadruped_trials.bringup import GraphSpec, run_composed
 from quadruped_trials.cli import main as cli
 from quadruped_trials.configuration import legs_for
-from quadruped_trials.series import timing_from_bag
+from quadruped_analysis.series import timing_from_bag
 
 H = 2_000_000
 
@@ -65,11 +65,11 @@ def test_free_running_that_keeps_up_is_the_inprocess_runner_with_the_delay(graph
             Parameter(k, value=v) for k, v in legs[leg].items() if k != "leg"])
     n = 300
     base = []
-    graph.spin_until(lambda: all(sim.lockstep.answered[leg] == 0 for leg in model.LEGS), 30, "the first answers")
+    graph.spin_until(lambda: all(sim.stepper.answered[leg] == 0 for leg in model.LEGS), 30, "the first answers")
     sim.paused = False        # (the bring-up's resume, without its timing bookkeeping)
     for _ in range(n):
         now = sim.world.time_ns
-        graph.spin_until(lambda: all(sim.lockstep.answered[leg] == now for leg in model.LEGS), 10, "every answer")
+        graph.spin_until(lambda: all(sim.stepper.answered[leg] == now for leg in model.LEGS), 10, "every answer")
         st = sim.world.state()
         base.append(frames.base_link_position(st.base_position, st.base_orientation))   # as the Series has it
         sim._free_period()

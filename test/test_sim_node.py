@@ -146,7 +146,7 @@ def test_lockstep_waits_for_every_registered_leg(graph):
     t_before = sim.world.time_ns
     graph.spin_for(1.0)
     assert sim.world.time_ns <= t_before + 2_000_000
-    assert "HR" in sim.lockstep.registered and not sim.lockstep.lost
+    assert "HR" in sim.stepper.registered and not sim.stepper.lost
 
 
 def test_lost_controller_is_reported_and_skipped(graph):
@@ -155,11 +155,11 @@ def test_lost_controller_is_reported_and_skipped(graph):
     cmd = graph.add(Commander, legs=("FL", "HR"))
     graph.spin_until(lambda: len(cmd.states) >= 10, 30, "10 states")
     cmd.legs = ("FL",)
-    graph.spin_until(lambda: "HR" in sim.lockstep.lost, 10, "HR declared lost")
+    graph.spin_until(lambda: "HR" in sim.stepper.lost, 10, "HR declared lost")
     n = len(cmd.states)
     graph.spin_until(lambda: len(cmd.states) >= n + 20, 10, "stepping without HR")
     cmd.legs = ("FL", "HR")
-    graph.spin_until(lambda: "HR" not in sim.lockstep.lost, 10, "HR back")
+    graph.spin_until(lambda: "HR" not in sim.stepper.lost, 10, "HR back")
 
 
 @pytest.mark.parametrize("labels,values,kind", [

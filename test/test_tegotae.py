@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from rclpy.parameter import Parameter
 
-from leg_controller import gait_metrics as gm
+from quadruped_analysis import gait_metrics as gm
 from quadruped_description.kinematics import forward
 from quadruped_trials.configuration import legs_for, make_core, parse_controllers
 from tegotae_controller import phase
@@ -96,7 +96,7 @@ def test_the_node_has_the_leg_controllers_interfaces(graph):
     assert node.get_name() == "tegotae_controller_FL" and node.get_parameter("sigma").value == 0.5
     assert "load feedback" in node.describe_parameter("sigma").description
     graph.spin_until(lambda: sim.world.time >= 0.1, 60, "0.1 s of lock-step with a Tegotae leg")
-    assert sim.lockstep.registered == {"FL"} and not sim.rejected["FL"]
+    assert sim.stepper.registered == {"FL"} and not sim.rejected["FL"]
     topics = dict(node.get_publisher_names_and_types_by_node(node.get_name(), "/"))
     assert interface.command_topic("FL") in topics and interface.phase_state_topic("FL") in topics
     refused = node.set_parameters([Parameter("sigma", value=-1.0)])[0]

@@ -21,5 +21,8 @@ setup(
             'leg_controller = leg_controller.leg_controller_node:main',
             'leg_controllers = leg_controller.leg_controller_node:main_container',
         ],
+        'quadruped.controllers': [
+            'thesis = leg_controller.plugin:CONTROLLER',
+        ],
     },
 )

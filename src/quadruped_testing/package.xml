@@ -12,8 +12,7 @@
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>quadruped_runtime</exec_depend>
   <exec_depend>quadruped_sim</exec_depend>
-  <exec_depend>leg_controller</exec_depend>
-  <exec_depend>quadruped_trials</exec_depend>
+  <exec_depend>quadruped_analysis</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
 

@@ -26,6 +26,7 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>quadruped_analysis</exec_depend>
   <!-- From PyPI, not from rosdep (requirements.txt pins them): pip install tqdm mcap-ros2-support -->
   <test_depend>python3-pytest</test_depend>
 

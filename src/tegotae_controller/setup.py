@@ -21,5 +21,8 @@ setup(
             'tegotae_controller = tegotae_controller.tegotae_node:main',
             'tegotae_controllers = tegotae_controller.tegotae_node:main_container',
         ],
+        'quadruped.controllers': [
+            'tegotae = tegotae_controller.plugin:CONTROLLER',
+        ],
     },
 )

@@ -6,10 +6,9 @@ publishes what it returns. Start-up follows App. D.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
-from quadruped_description.kinematics import forward, inverse
-from quadruped_description.model import LEG_LENGTHS
+from quadruped_description.interface import Output
+from quadruped_description.kinematics import forward, inverse, reachable
 
 from . import transitions
 from .gains import stance_gains
@@ -17,28 +16,6 @@ from .oscillator import Oscillator, remap_phase
 from .params import validate
 from .stance import StanceTrajectory
 from .swing import SwingTrajectory
-
-_REACH = (LEG_LENGTHS[0] + LEG_LENGTHS[2] - LEG_LENGTHS[1] + 1e-4, sum(LEG_LENGTHS) - 1e-4)
-
-
-@dataclass
-class Output:
-    q_hat: tuple
-    qd_hat: tuple
-    kp: tuple
-    kd: tuple
-    stance: bool
-    phi: float
-    omega: float
-    chi: float
-    touchdown: bool
-    liftoff: bool
-    f_n_lo: float
-    f_n: float          # the foot force this step used
-    chi_hat: float      # the nominal values in force (a live change shows here first)
-    omega_hat: float
-    phi_aep: float
-
 
 class _Offset:
     """A swing trajectory started part-way, at phase phi0 (take-over)."""
@@ -48,15 +25,6 @@ class _Offset:
 
     def sample(self, phi, phi_dot, dt):
         return self.traj.sample(phi - self.phi0, phi_dot, dt)
-
-
-def _reachable(r):
-    """Project a foot target onto the leg's workspace (the IK is undefined outside it)."""
-    L = math.hypot(r[0], r[1])
-    if _REACH[0] <= L <= _REACH[1]:
-        return r
-    s = min(max(L, _REACH[0]), _REACH[1]) / max(L, 1e-9)
-    return (r[0] * s, r[1] * s)
 
 
 # parameters that act at once; the others (timing, geometry) take effect at the next transition
@@ -183,6 +151,6 @@ class LegController:
             r, v = self.traj.sample(osc.phi, phi_dot, dt)
             kp, kd = self.kp_sw, self.kd_sw
         self.r_cmd, self.v_cmd = r, v
-        q, qd = inverse(_reachable(r), v)
+        q, qd = inverse(reachable(r), v)
         return Output(q, qd, kp, kd, osc.stance, osc.phi, osc.omega, chi, td, lo, self.f_n_lo, f_n,
                       self.p["chi"], osc.omega_hat, osc.phi_aep)

@@ -1,270 +1,28 @@
-"""`ros2 run leg_controller leg_controller --ros-args -p leg:=FL`: one leg's controller.
+"""`ros2 run leg_controller leg_controller --ros-args -p leg:=FL`: one leg's controller (thesis Sec 4.4).
 
-Translates only: its own leg's state (joint angles and foot force, /<LEG>/leg_state) ->
-LegController.step -> joint command + phase state. It answers each simulator state
-once, with that state's stamp, which is what lets the simulator run in lock-step
-(the rules: quadruped_runtime.lockstep.Answerer). Topics: docs/interfaces.md.
-
-A lifecycle node, as ros2/demos' lifecycle talker: ``on_configure`` creates the controller
-core, its lifecycle publishers, subscriptions and timer; ``on_activate`` enables the
-publishers (only an active controller commands its leg); ``on_cleanup`` releases them all.
-A configured but inactive controller listens to its leg's state and to the commands and
-phase states of whichever controller is active, so that when it is activated (quadruped
-swap) it takes over from the live state, bumpless. ``autostart`` true: configure and
-activate at start-up; false: configure only, and wait inactive for a swap.
+The shared leg-controller node (quadruped_runtime.leg_node.LegNode: lifecycle, lock-step answers, the
+per-leg topics of docs/interfaces.md) around the thesis's core. `ros2 run leg_controller leg_controllers
+[LEG ...]` holds several in one process.
 """
 from __future__ import annotations
 
-import math
-import sys
-
-from rclpy.clock import Clock, ClockType
-from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
-from rclpy.parameter import Parameter
-from rclpy.serialization import deserialize_message
-from sensor_msgs.msg import JointState
-
-from quadruped_description import interface
-from quadruped_description.model import CONTROL_PERIOD_NS
-from quadruped_runtime import qos
-from quadruped_runtime.codec import LabelledCodec
-from quadruped_runtime.lockstep import Action, Answerer
-from quadruped_runtime.node_main import default_sim_time, run
-from quadruped_runtime.ros_parameters import declare
-from quadruped_runtime.stamps import to_ns as _ns
+from quadruped_runtime import leg_node
 
 from .controller import LegController
 from .params import PARAMETERS, validate
 
-MODULATION_TIMEOUT = 0.5       # wall s without the modulation of the previous period: coordination is gone
 
-
-class LegControllerNode(LifecycleNode):
-    """The node around a leg-controller core. Another controller with the same interfaces (a core with
-    ``step``, ``update``, ``params``, ``take_over`` returning controller.Output) is this class with other
-    ``CORE``, ``PARAMETERS``, ``VALIDATE`` and ``NAME`` (tegotae_controller's node is)."""
+class LegControllerNode(leg_node.LegNode):
     CORE, PARAMETERS, VALIDATE, NAME = LegController, PARAMETERS, staticmethod(validate), "leg_controller"
-    SHOWN = ("stance_exit",)      # the parameters its start-up line names
-
-    def __init__(self, leg: str | None = None, node_name: str | None = None, **kwargs):
-        overrides = list(kwargs.pop("parameter_overrides", []))
-        if leg is not None:
-            overrides.append(Parameter("leg", value=leg))
-        super().__init__(node_name or (f"{self.NAME}_{leg}" if leg else self.NAME),
-                         parameter_overrides=overrides, **kwargs)
-        default_sim_time(self)
-        start = declare(self, self.PARAMETERS, self._on_params)
-        self.leg = interface.check_leg(start["leg"])
-        self.controller: LegController | None = None     # exists while configured
-        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        # the high-rate records go out and come in serialized (quadruped_runtime.codec)
-        self._state_codec = LabelledCodec(interface.leg_state_labels(self.leg))
-        self._cmd_codec = LabelledCodec(interface.command_labels(self.leg))
-        self._phase_codec = LabelledCodec(interface.PHASE_STATE_LABELS)
-        self._mod_codec = LabelledCodec(interface.MODULATION_LABELS)
-        self.last_answer = None      # (stamp, command bytes, phase-state bytes) last sent
-        self.trigger_configure()
-        if start["autostart"]:
-            self.trigger_activate()
-        self.get_logger().info(f"{self.leg} {self.NAME.replace('_', ' ')} ready ("
-                               + "".join(f"{k.replace('_', ' ')}: {start[k]}, " for k in self.SHOWN)
-                               + f"{'active' if self.active else 'inactive: waiting to be activated'})")
-
-    @property
-    def active(self) -> bool:
-        return self.controller is not None and self.pub_cmd.is_activated
-
-    def parameters(self) -> dict:
-        """The parameters in force, as the ROS parameter store holds them."""
-        return {p.name: self.get_parameter(p.name).value for p in self.PARAMETERS}
-
-    # ---------------------------------------------------------------- lifecycle
-    def on_configure(self, state) -> TransitionCallbackReturn:
-        self.controller = self.CORE(self.parameters())
-        self.answerer = Answerer(CONTROL_PERIOD_NS, self.get_parameter("wait_for_modulation").value)
-        self._theta, self._js_ns, self._f_n = None, None, 0.0
-        self.omega_mod = self.chi_mod = 0.0
-        self._seen_cmd = self._seen_phase = None
-        self.pub_cmd = self.create_lifecycle_publisher(JointState, interface.command_topic(self.leg), qos.COMMAND,
-                                                       event_callbacks=qos.LEAN_PUB)
-        self.pub_phase = self.create_lifecycle_publisher(JointState, interface.phase_state_topic(self.leg),
-                                                         qos.COMMAND, event_callbacks=qos.LEAN_PUB)
-        self._subs = [
-            self.create_subscription(JointState, interface.leg_state_topic(self.leg), self._on_leg_state,
-                                     qos.LATEST, raw=True, event_callbacks=qos.LEAN_SUB),
-            self.create_subscription(JointState, interface.modulation_topic(self.leg), self._on_modulation,
-                                     qos.COMMAND, raw=True, event_callbacks=qos.LEAN_SUB)]
-        self._timer = self.create_timer(0.1, self._check_modulation, clock=self._steady)
-        self._tracking = []
-        self._track(True)
-        return TransitionCallbackReturn.SUCCESS
-
-    def on_activate(self, state) -> TransitionCallbackReturn:
-        if self._seen_cmd is not None and self._seen_phase is not None:
-            ph = self._seen_phase
-            q, qd = self._seen_cmd[1], self._seen_cmd[2]
-            # the phase state says where its own swing ends (phi_aep): the new core maps the phase by the
-            # fraction of the current swing or stance done, so a thesis and a Tegotae controller can swap
-            self.controller.take_over(ph["stance"] > 0.5, ph["phi"], q, qd, ph["f_n_lo"],
-                                      phi_aep=ph.get("phi_aep", math.nan))
-            self.get_logger().info(f"taking over {self.leg} in {'stance' if ph['stance'] > 0.5 else 'swing'} "
-                                   f"at phi = {ph['phi']:.3f}")
-        self.answerer.take_over(self._js_ns, self._seen_cmd is not None and self._seen_cmd[0] == self._js_ns)
-        result = super().on_activate(state)     # enables the lifecycle publishers
-        self._track(False)
-        self._answer()
-        return result
-
-    def on_deactivate(self, state) -> TransitionCallbackReturn:
-        result = super().on_deactivate(state)
-        self._seen_cmd = self._seen_phase = None
-        self._track(True)
-        return result
-
-    def on_cleanup(self, state) -> TransitionCallbackReturn:
-        self._track(False)
-        for sub in self._subs:
-            self.destroy_subscription(sub)
-        self.destroy_timer(self._timer)
-        self.destroy_lifecycle_publisher(self.pub_cmd)
-        self.destroy_lifecycle_publisher(self.pub_phase)
-        self.controller = None
-        return TransitionCallbackReturn.SUCCESS
-
-    def _track(self, on: bool):
-        """While inactive, follow the active controller of this leg (its commands and phase states);
-        an active controller drops these subscriptions (they would echo its own messages)."""
-        for sub in self._tracking:
-            self.destroy_subscription(sub)
-        self._tracking = [] if not on else [
-            self.create_subscription(JointState, interface.command_topic(self.leg), self._on_other_command,
-                                     qos.COMMAND, event_callbacks=qos.LEAN_SUB),
-            self.create_subscription(JointState, interface.phase_state_topic(self.leg), self._on_other_phase,
-                                     qos.COMMAND, event_callbacks=qos.LEAN_SUB)]
-
-    def _on_other_command(self, msg: JointState):
-        try:
-            q, qd, _, _, _ = interface.unpack_command(self.leg, msg.name, msg.position)
-        except interface.CommandError:
-            return
-        self._seen_cmd = (_ns(msg.header.stamp), q, qd)
-
-    def _on_other_phase(self, msg: JointState):
-        self._seen_phase = dict(zip(msg.name, msg.position))
-
-    # --------------------------------------------------------------- parameters
-    def _on_params(self, changes: dict):
-        """A set request, validated once by the core (ValueError refuses it whole)."""
-        if self.controller is not None:
-            self.controller.update(changes)
-        else:
-            self.VALIDATE({**self.parameters(), **changes}, self.get_name())
-
-    # ------------------------------------------------------------------- inputs
-    def _on_leg_state(self, data: bytes):
-        decoded = self._state_codec.decode(data)
-        if decoded is None:
-            labels = _labels_of(data)
-            self.get_logger().error(f"ignored a {interface.leg_state_topic(self.leg)} message with labels "
-                                    f"{labels}: expected {self._state_codec.names}", throttle_duration_sec=5.0)
-            return
-        self._js_ns, values = decoded
-        self._theta, self._f_n = interface.unpack_leg_state(values.tolist())
-        self._answer(resend=True)
-
-    def _on_modulation(self, data: bytes):
-        decoded = self._mod_codec.decode(data)
-        if decoded is None:       # other labels or layout: take what it names
-            msg = _deserialized(data)
-            if msg is None:
-                return
-            ns, vals = _ns(msg.header.stamp), dict(zip(msg.name, msg.position))
-        else:
-            ns, vals = decoded[0], dict(zip(self._mod_codec.names, decoded[1].tolist()))
-        om, cm = vals.get("omega_mod", 0.0), vals.get("chi_mod", 0.0)
-        if not (math.isfinite(om) and math.isfinite(cm)):
-            self.get_logger().warning(f"ignored a non-finite modulation {vals}")
-            return
-        if self.answerer.on_modulation(ns):
-            self.get_logger().info("coordination is modulating this leg; answers wait for it")
-        self.omega_mod, self.chi_mod = om, cm
-        self._answer()
-
-    def _check_modulation(self):
-        if self.answerer.modulation_overdue(self._steady.now().nanoseconds * 1e-9, MODULATION_TIMEOUT):
-            self.get_logger().warning("no modulation for the last period: coordination stopped; inputs back to zero")
-            self.omega_mod = self.chi_mod = 0.0
-            self.answerer.modulation_stopped()
-            self._answer()
-
-    # ------------------------------------------------------------------ output
-    def _answer(self, resend: bool = False):
-        ns = self._js_ns
-        if ns is None:
-            return
-        d = self.answerer.decide(ns, self.active, self._steady.now().nanoseconds * 1e-9)
-        if d.action is Action.RESEND:
-            # the simulator re-published a state it is still waiting on: our answer may have been
-            # sent before its (or the coordination's) subscription matched ours, so send it again
-            if resend and self.active and self.last_answer is not None and self.last_answer[0] == ns:
-                self.pub_cmd.publish(self.last_answer[1])
-                self.pub_phase.publish(self.last_answer[2])
-            return
-        if d.action is not Action.ANSWER:
-            return
-        if d.reset:
-            self.get_logger().info("sim time went back (reset): restarting from the App. D state")
-            self.controller = self.CORE(self.controller.params)
-        o = self.controller.step(d.dt, self._theta, self._f_n, self.omega_mod, self.chi_mod)
-        cmd = self._cmd_codec.encode(ns, interface.pack_command(o.q_hat, o.qd_hat, o.kp, o.kd))
-        phase = self._phase_codec.encode(ns, interface.pack_phase_state(o))
-        self.last_answer = (ns, cmd, phase)
-        self.pub_cmd.publish(cmd)
-        self.pub_phase.publish(phase)
+    SHOWN = ("stance_exit",)
 
 
-def _deserialized(data: bytes) -> JointState | None:
-    try:
-        return deserialize_message(data, JointState)
-    except Exception:      # noqa: BLE001 - a malformed message is ignored, never a crash
-        return None
+def main(args=None):
+    leg_node.main(LegControllerNode, args)
 
 
-def _labels_of(data: bytes) -> list:
-    msg = _deserialized(data)
-    return list(msg.name) if msg is not None else ["(undecodable)"]
-
-
-def _leg_from_argv(argv) -> str | None:
-    for a in argv:
-        if a.startswith("leg:="):
-            return a.split(":=", 1)[1]
-    return None
-
-
-def main(args=None, node_class=None):
-    node_class = node_class or LegControllerNode
-    argv = sys.argv if args is None else args
-    leg = _leg_from_argv(argv)
-    run(lambda: node_class(node_name=f"{node_class.NAME}_{leg}" if leg else None), node_class.NAME, argv)
-
-
-def main_container(args=None, node_class=None):
-    """`ros2 run leg_controller leg_controllers [LEG ...] --ros-args --params-file F`: several leg
-    controllers in one process on one executor (composition by role, as a component container
-    would hold them). Each is the same independent node, `leg_controller_<LEG>`, talking only over
-    topics; parameter-file sections apply per node name. Default: all four legs."""
-    from rclpy.utilities import remove_ros_args
-
-    from quadruped_description.model import LEGS
-
-    node_class = node_class or LegControllerNode
-    argv = sys.argv if args is None else args
-
-    def nodes():
-        legs = remove_ros_args(argv)[1:] or list(LEGS)     # after rclpy.init: the ROS arguments are valid
-        return [node_class(leg=interface.check_leg(leg)) for leg in legs]
-    run(nodes, f"{node_class.NAME}s", argv)
+def main_container(args=None):
+    leg_node.main_container(LegControllerNode, args)
 
 
 if __name__ == "__main__":

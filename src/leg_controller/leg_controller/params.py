@@ -8,24 +8,13 @@ from __future__ import annotations
 
 import math
 
-from quadruped_description.model import LEGS, STANCE_KD, STANCE_KP
+from quadruped_description.model import STANCE_KD, STANCE_KP
+from quadruped_runtime.controllers import NODE_PARAMETERS
 from quadruped_runtime.parameters import Param, validate_values
 
 from .transitions import STANCE_EXITS
 
 
-# What every leg-controller node declares (leg_controller_node: lifecycle, lock-step with a modulating node);
-# another controller with the same node (tegotae_controller) declares these too.
-NODE_PARAMETERS = (
-    Param("leg", "HL", "which leg this controller drives (fixed for the node's life)", choices=LEGS,
-          read_only=True),
-    Param("autostart", True, "activate at start-up (lifecycle); false: configure only and wait, inactive "
-          "but following the leg's state, for a swap (quadruped swap) to bring it in", read_only=True),
-    Param("wait_for_modulation", False, "lock-step with the ascending coordination node (forelegs): from the "
-          "second period on, answer a state only once the modulation computed from the previous period has "
-          "arrived, as the in-process runner does; without it for 0.5 s, go on with zero modulation",
-          read_only=True),
-)
 # Table 4.3's PD gains per phase (Eq 4.12; the thesis controller scales the stance knee/ankle ones by c, Eq 4.17-4.18)
 GAIN_PARAMETERS = (
     Param("kp_stance", list(STANCE_KP), "stance K_P hip, knee, ankle (N m/rad), Table 4.3", 0.0, 1000.0, length=3),
@@ -54,7 +43,6 @@ PARAMETERS = NODE_PARAMETERS + (
     Param("phi_cnd", 4.40, "phase of the 'phase' stance exit (rad); default: the transition phase measured "
           "in the unperturbed reference walk", 0.0, 2 * math.pi),
 )
-BY_NAME = {p.name: p for p in PARAMETERS}
 DEFAULTS = {p.name: p.default for p in PARAMETERS}
 
 

@@ -12,35 +12,25 @@ from sensor_msgs.msg import JointState
 
 from quadruped_description import frames, interface
 from quadruped_runtime import qos
-from quadruped_description.model import LEGS
 from quadruped_runtime.node_main import default_sim_time, run
-from quadruped_runtime.parameters import Param
 from quadruped_runtime.stamps import to_msg, to_ns
 from quadruped_runtime.ros_parameters import declare
 
+from .params import PARAMETERS
 from .push import LateralPush
-
-PARAMETERS = (
-    Param("leg", "FL", "timing: the onset of the swing phase of this leg", choices=LEGS),
-    Param("force", 5.0, "force toward the left (N)", -200.0, 200.0),
-    Param("duration", 0.1, "how long the force acts (s of sim time)", 0.0, 10.0, open_lo=True),
-    Param("after", 5.0, "count swing onsets only from this sim time (s): steady state", 0.0, 1e6),
-    Param("cycle", 1.0, "push at the cycle-th swing onset after 'after'", 1.0, 1e6),
-)
-
 
 class LateralPushNode(Node):
     def __init__(self, **kwargs):
         super().__init__("lateral_push", **kwargs)
         default_sim_time(self)
         v = declare(self, PARAMETERS)
-        self.core = LateralPush(v["leg"], v["force"], v["duration"], v["after"], int(v["cycle"]))
-        self.pub = self.create_publisher(WrenchStamped, "/trunk_wrench", qos.COMMAND)
-        self.pub_applied = self.create_publisher(WrenchStamped, "/lateral_push/applied", qos.COMMAND)
+        self.core = LateralPush(**v)
+        self.pub = self.create_publisher(WrenchStamped, interface.TRUNK_WRENCH, qos.COMMAND)
+        self.pub_applied = self.create_publisher(WrenchStamped, interface.PUSH_APPLIED, qos.COMMAND)
         self.create_subscription(JointState, interface.phase_state_topic(v["leg"]), self._on_phase, qos.COMMAND,
                                  event_callbacks=qos.LEAN_SUB)
         self.get_logger().info(f"will push {v['force']} N left for {v['duration']} s at {v['leg']} swing onset "
-                               f"#{int(v['cycle'])} after t = {v['after']} s")
+                               f"#{v['cycle']} after t = {v['after']} s")
 
     def _on_phase(self, msg: JointState):
         d = dict(zip(msg.name, msg.position))

@@ -10,8 +10,21 @@ reference for every topic.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from .model import JOINTS, LEGS
+
+# ---- the graph's fixed topic names (each spelled here only)
+CLOCK = "/clock"
+ODOM = "/odom"                     # nav_msgs/Odometry: the trunk (base_link) in odom, every control period
+JOINT_STATES = "/joint_states"     # the whole robot's joints, at the overview rate
+IMU = "/imu"
+TRUNK_RPY = "/trunk_rpy"           # roll, pitch, yaw of the trunk (rad)
+DIAGNOSTICS = "/diagnostics"
+ROBOT_DESCRIPTION = "/robot_description"
+TF = "/tf"
+TRUNK_WRENCH = "/trunk_wrench"     # a force on the trunk, to the simulator (its stamp: when it ends)
+PUSH_APPLIED = "/lateral_push/applied"   # the push as applied (its stamp: when it starts)
 
 # ---- joint command: one per leg, the PD law's setpoint and gains (Eq 4.12)
 COMMAND_INTERFACES = ("position", "velocity", "stiffness", "damping", "effort")
@@ -125,8 +138,28 @@ def check_command(leg: str, values):
     return tuple(cols)
 
 
+# ---- what a leg controller's core returns each control period (every controller: thesis, Tegotae, a plug-in)
+@dataclass
+class Output:
+    q_hat: tuple        # joint angle setpoints hip, knee, ankle (rad), Eq 4.12
+    qd_hat: tuple       # joint speed setpoints (rad/s)
+    kp: tuple           # PD stiffness per joint (N m/rad)
+    kd: tuple           # PD damping per joint (N m s/rad)
+    stance: bool
+    phi: float
+    omega: float
+    chi: float
+    touchdown: bool
+    liftoff: bool
+    f_n_lo: float
+    f_n: float          # the foot force this step used
+    chi_hat: float      # the nominal values in force (a live change shows here first)
+    omega_hat: float
+    phi_aep: float
+
+
 # ---- phase state: one per leg, published by its leg controller at every control period.
-# Each label is also the name of the controller output it carries (leg_controller.controller.Output).
+# Each label is also the name of the controller output it carries (Output above).
 PHASE_STATE_LABELS = (
     "stance",      # 1 in stance, 0 in swing
     "phi",         # oscillator phase (rad), Eq 4.3 / 4.7
@@ -155,9 +188,9 @@ def graph_topics(modulated=()) -> dict:
     coordination modulates, if it runs. A recorder is told these types (a topic published with
     another type as well is recorded as its own)."""
     joint_state = "sensor_msgs/msg/JointState"
-    t = {"/clock": "rosgraph_msgs/msg/Clock", "/joint_states": joint_state, "/odom": "nav_msgs/msg/Odometry",
-         "/imu": "sensor_msgs/msg/Imu", "/trunk_rpy": "geometry_msgs/msg/Vector3Stamped",
-         "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray"}
+    t = {CLOCK: "rosgraph_msgs/msg/Clock", JOINT_STATES: joint_state, ODOM: "nav_msgs/msg/Odometry",
+         IMU: "sensor_msgs/msg/Imu", TRUNK_RPY: "geometry_msgs/msg/Vector3Stamped",
+         DIAGNOSTICS: "diagnostic_msgs/msg/DiagnosticArray"}
     for leg in LEGS:
         t.update({leg_state_topic(leg): joint_state, command_topic(leg): joint_state,
                   phase_state_topic(leg): joint_state})
@@ -165,11 +198,10 @@ def graph_topics(modulated=()) -> dict:
     return t
 
 
-PUSH_TOPICS = {"/trunk_wrench": "geometry_msgs/msg/WrenchStamped",
-               "/lateral_push/applied": "geometry_msgs/msg/WrenchStamped"}
+PUSH_TOPICS = {TRUNK_WRENCH: "geometry_msgs/msg/WrenchStamped", PUSH_APPLIED: "geometry_msgs/msg/WrenchStamped"}
 
 
 def declared_topics() -> dict:
     """{topic: type} of everything the graph's nodes publish, the coordination and the push included: what a
     recorder records each topic as unless told otherwise."""
-    return {**graph_topics(("FL", "FR")), **PUSH_TOPICS, "/robot_description": "std_msgs/msg/String"}
+    return {**graph_topics(("FL", "FR")), **PUSH_TOPICS, ROBOT_DESCRIPTION: "std_msgs/msg/String"}

@@ -12,6 +12,17 @@ import math
 
 from .model import LEG_LENGTHS  # l1, l2, l3: thigh, shank, foot (Table 4.2)
 
+_REACH = (LEG_LENGTHS[0] + LEG_LENGTHS[2] - LEG_LENGTHS[1] + 1e-4, sum(LEG_LENGTHS) - 1e-4)
+
+
+def reachable(r):
+    """Project a foot target onto the leg's workspace (the IK is undefined outside it)."""
+    L = math.hypot(r[0], r[1])
+    if _REACH[0] <= L <= _REACH[1]:
+        return r
+    s = min(max(L, _REACH[0]), _REACH[1]) / max(L, 1e-9)
+    return (r[0] * s, r[1] * s)
+
 
 def inverse(r, v, lengths=LEG_LENGTHS):
     """Joint angles and speeds (theta, theta_dot) for foot position r and velocity v.

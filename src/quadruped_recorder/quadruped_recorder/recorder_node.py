@@ -84,7 +84,7 @@ class Recorder(Node):
         self.declared = {**interface.declared_topics(), **given}
         self._warned = set()          # (topic, types) already reported
         self.problems = {}            # topic -> what is wrong with it (on /diagnostics)
-        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.pub_diag = self.create_publisher(DiagnosticArray, interface.DIAGNOSTICS, 10)
         self.bag = BagWriter(v["out"], v["compression"], int(v["chunk_size_kib"] * 1024),
                              chunk_period_ns=round(v["chunk_period"] * 1e9))
         self._subs = {}

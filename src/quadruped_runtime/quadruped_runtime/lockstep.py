@@ -100,13 +100,15 @@ class Decision(NamedTuple):
 # fall, 0 of 32 with the limit (`quadruped experiment freeze`, docs/interfaces.md). Lock-step never
 # has a gap; free-running rarely one this long.
 MAX_STEP_PERIODS = 5
+DEFAULT_STEP_LIMIT = "default"     # Answerer(max_step_ns=...): MAX_STEP_PERIODS periods (None: no limit)
 
 
 class Answerer:
-    def __init__(self, period_ns: int, wait_for_modulation: bool = False, max_step_ns: int | None = -1):
+    def __init__(self, period_ns: int, wait_for_modulation: bool = False,
+                 max_step_ns: int | str | None = DEFAULT_STEP_LIMIT):
         self.period_ns = period_ns       # dt of the first answer (no previous state)
         # the longest step (default MAX_STEP_PERIODS periods; None: no limit, the whole gap)
-        self.max_step_ns = MAX_STEP_PERIODS * period_ns if max_step_ns == -1 else max_step_ns
+        self.max_step_ns = MAX_STEP_PERIODS * period_ns if max_step_ns == DEFAULT_STEP_LIMIT else max_step_ns
         self.last_ns = None              # the last state answered (or passed while inactive)
         # stamp of the last modulation: None = no coordination running; -1 = expected, none yet
         self.modulation_ns = -1 if wait_for_modulation else None

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class Param:
+    """One parameter: its type is its default's (bool, str, int, float, or a list of them)."""
     name: str
     default: object
     description: str
@@ -53,14 +54,17 @@ class Param:
     def _number(self, v):
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise ValueError(f"{self.name} must be a number, got {v!r}")
+        whole = isinstance(self.default, int) and not isinstance(self.default, bool)   # an integer parameter
         v = float(v)
+        if whole and math.isfinite(v) and v != round(v):
+            raise ValueError(f"{self.name} must be a whole number, got {v}")
         if not math.isfinite(v):
             raise ValueError(f"{self.name} must be finite, got {v}")
         low_bad = self.lo is not None and ((v <= self.lo) if self.open_lo else (v < self.lo))
         if low_bad or (self.hi is not None and v > self.hi):
             lo_b = "(" if self.open_lo else "["
-            raise ValueError(f"{self.name} = {v} is outside {lo_b}{self.lo}, {self.hi}]")
-        return v
+            raise ValueError(f"{self.name} = {v:g} is outside {lo_b}{self.lo}, {self.hi}]")
+        return int(v) if whole else v
 
 
 

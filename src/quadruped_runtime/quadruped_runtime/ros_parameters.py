@@ -7,7 +7,7 @@ file and the key.
 """
 from __future__ import annotations
 
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
 
@@ -38,7 +38,10 @@ def declare(node, table, apply=None) -> dict:
     values = {}
     for p in table:
         desc = ParameterDescriptor(description=p.description, read_only=p.read_only, dynamic_typing=True)
-        if p.lo is not None and p.hi is not None and p.length is None and p.choices is None:
+        whole = isinstance(p.default, int) and not isinstance(p.default, bool)
+        if whole and p.lo is not None and p.hi is not None:
+            desc.integer_range = [IntegerRange(from_value=int(p.lo), to_value=int(p.hi), step=1)]
+        elif p.lo is not None and p.hi is not None and p.length is None and p.choices is None:
             desc.floating_point_range = [FloatingPointRange(from_value=float(p.lo), to_value=float(p.hi))]
         if p.choices is not None:
             desc.additional_constraints = "one of: " + ", ".join(map(str, p.choices))

@@ -70,6 +70,22 @@ def validate(values: dict, source: str = "simulator parameters") -> dict:
     return out
 
 
+def sim_file():
+    """The simulator's parameter file as installed (share/quadruped_sim/config/sim.yaml)."""
+    from quadruped_runtime.share import config_file
+    return config_file("quadruped_sim", "sim.yaml")
+
+
+def file_values() -> dict:
+    """The simulator's parameters as sim.yaml sets them."""
+    return yaml.safe_load(sim_file().read_text())["simulator"]["ros__parameters"]
+
+
+# The simulator parameters the in-process runner honours (the world's; the rest are the node's pacing)
+WORLD_KEYS = ("physics_step", "control_period", "torque_limit", "contact_stiffness", "contact_damping", "friction",
+              "body_height", "terrain")
+
+
 def world_config(v: dict) -> WorldConfig:
     """WorldConfig from validated values (see validate)."""
     return WorldConfig(physics_step=v["physics_step"], control_period=v["control_period"],

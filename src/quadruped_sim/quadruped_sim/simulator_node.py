@@ -52,7 +52,7 @@ class Simulator(Node):
         self.world = World(world_config(self.values))
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.paused = self.values["start_paused"]
-        self.lockstep = Stepper(model.LEGS, self.values["wait_for_legs"])   # who has answered what
+        self.stepper = Stepper(model.LEGS, self.values["wait_for_legs"])   # who has answered what
         self.rejected = {leg: {} for leg in model.LEGS}   # reason kind -> count
         self.silent_for = {leg: 0.0 for leg in model.LEGS}  # wall seconds without an answer when last declared lost
         self.last_reason = {leg: "" for leg in model.LEGS}
@@ -64,18 +64,18 @@ class Simulator(Node):
         self._h_ns = round(self.world.config.control_period * 1e9)
         self.delayed = DelayedCommands(model.LEGS, round(self.values["actuation_delay"]) * self._h_ns)
 
-        self.pub_clock = self.create_publisher(ClockMsg, "/clock", STATE_QOS, event_callbacks=qos.LEAN_PUB)
-        self.pub_joints = self.create_publisher(JointState, "/joint_states", STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_clock = self.create_publisher(ClockMsg, interface.CLOCK, STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_joints = self.create_publisher(JointState, interface.JOINT_STATES, STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_legs = [self.create_publisher(JointState, interface.leg_state_topic(leg), STATE_QOS,
                                                event_callbacks=qos.LEAN_PUB) for leg in model.LEGS]
-        self.pub_odom = self.create_publisher(Odometry, "/odom", STATE_QOS, event_callbacks=qos.LEAN_PUB)
-        self.pub_imu = self.create_publisher(Imu, "/imu", STATE_QOS, event_callbacks=qos.LEAN_PUB)
-        self.pub_rpy = self.create_publisher(Vector3Stamped, "/trunk_rpy", STATE_QOS, event_callbacks=qos.LEAN_PUB)
-        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", COMMAND_QOS)
-        self.pub_description = self.create_publisher(String, "/robot_description", LATCHED_QOS)
+        self.pub_odom = self.create_publisher(Odometry, interface.ODOM, STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_imu = self.create_publisher(Imu, interface.IMU, STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_rpy = self.create_publisher(Vector3Stamped, interface.TRUNK_RPY, STATE_QOS, event_callbacks=qos.LEAN_PUB)
+        self.pub_diag = self.create_publisher(DiagnosticArray, interface.DIAGNOSTICS, COMMAND_QOS)
+        self.pub_description = self.create_publisher(String, interface.ROBOT_DESCRIPTION, LATCHED_QOS)
         # /tf where tf2_msgs is installed (a stock Jazzy install; not the PyPI wheels, where the bags and
         # the Foxglove view carry it instead: quadruped_view)
-        self.pub_tf = self.create_publisher(TFMessage, "/tf", STATE_QOS) if TFMessage is not None else None
+        self.pub_tf = self.create_publisher(TFMessage, interface.TF, STATE_QOS) if TFMessage is not None else None
         self.pub_description.publish(String(data=model.urdf()))
         # the high-rate labelled records go out and come in serialized (quadruped_runtime.codec)
         self._state_codecs = [LabelledCodec(interface.leg_state_labels(leg)) for leg in model.LEGS]
@@ -84,7 +84,7 @@ class Simulator(Node):
             self.create_subscription(JointState, interface.command_topic(leg),
                                      lambda data, i=i, leg=leg: self._on_command_bytes(i, leg, data), COMMAND_QOS,
                                      raw=True, event_callbacks=qos.LEAN_SUB)
-        self.create_subscription(WrenchStamped, "/trunk_wrench", self._on_wrench, COMMAND_QOS)
+        self.create_subscription(WrenchStamped, interface.TRUNK_WRENCH, self._on_wrench, COMMAND_QOS)
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(SetBool, "~/pause", self._on_pause)
 
@@ -113,7 +113,7 @@ class Simulator(Node):
         raw = {p.name: self.get_parameter(p.name).value for p in PARAMETERS}   # as the ROS store holds them
         self.values = validate({**raw, **changes}, self.get_name())
         changed = {k: self.values[k] for k in changes}
-        self.lockstep.wait_for = set(self.values["wait_for_legs"])
+        self.stepper.wait_for = set(self.values["wait_for_legs"])
         if "torque_limit" in changed:
             self.world.config.torque_limit = changed["torque_limit"]
         if "actuation_delay" in changed:
@@ -211,7 +211,7 @@ class Simulator(Node):
         """A well-formed command answering the state ``ns``: the lock-step protocol decides."""
         q_hat, qd_hat, kp, kd, ff = command
         now = self.world.time_ns
-        receipt = self.lockstep.command(leg, ns, now, self.values["mode"] == "lockstep")
+        receipt = self.stepper.command(leg, ns, now, self.values["mode"] == "lockstep")
         if receipt.back:
             self.get_logger().info(f"{leg} controller is back; lock-step waits for it again")
         if receipt.verdict is Verdict.FUTURE:
@@ -243,7 +243,7 @@ class Simulator(Node):
 
     def _on_reset(self, request, response):
         self.world.reset()
-        self.lockstep.reset()
+        self.stepper.reset()
         self._publish_state()
         response.success = True
         response.message = "reset to the App. D pose at t = 0; leg controllers restart from App. D when they see time go back"
@@ -266,7 +266,7 @@ class Simulator(Node):
     def _try_step(self):
         if self.paused or self.values["mode"] != "lockstep":
             return
-        if self.lockstep.ready(self.world.time_ns) and self._paced():
+        if self.stepper.ready(self.world.time_ns) and self._paced():
             self.round_trips.append((self._steady.now().nanoseconds - self._published_at) * 1e-9)
             self._step()
 
@@ -278,7 +278,7 @@ class Simulator(Node):
         if self.pacer.wait(now) > 0:
             return                        # ahead of its period (a timer re-armed before a change of R)
         on_time = self._free_period()
-        changed = self.pacer.counted(len(self.lockstep.registered), len(on_time & self.lockstep.registered))
+        changed = self.pacer.counted(len(self.stepper.registered), len(on_time & self.stepper.registered))
         if changed:
             self.get_logger().info(changed, throttle_duration_sec=2.0)
         self.pacer.ticked(now)
@@ -292,7 +292,7 @@ class Simulator(Node):
         act, on_time = self.delayed.due(self.world.time_ns)
         for leg, command in act.items():
             self.world.set_command(model.LEGS.index(leg), *command)
-        self.timing.period(self.lockstep.registered, on_time)
+        self.timing.period(self.stepper.registered, on_time)
         self._step()
         return on_time
 
@@ -323,10 +323,10 @@ class Simulator(Node):
         waited = (now_ns - self._stepped_at) * 1e-9
         if self.paused or waited < self.values["lockstep_timeout"]:
             return
-        late = self.lockstep.late(self.world.time_ns)
+        late = self.stepper.late(self.world.time_ns)
         if not late:
             return
-        self.lockstep.lose(late)
+        self.stepper.lose(late)
         for leg in late:
             self.silent_for[leg] = waited
             if self.values["lost_leg"] == "stand":
@@ -334,7 +334,7 @@ class Simulator(Node):
             held = "holding it in the App. D posture" if self.values["lost_leg"] == "stand" else "holding its last command"
             self.get_logger().error(f"{leg} controller lost: no answer for {waited:.2f} s; {held} and stepping without it")
         self._publish_diagnostics()
-        if self.lockstep.active():
+        if self.stepper.active():
             self._try_step()
         else:
             self._step()  # nobody left to wait for: keep the world moving on the held commands
@@ -397,16 +397,16 @@ class Simulator(Node):
         arr.header.stamp = stamp(self.world.time_ns)
         for leg in model.LEGS:
             st = DiagnosticStatus(name=f"simulator: {leg} command", hardware_id="quadruped_sim")
-            if leg in self.lockstep.lost:
+            if leg in self.stepper.lost:
                 st.level, st.message = DiagnosticStatus.ERROR, "controller lost; holding its last command"
             elif self.rejected[leg]:
                 st.level, st.message = DiagnosticStatus.WARN, f"rejected commands: {self.last_reason[leg]}"
-            elif leg in self.lockstep.registered:
+            elif leg in self.stepper.registered:
                 st.level, st.message = DiagnosticStatus.OK, "controller registered"
             else:
                 st.level, st.message = DiagnosticStatus.WARN, "no controller yet"
-            st.values = [KeyValue(key="registered", value=str(leg in self.lockstep.registered)),
-                         KeyValue(key="lost", value=str(leg in self.lockstep.lost)),
+            st.values = [KeyValue(key="registered", value=str(leg in self.stepper.registered)),
+                         KeyValue(key="lost", value=str(leg in self.stepper.lost)),
                          KeyValue(key="lost_after_s", value=f"{self.silent_for[leg]:.3f}")]
             st.values += [KeyValue(key=f"rejected: {k}", value=str(v)) for k, v in self.rejected[leg].items()]
             arr.status.append(st)

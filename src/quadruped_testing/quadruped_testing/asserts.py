@@ -3,10 +3,10 @@ from __future__ import annotations
 
 import math
 
-from leg_controller import gait_metrics
+from quadruped_analysis import gait_metrics
 
 
-def walks(series, t_start: float = 3.0, min_regularity: float = 1.8) -> dict:
+def walks(series, t_start: float = gait_metrics.STEADY_FROM, min_regularity: float = 1.8) -> dict:
     """Assert the series is a walk from ``t_start`` on (Sec 4.5.1: no fall, gamma in the walk band,
     I_r above Fig 4.7's threshold); returns the gait summary."""
     s = series.summary(t_start=t_start)

@@ -9,7 +9,7 @@ With the workspace sourced, every pytest run loads it (entry point ``pytest11``)
   their pid at teardown; their logs are attached to the report of a failed test.
 * ``lockstep_sim``: the project's simulator in lock-step, reset to App. D, to which a test adds its
   own controller node(s), then steps N control periods deterministically and reads the state
-  (trunk pose, foot forces, phase states) and the gait metrics (quadruped_testing.lockstep).
+  (trunk pose, foot forces, phase states) and the gait metrics (quadruped_testing.harness).
 
 Assertion helpers are in ``quadruped_testing.asserts``. Every test process gets its own ROS domain
 id (``QUADRUPED_TEST_DOMAIN_ID`` chooses it) and ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``.
@@ -127,14 +127,15 @@ def ros_processes(request, tmp_path):
 
 @pytest.fixture
 def lockstep_sim(ros_graph):
-    """``lockstep_sim(legs=("FL",), **simulator_parameters)``: the simulator, waiting for the
-    controllers of ``legs`` (default all four) before each step."""
-    from .lockstep import LockstepSim
+    """``lockstep_sim(legs=("FL",), spec=None, **simulator_parameters)``: the simulator, waiting for the
+    controllers of ``legs`` (default all four) before each step; ``spec`` a TrialSpec whose simulator
+    parameters it takes and whose controllers ``add_controllers()`` adds."""
+    from .harness import LockstepSim
 
     made = []
 
-    def make(legs=None, **params):
-        sim = LockstepSim(ros_graph, legs, **params)
+    def make(legs=None, spec=None, **params):
+        sim = LockstepSim(ros_graph, legs, spec, **params)
         made.append(sim)
         return sim
     yield make

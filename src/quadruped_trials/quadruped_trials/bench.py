@@ -31,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
+from quadruped_description import interface
 from quadruped_description.model import CONTROL_PERIOD, CONTROL_PERIOD_NS, LEGS
 from quadruped_runtime.stamps import to_msg, to_ns
 
@@ -57,10 +58,11 @@ def bench_world(seconds: float) -> float:
 
 def bench_inprocess(seconds: float) -> float:
     from . import inprocess
-    from .configuration import legs_for
+    from quadruped_analysis.spec import build
 
+    spec = build("ref", duration=seconds)
     t0 = time.perf_counter()
-    s = inprocess.run(legs_for(), duration=seconds)
+    s = inprocess.simulate(spec)
     return s.t[-1] / (time.perf_counter() - t0)
 
 
@@ -219,35 +221,37 @@ def bench_graph(seconds: float, out: Path, composed: bool = False, layout: str =
     """One trial of the REF walk through the graph: real-time factor (sim s per wall s), the
     simulator's answer timing, CPU per period per process, publishes and deliveries per period,
     and the gait summary."""
-    from .bringup import GraphSpec, run_composed, run_graph
-    from .configuration import legs_for
-    from .series import timing_from_bag
+    from .bringup import run_composed, run_graph
+    from quadruped_analysis.spec import build
+    from quadruped_analysis.series import timing_from_bag
 
-    spec = GraphSpec(leg_params=legs_for(), coordination=coordination, layout=layout, sim_params=sim_params or {})
+    spec = build("ref", {f"sim.{k}": v for k, v in (sim_params or {}).items()}, duration=seconds,
+                 coordination=coordination, layout="composed" if composed else layout)
     subscribers, cpu = {}, {}
 
     def count(monitor):
         if not subscribers:
             for name, _ in monitor.node.get_topic_names_and_types():
                 # the trial monitor itself follows /clock, /odom and /diagnostics: not part of the graph
-                own = 1 if name in ("/clock", "/odom", "/diagnostics") else 0
+                own = 1 if name in (interface.CLOCK, interface.ODOM, interface.DIAGNOSTICS) else 0
                 subscribers[name] = max(0, monitor.node.count_subscribers(name) - own)
 
     if composed:
-        series, bag, wall, rtts = run_composed(spec, out, seconds)
-        rtt = (_pct(rtts, 50), _pct(rtts, 99))
+        r = run_composed(spec, out)
+        rtt = (_pct(r.round_trips, 50), _pct(r.round_trips, 99))
     else:
-        series, bag, wall = run_graph(spec, out, seconds, cpu=cpu, on_tick=count)
+        r = run_graph(spec, out, on_tick=count)
+        cpu = r.cpu
         # the simulator process logs its round trips when it stops
         m = re.search(r"round trip .* p50 ([0-9.]+) ms, p99 ([0-9.]+) ms", (out / "logs" / "simulator.log").read_text())
         rtt = (float(m.group(1)), float(m.group(2))) if m else (float("nan"),) * 2
     periods = seconds / CONTROL_PERIOD
-    res = {"rtf": seconds / wall, "rtt_ms": rtt, "timing": timing_from_bag(bag)}
+    res = {"rtf": seconds / r.wall, "rtt_ms": rtt, "timing": timing_from_bag(r.bag)}
     if cpu:
         res["cpu_ms_per_period"] = {k: 1e3 * v / periods for k, v in cpu.items()}
     if subscribers:
-        res["publishes_per_period"], res["deliveries_per_period"] = _deliveries(bag, subscribers, periods)
-    s = series.summary()
+        res["publishes_per_period"], res["deliveries_per_period"] = _deliveries(r.bag, subscribers, periods)
+    s = r.series.summary()
     res["gait"] = {k: s[k] for k in ("fell", "T_tot_s", "gamma", "regularity_index")}
     return res
 
@@ -331,8 +335,8 @@ def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = N
     res["ratio_b_a"] = res["b_inprocess"] / res["a_world"]
     res["rtt_ms"] = {f"{k}_{q}": v[i] for k, v in rtt.items() for i, q in enumerate(("p50", "p99"))}
     from . import inprocess
-    from .configuration import legs_for
-    lockstep_gamma = inprocess.run(legs_for(), duration=free_seconds).summary()["gamma"]
+    from quadruped_analysis.spec import build
+    lockstep_gamma = inprocess.simulate(build("ref", duration=free_seconds)).summary()["gamma"]
     for layout in FREE_LAYOUTS:
         g = graphs[f"free_{layout}"]
         t = g["timing"]

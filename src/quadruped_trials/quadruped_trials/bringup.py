@@ -1,7 +1,9 @@
-"""Bring a walking trial's graph up and down (ros2 launch is not installable here).
+"""Bring a walking trial's graph up and down (ros2 launch is not installable here): the runners of a
+TrialSpec (quadruped_analysis.spec) that start nodes.
 
-Every node is its own `ros2 run` process: simulator (started paused), four leg
-controllers, the recorder, and optionally the coordination and perturbation nodes.
+Layouts ``nodes`` and ``roles`` (run_graph): every node, or every role, is its own `ros2 run` process:
+simulator (started paused), four leg controllers, the recorder, and optionally the coordination,
+perturbation and Foxglove nodes. Layout ``composed`` (run_composed): the same nodes in this process.
 Once the recorder has subscribed to every topic, the simulator is resumed; a monitor
 node in this process follows /clock for progress and /odom for falls; the trial's Series
 is read back from the finalised bag (the bag is the record of a trial). Every
@@ -10,6 +12,7 @@ or an error, and the recorder last so that the bag is finalised.
 """
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -21,17 +24,26 @@ from pathlib import Path
 import yaml
 
 from coordination.ascending import FORELEGS
-from leg_controller.gait_metrics import fallen
+from quadruped_analysis.gait_metrics import fallen
 from quadruped_description import interface
 from quadruped_description.model import LEGS
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_runtime.stamps import to_ns
 
-from .configuration import CONTROLLERS, controller_of, import_object, sim_file, sim_file_values
-from .series import series_from_bag
+from quadruped_analysis.series import series_from_bag
+from quadruped_analysis.spec import TrialSpec
+from quadruped_runtime.controllers import import_object
+from quadruped_sim.params import file_values, sim_file
 
 def ros_value(v) -> str:
-    """A Python value as a `-p name:=value` literal."""
+    """A Python value as a `-p name:=value` literal (rcl reads it as YAML: a string YAML would read as
+    something else, such as a terrain mapping, is quoted)."""
+    if isinstance(v, str):
+        try:
+            same = yaml.safe_load(v) == v
+        except yaml.YAMLError:
+            same = False
+        return v if same else json.dumps(v)
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, (list, tuple)):
@@ -47,48 +59,32 @@ class _PlainDumper(yaml.SafeDumper):
 
 
 @dataclass
-class GraphSpec:
-    """What to start: every leg controller's parameters, the simulator's overrides of sim.yaml."""
-    leg_params: dict                      # leg -> {key: value} (validated, complete)
-    sim_params: dict = field(default_factory=dict)   # overrides of sim.yaml
-    coordination: bool = False
-    extra_nodes: list = field(default_factory=list)
-    push: dict | None = None     # lateral_push parameters (leg, force, cycle, ...), or None
-    foxglove: int | None = None  # serve the live graph to the Foxglove app on this port (127.0.0.1)
-    layout: str = "nodes"    # "nodes": a process per node; "roles": the four leg controllers in one process
-
-    @property
-    def lockstep(self) -> bool:
-        return self.sim_params.get("mode", "lockstep") == "lockstep"
-
-    def sim_overrides(self) -> dict:
-        """The simulator's overrides: a lock-step trial runs as fast as its answers come
-        (realtime_factor 0) unless it asks for a real-time cap."""
-        p = dict(self.sim_params)
-        if self.lockstep:
-            p.setdefault("realtime_factor", 0.0)
-        return p
-
-    def controller(self, leg: str):
-        """The leg's controller (configuration.CONTROLLERS): its package, executables and node name prefix."""
-        return CONTROLLERS[controller_of(self.leg_params[leg])]
-
-    def leg_node(self, leg: str) -> str:
-        return f"{self.controller(leg).prefix}_{leg}"
-
-    def leg_overrides(self, leg: str) -> dict:
-        """The leg's parameters (its leg is the node's own); with coordination, the forelegs wait
-        for its modulation (lock-step)."""
-        p = {k: v for k, v in self.leg_params[leg].items() if k not in ("leg", "controller")}
-        if self.coordination and leg in FORELEGS:
-            p["wait_for_modulation"] = True
-        return p
+class Run:
+    """What a trial run gives: the Series read back from its bag, the bag, the wall seconds of the walk, the
+    simulator's lock-step round trips (composed) and each process's CPU seconds during the walk (processes)."""
+    series: object
+    bag: Path
+    wall: float
+    round_trips: list = field(default_factory=list)
+    cpu: dict = field(default_factory=dict)
 
 
-class Graph:
-    def __init__(self, spec: GraphSpec, out_dir: Path, duration: float, log_dir: Path | None = None):
+def run_trial(spec: TrialSpec, out_dir: Path, progress=None, **kwargs) -> Run:
+    """Run the trial in its layout: composed (run_composed) or a process per node or role (run_graph, which
+    also takes ``progress`` and its keyword arguments)."""
+    if spec.layout == "composed":
+        return run_composed(spec, out_dir)
+    return run_graph(spec, out_dir, progress=progress, **kwargs)
+
+
+class ProcessGraph:
+    """The trial's nodes as `ros2 run` processes (layouts nodes and roles)."""
+
+    def __init__(self, spec: TrialSpec, out_dir: Path, log_dir: Path | None = None, extra_nodes=()):
+        spec.refuse_for("processes")
         self.spec = spec
-        self.duration = duration
+        self.duration = spec.duration
+        self.extra_nodes = list(extra_nodes)    # (name, package, executable, args): a test's own processes
         self.out = Path(out_dir)
         self.log_dir = Path(log_dir or self.out / "logs")
         self.procs: dict[str, subprocess.Popen] = {}
@@ -118,8 +114,9 @@ class Graph:
             [f"{t}={ty}" for t, ty in expected_topics(s).items()])])
         if s.layout == "roles":
             # one process per controller kind, a node per leg: per-node values through a parameter file
-            for kind in dict.fromkeys(s.controller(leg) for leg in LEGS):
-                legs = [leg for leg in LEGS if s.controller(leg) == kind]
+            for name in dict.fromkeys(s.controller(leg).name for leg in LEGS):
+                legs = [leg for leg in LEGS if s.controller(leg).name == name]
+                kind = s.controller(legs[0])
                 legs_file = self.log_dir / f"{kind.container}.yaml"
                 legs_file.write_text(yaml.dump({s.leg_node(leg): {"ros__parameters": {
                     "leg": leg, **s.leg_overrides(leg)}} for leg in legs}, Dumper=_PlainDumper))
@@ -135,11 +132,11 @@ class Graph:
         if s.coordination:
             self._start("ascending_coordination", "coordination", "ascending_coordination", [])
         if s.foxglove is not None:
-            self._start("foxglove_view", "quadruped_view", "foxglove_view", ["-p", f"port:={float(s.foxglove)}"])
+            self._start("foxglove_view", "quadruped_view", "foxglove_view", ["-p", f"port:={s.foxglove}"])
         if s.push:
             self._start("lateral_push", "perturbation", "lateral_push",
                         [a for k, v in s.push.items() for a in ("-p", f"{k}:={ros_value(v)}")])
-        for name, package, executable, args in s.extra_nodes:
+        for name, package, executable, args in self.extra_nodes:
             self._start(name, package, executable, args)
 
     def check_alive(self):
@@ -200,16 +197,16 @@ class Monitor:
         self.odom_ns = -1          # stamp of the last /odom seen
         self.fallen = False
         deep = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-        self.node.create_subscription(Clock, "/clock", self._on_clock, deep, event_callbacks=qos.LEAN_SUB)
+        self.node.create_subscription(Clock, interface.CLOCK, self._on_clock, deep, event_callbacks=qos.LEAN_SUB)
         if follow_odom:       # (a composed trial reads its simulator directly)
-            self.node.create_subscription(Odometry, "/odom", self._on_odom, deep, event_callbacks=qos.LEAN_SUB)
+            self.node.create_subscription(Odometry, interface.ODOM, self._on_odom, deep, event_callbacks=qos.LEAN_SUB)
         self.pause = self.node.create_client(SetBool, "/simulator/pause")
         self.modulated: set[str] = set()   # forelegs whose modulation for the first period was seen
         self._mod_subs = []
         self.registered: set[str] = set()
         self.recorder_matched = False     # the recorder's subscriptions have matched every publisher
         self.recorder_newest: dict[str, int] = {}   # topic -> the newest stamp the recorder has (its /diagnostics)
-        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_diagnostics, deep)
+        self.node.create_subscription(DiagnosticArray, interface.DIAGNOSTICS, self._on_diagnostics, deep)
 
     def _on_odom(self, msg):
         q = msg.pose.pose.orientation
@@ -237,7 +234,7 @@ class Monitor:
         for sub in self._mod_subs:
             self.node.destroy_subscription(sub)
         self._mod_subs = [] if not on else [
-            self.node.create_subscription(JointState, f"/{leg}/modulation", lambda m, leg=leg: self.modulated.add(leg),
+            self.node.create_subscription(JointState, interface.modulation_topic(leg), lambda m, leg=leg: self.modulated.add(leg),
                                           qos.COMMAND, event_callbacks=qos.LEAN_SUB) for leg in FORELEGS]
 
     def _on_clock(self, msg):
@@ -279,7 +276,7 @@ class Monitor:
         self.rclpy.try_shutdown(context=self.context)
 
 
-def expected_topics(spec: GraphSpec) -> dict:
+def expected_topics(spec: TrialSpec) -> dict:
     """{topic: type} of the trial's graph."""
     t = interface.graph_topics(FORELEGS if spec.coordination else ())
     if spec.push:
@@ -287,14 +284,14 @@ def expected_topics(spec: GraphSpec) -> dict:
     return t
 
 
-def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, bring_up_timeout: float = 60.0,
-              stop_on_fall: bool = True, on_tick=None, cpu=None):
-    """Run one trial through the graph; returns (Series from the bag, bag dir, wall seconds of the walk).
-
-    ``cpu``, a dict, receives each process's CPU seconds spent during the walk."""
+def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: float = 60.0,
+              stop_on_fall: bool = True, on_tick=None, extra_nodes=()) -> Run:
+    """Run one trial through a graph of processes (``progress(sim seconds advanced)``, ``on_tick(monitor)``
+    while it runs; ``extra_nodes``: more processes, as ProcessGraph takes them)."""
     out_dir = Path(out_dir)
     bag_dir = out_dir / "bag"
-    graph = Graph(spec, out_dir, duration)
+    duration = spec.duration
+    graph = ProcessGraph(spec, out_dir, extra_nodes=extra_nodes)
     monitor = Monitor()
     try:
         graph.start(bag_dir)
@@ -326,8 +323,7 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
             if time.monotonic() - t0 > 60 + 20 * duration:
                 raise RuntimeError(f"the trial made no progress (sim time {monitor.sim_time:.2f} s)")
         wall = time.monotonic() - t0
-        if cpu is not None:
-            cpu.update({k: v - cpu0.get(k, 0.0) for k, v in graph.cpu_seconds().items()})
+        cpu = {k: v - cpu0.get(k, 0.0) for k, v in graph.cpu_seconds().items()}
         # the simulator holds at `duration` (or was paused on a fall): let the last messages arrive
         end = time.monotonic() + 10.0
         while not monitor.fallen and monitor.odom_ns < round(duration * 1e9) and time.monotonic() < end:
@@ -340,9 +336,9 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
         # and the clip of the walk's last 3 s had 75 frames instead of 76.)
         last, end = monitor.odom_ns, time.monotonic() + 6.0
         # Stopped on a fall (paused between overview periods), only the per-period topics have it.
-        overview = ("/clock", "/joint_states", "/imu", "/trunk_rpy")
+        overview = (interface.CLOCK, interface.JOINT_STATES, interface.IMU, interface.TRUNK_RPY)
         tail = [t for t in first_state_topics(spec)
-                if (spec.lockstep or t == "/odom" or t in overview or t.endswith("/leg_state"))
+                if (spec.is_lockstep or t == interface.ODOM or t in overview or t in {interface.leg_state_topic(leg) for leg in LEGS})
                 and not (monitor.fallen and t in overview)]
         while time.monotonic() < end and any(monitor.recorder_newest.get(t, -1) < last for t in tail):
             monitor.spin(0.05)
@@ -356,12 +352,12 @@ def run_graph(spec: GraphSpec, out_dir: Path, duration: float, progress=None, br
             graph.stop()
         finally:
             monitor.close()
-    return series_from_bag(bag_dir), bag_dir, wall
+    return Run(series_from_bag(bag_dir), bag_dir, wall, cpu=cpu)
 
 
-def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
+def run_composed(spec: TrialSpec, out_dir: Path) -> Run:
     """The same graph with every node in this process on one executor (the ROS 2
-    component-container habit). Returns (Series from the bag, bag dir, wall seconds, round trips)."""
+    component-container habit)."""
     from rclpy.parameter import Parameter
 
     from quadruped_runtime.executor import make_executor
@@ -372,14 +368,13 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
 
     from quadruped_recorder.recorder_node import Recorder
 
-    if spec.extra_nodes:
-        raise ValueError("a composed trial runs the project's own nodes in this process; extra_nodes "
-                         f"({', '.join(n[0] for n in spec.extra_nodes)}) need a process each: use run_graph")
+    spec.refuse_for("composed")
+    duration = spec.duration
     out_dir = Path(out_dir)
     bag_dir = out_dir / "bag"
     monitor = Monitor(follow_odom=False)
     ctx = monitor.context
-    sim_values = sim_file_values()
+    sim_values = file_values()
     sim_values.update(spec.sim_overrides(), stop_at=duration, start_paused=True)
     nodes = []
     ex = make_executor(ctx)
@@ -397,11 +392,10 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
         if spec.push:
             from perturbation.lateral_push_node import LateralPushNode
             nodes.append(LateralPushNode(context=ctx, parameter_overrides=[
-                Parameter(k, value=float(v) if isinstance(v, int) and not isinstance(v, bool) else v)
-                for k, v in spec.push.items()]))
+                Parameter(k, value=v) for k, v in spec.push.items()]))
         if spec.foxglove is not None:
             from quadruped_view.foxglove_node import FoxgloveView
-            nodes.append(FoxgloveView(context=ctx, parameter_overrides=[Parameter("port", value=float(spec.foxglove))]))
+            nodes.append(FoxgloveView(context=ctx, parameter_overrides=[Parameter("port", value=spec.foxglove)]))
         for n in nodes + [monitor.node]:
             ex.add_node(n)
         intra = for_nodes(ex, nodes + [monitor.node])      # one process: in-process delivery
@@ -432,10 +426,10 @@ def run_composed(spec: GraphSpec, out_dir: Path, duration: float):
             ex.remove_node(n)
             n.destroy_node()
         monitor.close()
-    return series_from_bag(bag_dir), bag_dir, wall, round_trips
+    return Run(series_from_bag(bag_dir), bag_dir, wall, round_trips)
 
 
-def wait_registered(monitor, spec: GraphSpec, timeout: float, check_alive=lambda: None, log_dir=None):
+def wait_registered(monitor, spec: TrialSpec, timeout: float, check_alive=lambda: None, log_dir=None):
     """Until every leg controller has answered the first (held) state and, with coordination, the
     coordination node has answered that period for both forelegs; then one re-publish period more,
     so that a subscriber matched late gets the re-sent answers (lock-step stays deterministic)."""
@@ -456,13 +450,13 @@ def wait_registered(monitor, spec: GraphSpec, timeout: float, check_alive=lambda
         monitor.watch_modulation(False)
 
 
-def first_state_topics(spec: GraphSpec) -> list[str]:
+def first_state_topics(spec: TrialSpec) -> list[str]:
     """The topics that carry the held first state (t = 0) and its answers while the bring-up waits: the
     simulator re-publishes that state, and the controllers and the coordination re-send their answers."""
-    return [t for t in interface.graph_topics(FORELEGS if spec.coordination else ()) if t != "/diagnostics"]
+    return [t for t in interface.graph_topics(FORELEGS if spec.coordination else ()) if t != interface.DIAGNOSTICS]
 
 
-def wait_recorded(monitor, spec: GraphSpec, timeout: float, check_alive=lambda: None, log_dir=None):
+def wait_recorded(monitor, spec: TrialSpec, timeout: float, check_alive=lambda: None, log_dir=None):
     """Until the recorder has the first state and every answer to it on every topic (its /diagnostics).
 
     The recorder's subscription matching a publisher (what ``Recorder.matched`` sees) does not mean the

@@ -19,35 +19,10 @@ import signal
 import sys
 from pathlib import Path
 
-from quadruped_description.model import CONTROL_PERIOD
-
-from .configuration import PATTERNS, resolve
-from .series import timing_from_bag
-
-METRIC_KEYS = ("fell", "sim_duration_s", "T_tot_s", "gamma", "beta", "roll_amplitude_rad", "regularity_index",
-               "speed_mps")
-
-
-def _json_default(o):
-    if isinstance(o, float) and not math.isfinite(o):
-        return None
-    if hasattr(o, "tolist"):
-        return o.tolist()
-    return str(o)
-
-
-def _clean(o):
-    if isinstance(o, float):
-        return o if math.isfinite(o) else None
-    if isinstance(o, dict):
-        return {k: _clean(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_clean(v) for v in o]
-    return o
-
-
-def write_summary(path: Path, summary: dict):
-    path.write_text(json.dumps(_clean(summary), indent=2, default=_json_default) + "\n")
+from quadruped_analysis import summary as summary_file
+from quadruped_analysis.series import timing_from_bag
+from quadruped_analysis.spec import DEFAULT_LAYOUT, LAYOUTS, build
+from quadruped_runtime import controllers
 
 
 def print_summary(s: dict, file=None):
@@ -68,16 +43,13 @@ def print_summary(s: dict, file=None):
               "(lock-step: lost messages; free-running: states a controller skipped); metrics over the rest", file=file)
 
 
-LAYOUTS = ("nodes", "roles", "composed")
-LAYOUT_WORDS = {"nodes": "a process per node", "roles": "the four leg controllers in one process, the other nodes "
-                "each in their own", "composed": "every node in this process on one executor, in-process delivery"}
-
-
 def cmd_trial(a):
     from tqdm import tqdm
 
+    from quadruped_runtime.node_main import remember_sigint
+
     from . import figures
-    from .bringup import GraphSpec, run_composed, run_graph
+    from .bringup import run_trial
 
     try:
         sets = list(a.set or [])
@@ -87,7 +59,10 @@ def cmd_trial(a):
             sets.append(f"sim.realtime_factor={a.realtime_factor}")
             if (a.mode or "lockstep") == "free":
                 sets.append("sim.pace=fixed")          # an explicit R is held as asked
-        legs, sim_sets, config = resolve(a.pattern, a.config, sets, a.controller)
+        sets += push_sets(a.push)
+        spec = build(a.pattern, sets, a.controller or (), a.config, duration=a.duration, layout=a.layout,
+                     coordination=a.coordination, foxglove=a.foxglove)
+        spec.refuse_for("composed" if spec.layout == "composed" else "processes")
     except (ValueError, FileNotFoundError) as e:
         print(f"quadruped trial: {e}", file=sys.stderr)
         return 2
@@ -97,29 +72,15 @@ def cmd_trial(a):
               file=sys.stderr)
         return 2
     out.mkdir(parents=True, exist_ok=True)
-    try:
-        push = parse_push(a.push)
-    except ValueError as e:
-        print(f"quadruped trial: {e}", file=sys.stderr)
-        return 2
-    composed = a.layout == "composed"
-    spec = GraphSpec(leg_params=legs, sim_params=sim_sets, coordination=a.coordination,
-                     layout="nodes" if composed else a.layout, push=push, foxglove=a.foxglove)
-    print(f"layout: {a.layout} ({LAYOUT_WORDS[a.layout]})", file=sys.stderr)
-    if a.foxglove is not None:
-        print(f"live view: open ws://127.0.0.1:{a.foxglove} in the Foxglove app", file=sys.stderr)
-    cpu = {}
-    from quadruped_runtime.node_main import remember_sigint
+    print(f"layout: {spec.layout} ({LAYOUTS[spec.layout]})", file=sys.stderr)
+    if spec.foxglove is not None:
+        print(f"live view: open ws://127.0.0.1:{spec.foxglove} in the Foxglove app", file=sys.stderr)
     interrupted, previous = remember_sigint()   # a SIGINT came: whatever it is raised as, it is an interruption
-    with tqdm(total=a.duration, unit="sim s", bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s "
+    with tqdm(total=spec.duration, unit="sim s", bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s "
               "[{elapsed}<{remaining}]", mininterval=0.5 if sys.stderr.isatty() else 10.0) as bar:
         try:
-            if composed:
-                series, bag_dir, wall, _ = run_composed(spec, out, a.duration)
-                bar.update(a.duration)
-            else:
-                series, bag_dir, wall = run_graph(spec, out, a.duration, cpu=cpu, progress=lambda d: bar.update(
-                    min(d, a.duration - bar.n)))
+            run = run_trial(spec, out, progress=lambda d: bar.update(min(d, spec.duration - bar.n)))
+            bar.update(spec.duration - bar.n)
         except KeyboardInterrupt:
             print("\ninterrupted: every process stopped; the bag was finalised", file=sys.stderr)
             return 130
@@ -132,34 +93,24 @@ def cmd_trial(a):
         finally:
             signal.signal(signal.SIGINT, previous)
     from .transforms import add_tf
-    add_tf(bag_dir)                       # /tf for 3D viewers (no tf2_msgs here: computed from the bag)
-    summary = series.summary()
-    summary["layout"] = a.layout
-    summary["wall_duration_s"] = wall
-    summary["real_time_factor"] = summary["sim_duration_s"] / wall if wall > 0 else None
-    summary["timing"] = timing_from_bag(bag_dir)
-    if push:
-        summary["push"] = push_outcome(series, bag_dir, push)
-    periods = summary["sim_duration_s"] / CONTROL_PERIOD
-    if cpu and periods > 0:
-        summary["cpu_ms_per_period"] = {k: 1e3 * v / periods for k, v in cpu.items()}
-    summary["configuration"] = config
-    write_summary(out / "summary.json", summary)
-    figs = figures.all_figures(series, summary, out)
+    add_tf(run.bag)                       # /tf for 3D viewers (no tf2_msgs here: computed from the bag)
+    summary = summary_file.trial_summary(spec, run)
+    summary_file.write(out / "summary.json", summary)
+    figs = figures.all_figures(run.series, summary, out)
     if not a.no_video:                    # a short clip of the end of the walk, beside the figures
         from .video import render
         end = summary["sim_duration_s"]
-        render(bag_dir, out / "clip.gif", max(0.0, end - 3.0), end, progress=sys.stderr.isatty())
+        render(run.bag, out / "clip.gif", max(0.0, end - 3.0), end, progress=sys.stderr.isatty())
         figs.append(str(out / "clip.gif"))
-    print("Gait summary (steady state, t >= 3 s):")
+    print(f"Gait summary (steady state, t >= {summary['steady_start_s']:g} s):")
     print_summary(summary)
     print_timing(summary)
-    if push:
+    if spec.push:
         p = summary["push"]
         print(f"  push {p['force']} N left at {p['leg']} swing onset #{p['cycle']}: " + (
             f"applied at t = {p['applied_at_s']:.3f} s, walk survived: {p['survived']}" if p["applied_at_s"] is not None
             else "never applied (no such swing onset in the trial)"))
-    print(f"bag:     {bag_dir}\nsummary: {out / 'summary.json'}\nfigures: " + ", ".join(Path(f).name for f in figs))
+    print(f"bag:     {run.bag}\nsummary: {out / 'summary.json'}\nfigures: " + ", ".join(Path(f).name for f in figs))
     return 0
 
 
@@ -176,38 +127,14 @@ def _refusing(name: str, *errors):
     return wrap
 
 
-def parse_push(text):
-    """--push LEG:FORCE[:CYCLE] -> lateral_push parameters (None without --push)."""
+def push_sets(text) -> list:
+    """--push LEG:FORCE[:CYCLE] -> the --set items of that push (none without --push)."""
     if not text:
-        return None
+        return []
     parts = text.split(":")
     if len(parts) not in (2, 3):
         raise ValueError(f"--push {text!r}: expected LEG:FORCE[:CYCLE], e.g. HL:10 or FR:8:2")
-    from quadruped_description.interface import check_leg
-    try:
-        force = float(parts[1])
-        cycle = int(parts[2]) if len(parts) == 3 else 1
-    except ValueError:
-        raise ValueError(f"--push {text!r}: FORCE is a number of newtons, CYCLE a whole number") from None
-    if cycle < 1:
-        raise ValueError(f"--push {text!r}: CYCLE counts swing onsets from 1")
-    return {"leg": check_leg(parts[0]), "force": force, "cycle": float(cycle)}
-
-
-def push_outcome(series, bag, push: dict) -> dict:
-    """When the push was applied (from the bag) and whether the walk survived it, judged as the
-    experiments judge Fig 5.4 (Sec 5.2.3: no fall, and the walk persists 2 s after the push on)."""
-    from quadruped_recorder.bag import decoded
-    from quadruped_runtime.stamps import to_ns
-
-    from .trial import SETTLE, walk_persists
-    applied = None
-    for _, _, msg in decoded(bag, {"/lateral_push/applied"}):
-        applied = to_ns(msg.header.stamp) * 1e-9
-    fell = series.summary()["fell"]
-    survived = applied is not None and not fell and walk_persists(series, applied + SETTLE)
-    return {"leg": push["leg"], "force": push["force"], "cycle": int(push["cycle"]), "applied_at_s": applied,
-            "fell": fell, "survived": bool(survived)}
+    return [f"push.{k}={v}" for k, v in zip(("leg", "force", "cycle"), parts)]
 
 
 def print_timing(s: dict, file=None):
@@ -233,7 +160,7 @@ def print_timing(s: dict, file=None):
 
 def cmd_report(a):
     from . import figures
-    from .series import series_from_bag
+    from quadruped_analysis.series import series_from_bag
 
     bag = Path(a.bag)
     try:
@@ -249,12 +176,12 @@ def cmd_report(a):
     if old.exists():
         try:
             prev = json.loads(old.read_text())
-            for k in ("configuration", "wall_duration_s", "real_time_factor", "cpu_ms_per_period"):
+            for k in ("configuration", "layout", "push", "wall_duration_s", "real_time_factor", "cpu_ms_per_period"):
                 if k in prev:
                     summary[k] = prev[k]
         except ValueError:
             pass
-    write_summary(out / "summary.json", summary)
+    summary_file.write(out / "summary.json", summary)
     figs = figures.all_figures(series, summary, out)
     print(f"Gait summary of {bag}:")
     print_summary(summary)
@@ -283,9 +210,9 @@ def cmd_bag_info(a):
 
 @_refusing("experiment", ValueError)
 def cmd_experiment(a):
-    from .experiments import run
+    from .experiments import run_experiment
 
-    run(a.name, Path(a.out), quick=a.quick, workers=a.jobs)
+    run_experiment(a.name, Path(a.out), quick=a.quick, workers=a.jobs)
     print(f"results: {Path(a.out) / a.name}.csv, .md, .png")
     return 0
 
@@ -353,13 +280,16 @@ def main(argv=None):
     t = sub.add_parser("trial", help="run a walking trial through the ROS graph")
     t.add_argument("--out", required=True, help="output directory (bag/, summary.json, figures)")
     t.add_argument("--duration", type=float, default=20.0, help="sim seconds (default 20)")
-    t.add_argument("--pattern", default="ref", choices=sorted(PATTERNS), help="walking pattern (Sec 5.4)")
+    patterns = sorted(controllers.get(controllers.DEFAULT).patterns)
+    known = ", ".join(controllers.registry())
+    t.add_argument("--pattern", default="ref", choices=patterns, help="walking pattern (Sec 5.4)")
     t.add_argument("--config", action="append", help="extra leg-controller parameter file(s), applied last")
     t.add_argument("--set", action="append", metavar="KEY=VALUE",
-                   help="override: KEY (all legs), LEG.KEY (one leg) or sim.KEY (simulator)")
+                   help="KEY (all legs), LEG.KEY (one leg), sim.KEY, terrain.KEY, push.KEY, controller, coordination "
+                        "(the grammar: quadruped_analysis/spec.py)")
     t.add_argument("--controller", action="append", metavar="NAME|LEG=NAME", default=None,
-                   help="leg controller: thesis (default) or tegotae, for every leg, or LEG=NAME for one leg "
-                        "(repeatable, applied in order: --controller tegotae --controller HL=thesis)")
+                   help=f"leg controller ({known}; the entry points quadruped.controllers) for every leg, or "
+                        "LEG=NAME for one leg (repeatable, applied in order: --controller tegotae --controller HL=thesis)")
     t.add_argument("--coordination", action="store_true", help="also run the ascending coordination node")
     t.add_argument("--foxglove", type=int, nargs="?", const=8765, default=None, metavar="PORT",
                    help="serve the running graph to the Foxglove app on ws://127.0.0.1:PORT (default 8765); pair "
@@ -374,7 +304,7 @@ def main(argv=None):
     t.add_argument("--realtime-factor", type=float, default=None, metavar="R",
                    help="sim seconds per wall second: free mode's pace (default 1); lock-step's cap "
                         "(default 0 = as fast as possible)")
-    t.add_argument("--layout", choices=LAYOUTS, default="composed",
+    t.add_argument("--layout", choices=list(LAYOUTS), default=DEFAULT_LAYOUT,
                    help="nodes: a process per node, as `ros2 run` gives; roles: the four leg controllers "
                         "in one process (composition by role), the other nodes each in their own; composed: every "
                         "node in this process on one executor, delivering in-process (the default: the fastest)")
@@ -406,13 +336,14 @@ def main(argv=None):
     v.set_defaults(fn=cmd_video)
     sp = sub.add_parser("sweep", help="a grid of in-process trials over any parameters (cached, resumable; local or Dask)")
     sp.add_argument("--set", action="append", required=True, metavar="KEY=V1,V2|KEY=START:STOP:STEP",
-                    help="an axis: a leg parameter (c, FL.dy_aep), sim.KEY, push.KEY or terrain.KEY")
+                    help="an axis over any key of quadruped trial's --set (c, FL.dy_aep, sim.friction, push.force, "
+                         "terrain.height, model.hip_x, controller, coordination)")
     sp.add_argument("--out", default="results/sweep", help="OUT.csv, OUT.png and the cache OUT.cache/")
     sp.add_argument("--duration", type=float, default=10.0, help="sim seconds per trial (default 10)")
-    sp.add_argument("--pattern", default="ref", choices=sorted(PATTERNS))
+    sp.add_argument("--pattern", default="ref", choices=patterns)
     sp.add_argument("--coordination", action="store_true")
     sp.add_argument("--controller", action="append", metavar="NAME|LEG=NAME", default=None,
-                    help="leg controller(s), as quadruped trial's (an axis: --set controller=thesis,tegotae)")
+                    help=f"leg controller(s) ({known}), as quadruped trial's (an axis: --set controller=thesis,tegotae)")
     sp.add_argument("--zip", action="store_true", help="take the axes side by side instead of crossing them")
     sp.add_argument("--metrics", default="gamma,beta_hind,roll_amplitude_rad", help="what the plot shows")
     sp.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")

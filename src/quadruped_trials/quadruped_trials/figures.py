@@ -9,10 +9,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from leg_controller.gait_metrics import roll_extrema  # noqa: E402
+from quadruped_analysis.gait_metrics import roll_extrema  # noqa: E402
 from quadruped_description.model import LEGS  # noqa: E402
 
-from .series import Series  # noqa: E402
+from quadruped_analysis.series import Series  # noqa: E402
 
 COLOURS = {"HL": "tab:orange", "FL": "tab:red", "HR": "tab:blue", "FR": "tab:cyan"}
 

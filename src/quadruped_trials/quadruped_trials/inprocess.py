@@ -1,4 +1,5 @@
-"""In-process trial runner: the simulator core and four leg-controller cores, no DDS.
+"""In-process trial runner: the simulator core and four leg-controller cores, no DDS (a TrialSpec's runner
+for sweeps and experiments).
 
 It calls exactly what the nodes call, in the same order, with the same numbers (the
 lock-step graph carries float64 values unchanged), and follows the same lock-step protocol
@@ -13,19 +14,19 @@ import collections
 from coordination.ascending import FORELEGS
 from quadruped_description import frames
 from quadruped_description.model import LEGS
-from quadruped_runtime.lockstep import Action, Answerer, Stepper
+from quadruped_runtime.lockstep import DEFAULT_STEP_LIMIT, Action, Answerer, Stepper
 from quadruped_description.orientation import roll_pitch_yaw
-from quadruped_sim.world import World, WorldConfig
-from leg_controller.gait_metrics import fallen
+from quadruped_sim.world import World
+from quadruped_analysis.gait_metrics import fallen
+from quadruped_analysis.series import Series, leg_power
+from quadruped_analysis.spec import TrialSpec
+from quadruped_runtime.controllers import make_core
 
-from .configuration import make_core
-from .series import Series, leg_power
 
-
-def run(leg_params: dict, world_config: WorldConfig | None = None, duration: float = 20.0,
-        push=None, coordination=None, stop_on_fall=True, actuation_delay: int = 0, freeze=None,
-        lost_leg: str = "stand", max_step_ns: int | None = -1) -> Series:
-    """Run one trial; ``leg_params`` maps each leg to its parameter dict.
+def simulate(spec: TrialSpec, stop_on_fall=True, actuation_delay: int = 0, freeze=None, lost_leg: str = "stand",
+             max_step_ns=DEFAULT_STEP_LIMIT, push=None) -> Series:
+    """Run the trial ``spec`` describes (its legs, world, push and coordination; refused: what a lock-step
+    in-process run cannot honour). The rest are instruments of the experiments:
 
     actuation_delay: control periods from a state to the period its command acts in, as the
     free-running simulator models it (quadruped_sim.timing; a leg's first command acts at once);
@@ -37,10 +38,17 @@ def run(leg_params: dict, world_config: WorldConfig | None = None, duration: flo
     (``max_step_ns``: default, or None for none). Lock-step's wait before declaring it lost
     takes no sim time, so the freeze starts at once.
 
-    push: optional object with ``update(t, phase_states, world)`` (the perturbation core).
-    coordination: optional object with ``update(phase_states) -> {leg: (omega_mod, chi_mod)}``.
+    push: the perturbation core to use instead of spec.push's (to read when it was applied afterwards).
     """
-    world = World(world_config or WorldConfig())
+    from coordination.ascending import AscendingCoordination
+    from perturbation.push import LateralPush
+
+    spec.refuse_for("inprocess")
+    leg_params, duration = spec.legs, spec.duration
+    if push is None and spec.push:
+        push = LateralPush(**spec.push)
+    coordination = AscendingCoordination() if spec.coordination else None
+    world = World(spec.world_config())
     try:
         ctrls = [make_core(leg_params[leg]) for leg in LEGS]
         h_ns = round(world.config.control_period * 1e9)

@@ -3,12 +3,11 @@
 Axes (``--set``, repeatable):
 
 * ``KEY=V1,V2,...`` or ``KEY=START:STOP:STEP`` (STOP included when the steps land on it);
-* ``KEY`` is a leg-controller parameter for every leg (``c``), for one leg (``FL.dy_aep``), a
-  simulator model value (``sim.friction``, ``sim.torque_limit``, ``sim.contact_stiffness``,
-  ``sim.contact_damping``, ``sim.body_height``), a model constant the thesis does not fix
-  (``model.hip_x``, ``model.trunk_inertia_scale``, ``model.sensor_radius``, ``model.sensor_mass``), a push setting (``push.leg``, ``push.force``,
-  ``push.cycle``, ``push.after``, ``push.duration``) or a terrain setting (``terrain.type``,
-  ``terrain.height``, ``terrain.angle_deg``, ...);
+* ``KEY`` is any key of the trial grammar (quadruped_analysis.spec, as ``quadruped trial --set``): a
+  leg-controller parameter for every leg (``c``) or one (``FL.dy_aep``), ``controller``, ``coordination``,
+  a simulator parameter the in-process runner honours (``sim.friction``, ``sim.torque_limit``, ...), a model
+  constant (``model.hip_x``), a push setting (``push.leg``, ``push.force``) or a terrain setting
+  (``terrain.type``, ``terrain.height``, ...);
 * axes are crossed (every combination) or, with ``--zip``, taken side by side.
 
 Every trial runs in the in-process runner (the lock-step graph's trajectory, bit for bit) and gives
@@ -32,10 +31,8 @@ from pathlib import Path
 
 import yaml
 
-from quadruped_description.model import CHOICES, LEGS
+from quadruped_description.model import LEGS
 
-SIM_KEYS = ("friction", "torque_limit", "contact_stiffness", "contact_damping", "body_height")
-PUSH_KEYS = ("leg", "force", "cycle", "after", "duration")
 METRICS = ("fell", "walk", "T_tot_s", "gamma", "beta_hind", "beta_fore", "roll_amplitude_rad", "regularity_index",
            "speed_mps") + tuple(f"beta_{leg}" for leg in LEGS) + ("pushed_at", "gait", "cost_of_transport") + tuple(
     f"phase_{leg}" for leg in LEGS[1:])
@@ -75,43 +72,20 @@ def grid(axes, zipped: bool = False) -> list[dict]:
     return [dict(zip(keys, c)) for c in combos]
 
 
-def trial_config(point: dict, pattern: str = "ref", duration: float = 10.0, coordination: bool = False,
-                 controllers=()) -> dict:
-    """The full, validated configuration of one trial of the grid: what its cache key is made of.
-    ``controllers``: --controller items; an axis ``controller`` (NAME or LEG=NAME) adds to them."""
-    from quadruped_sim import terrain as terrain_mod
+def trial_spec(point: dict, pattern: str = "ref", duration: float = 10.0, coordination: bool = False,
+               controllers=()):
+    """The validated specification of one trial of the grid (quadruped_analysis.spec: the same --set grammar as
+    `quadruped trial`; an axis ``controller`` adds to ``controllers``)."""
+    from quadruped_analysis.spec import build
 
-    from .configuration import legs_for
+    spec = build(pattern, point, controllers, duration=float(duration), coordination=coordination)
+    spec.refuse_for("inprocess")
+    return spec
 
-    leg_sets, sim, push, ter = {}, {}, {}, {}
-    controllers = list(controllers)
-    for key, value in point.items():
-        head, _, tail = key.partition(".")
-        if key == "controller":
-            controllers.append(str(value))
-        elif head == "sim":
-            if tail not in SIM_KEYS:
-                raise ValueError(f"{key}: the in-process runner takes sim.{'/'.join(SIM_KEYS)}")
-            sim[tail] = float(value)
-        elif head == "model":
-            if tail not in CHOICES:
-                raise ValueError(f"{key}: the model choices are model.{'/model.'.join(CHOICES)}")
-            sim.setdefault("model", {})[tail] = float(value)
-        elif head == "push":
-            if tail not in PUSH_KEYS:
-                raise ValueError(f"{key}: push settings are {', '.join(PUSH_KEYS)}")
-            push[tail] = value
-        elif head == "terrain":
-            ter[tail] = value
-        else:
-            leg_sets[key] = value
-    legs = legs_for(pattern, sets=leg_sets, controllers=controllers)
-    if push:
-        push = {"leg": "FL", "force": 5.0, "duration": 0.1, "after": 5.0, "cycle": 1, **push}
-        push["cycle"] = int(push["cycle"])
-    return {"pattern": pattern, "duration": float(duration), "coordination": bool(coordination),
-            "legs": legs, "world": sim, "terrain": terrain_mod.validate(ter) if ter else {"type": "flat"},
-            "push": push or None}
+
+def cache_record(spec) -> dict:
+    """What a trial's row is made of (its cache key): the specification without where its values came from."""
+    return {k: v for k, v in spec.record().items() if k not in ("files", "set", "layout")}
 
 
 def key_of(config: dict) -> str:
@@ -119,17 +93,23 @@ def key_of(config: dict) -> str:
 
 
 # What a trial's outcome is made of besides its configuration: the packages and modules that run it and
-# compute its row (not the CLI, the figures or the experiments' tables).
-TRIAL_CODE = ("quadruped_description", "quadruped_runtime", "quadruped_sim", "leg_controller", "tegotae_controller",
-              "coordination", "perturbation", "quadruped_trials.configuration", "quadruped_trials.inprocess",
-              "quadruped_trials.series", "quadruped_trials.trial", "quadruped_trials.sweep")
+# compute its row (not the CLI, the figures or the experiments' tables), and every registered controller's.
+TRIAL_CODE = ("quadruped_description", "quadruped_runtime", "quadruped_sim", "quadruped_analysis", "coordination",
+              "perturbation", "quadruped_trials.inprocess", "quadruped_trials.trial", "quadruped_trials.sweep")
+
+
+def trial_code() -> tuple:
+    """TRIAL_CODE and the top-level package of every registered controller's core, table and node."""
+    from quadruped_runtime.controllers import registry
+    packages = {path.split(":")[0].split(".")[0] for c in registry().values() for path in (c.core, c.params, c.node)}
+    return TRIAL_CODE + tuple(sorted(packages - set(TRIAL_CODE)))
 
 
 @functools.cache
 def code_version() -> str:
-    """SHA-256 (16 hex digits) over the source files of TRIAL_CODE: a cached row made by other code is stale."""
+    """SHA-256 (16 hex digits) over the source files of trial_code(): a cached row made by other code is stale."""
     h = hashlib.sha256()
-    for name in TRIAL_CODE:
+    for name in trial_code():
         spec = importlib.util.find_spec(name)
         if spec is None or spec.origin is None:
             raise RuntimeError(f"code_version: cannot find {name}")
@@ -141,12 +121,11 @@ def code_version() -> str:
     return h.hexdigest()[:16]
 
 
-def run_one(config: dict) -> dict:
+def run_one(spec) -> dict:
     """One trial (picklable, for a process pool or a Dask worker): its gait metrics."""
-    from .trial import run_trial
+    from .trial import trial_row
 
-    r = run_trial({"legs": config["legs"], "duration": config["duration"], "push": config["push"],
-                   "coordination": config["coordination"], "terrain": config["terrain"], "world": config["world"]})
+    r = trial_row(spec)
     beta = r.get("beta") or {}
     out = {k: r.get(k) for k in ("fell", "walk", "T_tot_s", "gamma", "roll_amplitude_rad", "regularity_index",
                                   "speed_mps", "pushed_at", "gait", "cost_of_transport")}
@@ -254,7 +233,8 @@ def run_sweep(axes, out: Path, pattern="ref", duration=10.0, coordination=False,
 
     out = Path(out)
     points = grid(axes, zipped)
-    configs = [trial_config(p, pattern, duration, coordination, controllers) for p in points]
+    specs = [trial_spec(p, pattern, duration, coordination, controllers) for p in points]
+    configs = [cache_record(s) for s in specs]
     keys = [key_of(c) for c in configs]
     cache = Cache(cache_dir or out.parent / f"{out.name}.cache")
     rows = [cache.get(k) for k in keys]
@@ -264,8 +244,8 @@ def run_sweep(axes, out: Path, pattern="ref", duration=10.0, coordination=False,
         tqdm.write(f"{out.name}: {cache.stale} cached rows were made by other code (code_version "
                    f"{cache.code} now): running them again")
     if todo:
-        backend = _dask([configs[i] for i in todo], dask, workers) if dask is not None else \
-            _local([configs[i] for i in todo], workers)
+        backend = _dask([specs[i] for i in todo], dask, workers) if dask is not None else \
+            _local([specs[i] for i in todo], workers)
         with tqdm(total=len(points), initial=len(points) - len(todo), desc="sweep", unit="trial",
                   disable=not progress) as bar:
             for j, metrics_row in backend:

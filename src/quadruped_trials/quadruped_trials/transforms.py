@@ -6,6 +6,7 @@ its bag afterwards as ``tf2_msgs/msg/TFMessage`` (quadruped_view.tf), one messag
 """
 from __future__ import annotations
 
+from quadruped_description import interface
 from quadruped_recorder.bag import add_messages, decoded
 from quadruped_runtime.stamps import to_ns
 from quadruped_view.tf import TF_TYPE, encode, tf_message
@@ -14,9 +15,9 @@ from quadruped_view.tf import TF_TYPE, encode, tf_message
 def tf_messages(bag):
     """(log ns, TFMessage dict) for every /joint_states that has the /odom of its period."""
     odom, joints = {}, []
-    for topic, _, msg in decoded(bag, {"/odom", "/joint_states"}):
+    for topic, _, msg in decoded(bag, {interface.ODOM, interface.JOINT_STATES}):
         ns = to_ns(msg.header.stamp)
-        if topic == "/odom":
+        if topic == interface.ODOM:
             p, q = msg.pose.pose.position, msg.pose.pose.orientation
             odom[ns] = ((p.x, p.y, p.z), (q.x, q.y, q.z, q.w))
         else:
@@ -30,8 +31,8 @@ def add_tf(bag) -> int:
     """Write /tf into a finalised bag (in log-time order with the rest); returns how many messages
     (0 if the bag has /tf already: where tf2_msgs is installed, the simulator publishes it live)."""
     from quadruped_recorder.bag import info
-    if "/tf" in info(bag)["topics"]:
+    if interface.TF in info(bag)["topics"]:
         return 0
     msgs = [(ns, encode(m)) for ns, m in tf_messages(bag)]
-    add_messages(bag, "/tf", TF_TYPE, msgs)
+    add_messages(bag, interface.TF, TF_TYPE, msgs)
     return len(msgs)

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from quadruped_description import interface
 from quadruped_description import model
 from quadruped_description.model import LEGS
 from quadruped_description.orientation import rotate
@@ -27,17 +28,17 @@ def _read(bag, start: float, end: float):
     from quadruped_recorder.bag import decoded
     from quadruped_runtime.stamps import to_ns
 
-    topics = {"/odom", "/joint_states"} | {f"/{leg}/phase_state" for leg in model.LEGS}
+    topics = {interface.ODOM, interface.JOINT_STATES} | {interface.phase_state_topic(leg) for leg in model.LEGS}
     poses, joints, stance = {}, {}, {}
     lo, hi = round((start - 1.0) * 1e9), round(end * 1e9)
     for topic, _, msg in decoded(bag, topics):
         ns = to_ns(msg.header.stamp)
         if not lo <= ns <= hi:
             continue
-        if topic == "/odom":
+        if topic == interface.ODOM:
             p, q = msg.pose.pose.position, msg.pose.pose.orientation
             poses[ns] = ((p.x, p.y, p.z), (q.x, q.y, q.z, q.w))
-        elif topic == "/joint_states":
+        elif topic == interface.JOINT_STATES:
             joints[ns] = list(msg.position)
         else:
             leg = topic.split("/")[1]

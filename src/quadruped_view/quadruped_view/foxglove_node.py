@@ -28,15 +28,15 @@ from quadruped_runtime.ros_parameters import declare
 
 from .tf import TF_TYPE, encode, tf_message
 
-FORWARDED = {"/robot_description": "std_msgs/msg/String", "/odom": "nav_msgs/msg/Odometry",
-             "/joint_states": "sensor_msgs/msg/JointState", "/trunk_rpy": "geometry_msgs/msg/Vector3Stamped",
-             "/imu": "sensor_msgs/msg/Imu",
+FORWARDED = {interface.ROBOT_DESCRIPTION: "std_msgs/msg/String", interface.ODOM: "nav_msgs/msg/Odometry",
+             interface.JOINT_STATES: "sensor_msgs/msg/JointState", interface.TRUNK_RPY: "geometry_msgs/msg/Vector3Stamped",
+             interface.IMU: "sensor_msgs/msg/Imu",
              **{interface.phase_state_topic(leg): "sensor_msgs/msg/JointState" for leg in LEGS},
              **{interface.leg_state_topic(leg): "sensor_msgs/msg/JointState" for leg in LEGS}}
 
 PARAMETERS = (
     Param("host", "127.0.0.1", "address the WebSocket server binds (loopback by default)", read_only=True),
-    Param("port", 8765.0, "TCP port of the WebSocket server; 0 = any free port", 0.0, 65535.0, read_only=True),
+    Param("port", 8765, "TCP port of the WebSocket server; 0 = any free port", 0, 65535, read_only=True),
     Param("batch_period", 0.02, "wall seconds messages collect between wake-ups (off the lock-step path)",
           0.0, 1.0, read_only=True),
 )
@@ -52,16 +52,16 @@ class FoxgloveView(Node):
         self.batch_period = v["batch_period"]            # read by node_main.run (the executor)
         self._urdf = None
         self._odom = collections.OrderedDict()
-        self.channels = {t: self._channel(t, ty) for t, ty in {**FORWARDED, "/tf": TF_TYPE}.items()}
+        self.channels = {t: self._channel(t, ty) for t, ty in {**FORWARDED, interface.TF: TF_TYPE}.items()}
         self.server = foxglove.start_server(name="quadruped", host=v["host"], port=int(v["port"]),
                                             server_listener=self)
         self.port = self.server.port
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         from std_msgs.msg import String
-        self.create_subscription(String, "/robot_description", self._on_description, latched, raw=True)
+        self.create_subscription(String, interface.ROBOT_DESCRIPTION, self._on_description, latched, raw=True)
         for topic, type_name in FORWARDED.items():
-            if topic == "/robot_description":
+            if topic == interface.ROBOT_DESCRIPTION:
                 continue
             self.create_subscription(_message_class(type_name), topic,
                                      lambda data, t=topic: self._forward(t, data), qos.STATE, raw=True,
@@ -77,27 +77,27 @@ class FoxgloveView(Node):
     def _forward(self, topic: str, data: bytes):
         t = stamp_of(data)
         self.channels[topic].log(data, log_time=t if t is not None else self.get_clock().now().nanoseconds)
-        if topic == "/odom":
+        if topic == interface.ODOM:
             from nav_msgs.msg import Odometry
             m = deserialize_message(data, Odometry)
             p, q = m.pose.pose.position, m.pose.pose.orientation
             self._odom[t] = ((p.x, p.y, p.z), (q.x, q.y, q.z, q.w))
             while len(self._odom) > 64:          # the poses of the last periods, for the next /joint_states
                 self._odom.popitem(last=False)
-        elif topic == "/joint_states" and t in self._odom:
+        elif topic == interface.JOINT_STATES and t in self._odom:
             from sensor_msgs.msg import JointState
             angles = list(deserialize_message(data, JointState).position)
-            self.channels["/tf"].log(encode(tf_message(t, *self._odom[t], angles)), log_time=t)
+            self.channels[interface.TF].log(encode(tf_message(t, *self._odom[t], angles)), log_time=t)
 
     def _on_description(self, data: bytes):
         self._urdf = data
-        self.channels["/robot_description"].log(data, log_time=self.get_clock().now().nanoseconds)
+        self.channels[interface.ROBOT_DESCRIPTION].log(data, log_time=self.get_clock().now().nanoseconds)
 
     # ------------------------------------------------------------ Foxglove listener
     def on_subscribe(self, client, channel):
         """A client that subscribes to the (latched) robot description gets it at once."""
-        if channel.topic == "/robot_description" and self._urdf is not None:
-            self.channels["/robot_description"].log(self._urdf, log_time=self.get_clock().now().nanoseconds)
+        if channel.topic == interface.ROBOT_DESCRIPTION and self._urdf is not None:
+            self.channels[interface.ROBOT_DESCRIPTION].log(self._urdf, log_time=self.get_clock().now().nanoseconds)
 
     def destroy_node(self):
         self.server.stop()

@@ -12,7 +12,8 @@ import math
 
 from quadruped_description.kinematics import forward, inverse
 
-from leg_controller.controller import Output, _reachable
+from quadruped_description.interface import Output
+from quadruped_description.kinematics import reachable
 from leg_controller.oscillator import remap_phase
 
 from . import phase
@@ -79,7 +80,7 @@ class TegotaeController:
             r = (r[0] + left / total * ox, r[1] + left / total * oy)
             v = (v[0] - ox / total, v[1] - oy / total)
             self._blend = ((ox, oy), left - dt, total) if left - dt > 0 else None
-        q, qd = inverse(_reachable(r), v)
+        q, qd = inverse(reachable(r), v)
         kp, kd = self._gains[stance]
         return Output(q, qd, kp, kd, stance, self.phi, rate, 0.0, td, lo, self.f_n_lo, f_n,
                       0.0, p["omega"], math.pi)

@@ -5,7 +5,8 @@ the thesis's, not their robot) were chosen once and kept fixed; docs/tegotae.md 
 """
 from __future__ import annotations
 
-from leg_controller.params import GAIN_PARAMETERS, NODE_PARAMETERS
+from leg_controller.params import GAIN_PARAMETERS
+from quadruped_runtime.controllers import NODE_PARAMETERS
 from quadruped_runtime.parameters import Param, validate_values
 
 # the leg-controller node's own parameters (leg, autostart, wait_for_modulation: an omega_mod adds to d phi/dt,

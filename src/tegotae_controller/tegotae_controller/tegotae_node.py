@@ -1,6 +1,6 @@
 """`ros2 run tegotae_controller tegotae_controller --ros-args -p leg:=FL`: one leg's Tegotae controller.
 
-The thesis leg controller's node (leg_controller.leg_controller_node: lifecycle, lock-step answers, the
+The shared leg-controller node (quadruped_runtime.leg_node.LegNode: lifecycle, lock-step answers, the
 same topics and labels: /<LEG>/leg_state in, /<LEG>/joint_command and /<LEG>/phase_state out) around the
 Tegotae core, so the simulator, the recorder, the gait metrics, the bring-up and `quadruped swap` take it
 unchanged. Its node is ``tegotae_controller_<LEG>``; its parameters: docs/interfaces.md, config/tegotae.yaml.
@@ -8,23 +8,23 @@ unchanged. Its node is ``tegotae_controller_<LEG>``; its parameters: docs/interf
 """
 from __future__ import annotations
 
-from leg_controller import leg_controller_node as base
+from quadruped_runtime import leg_node
 
 from .controller import TegotaeController
 from .params import PARAMETERS, validate
 
 
-class TegotaeControllerNode(base.LegControllerNode):
+class TegotaeControllerNode(leg_node.LegNode):
     CORE, PARAMETERS, VALIDATE, NAME = TegotaeController, PARAMETERS, staticmethod(validate), "tegotae_controller"
     SHOWN = ("omega", "sigma")
 
 
 def main(args=None):
-    base.main(args, TegotaeControllerNode)
+    leg_node.main(TegotaeControllerNode, args)
 
 
 def main_container(args=None):
-    base.main_container(args, TegotaeControllerNode)
+    leg_node.main_container(TegotaeControllerNode, args)
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ EXPERIMENTS = {"fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10, "fig4_10_
                "tegotae_gaits": tegotae_gaits, "tegotae_push": tegotae_push}
 
 
-def run(name: str, out: Path, quick: bool = False, workers: int | None = None):
+def run_experiment(name: str, out: Path, quick: bool = False, workers: int | None = None):
     if name not in EXPERIMENTS:
         raise ValueError(f"unknown experiment {name!r}: choose from {', '.join(EXPERIMENTS)}")
     return EXPERIMENTS[name](Path(out), quick, workers or os.cpu_count() or 1)

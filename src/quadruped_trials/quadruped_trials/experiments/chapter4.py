@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-from leg_controller.gait_metrics import WALK_BAND
+from quadruped_analysis.gait_metrics import WALK_BAND
 
 from .common import _fmt, _trials, _write
 

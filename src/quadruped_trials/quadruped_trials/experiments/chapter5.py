@@ -6,11 +6,14 @@ from pathlib import Path
 
 import numpy as np
 
-from leg_controller.gait_metrics import WALK_BAND
+from quadruped_analysis.gait_metrics import WALK_BAND
 from quadruped_description.model import LEGS
 
-from ..configuration import legs_for
-from ..trial import JUDGE, PUSH_AFTER, SETTLE, run_trial
+from quadruped_analysis.spec import build, legs_for
+from quadruped_analysis.survival import JUDGE, SETTLE
+from perturbation.push import LateralPush
+
+from ..trial import trial_row
 from .common import _bar_plot, _push_panels, _slug, _trials, _write, largest_below_first_failure
 
 # ------------------------------------------------------------------ Fig 5.4
@@ -26,13 +29,13 @@ def push_controllers(phi_tr: dict) -> dict:
 
 
 def fig5_4(out: Path, quick: bool, workers: int):
-    phi_tr = run_trial({"legs": legs_for(), "duration": 12.0, "phase_at_liftoff": True})["phi_tr"]
+    phi_tr = trial_row(build("ref", duration=12.0), with_phase_at_liftoff=True)["phi_tr"]
     res = 4.0 if quick else 2.0
     forces = [float(f) for f in np.arange(res, 40.0 + 1e-9, res)]
     table = {}
     for cname, (extra, coord) in push_controllers(phi_tr).items():
         trials = _trials(out, f"fig5_4_{_slug(cname)}", [("push.leg", list(LEGS)), ("push.force", forces)] + extra,
-                         PUSH_AFTER + 1.0 + SETTLE + JUDGE, workers, coordination=coord)
+                         LateralPush.after + 1.0 + SETTLE + JUDGE, workers, coordination=coord)
         for leg in LEGS:
             table[(cname, leg)] = largest_below_first_failure(
                 [(r["push.force"], bool(r["walk"])) for r in trials if r["push.leg"] == leg])
@@ -194,7 +197,7 @@ def push_survival(out: Path, quick: bool, workers: int):
     """Fig 5.4 as survival curves: for each force, pushes at the 1st to 5th swing onset of the timing leg
     after 5 s (each starts from another state of the cycle), and the fraction that survived (Sec 5.2.3:
     no fall, the walk persists); runs on quadruped sweep (cached in OUT/.cache)."""
-    phi_tr = run_trial({"legs": legs_for(), "duration": 20.0, "phase_at_liftoff": True})["phi_tr"]   # as fig5_4
+    phi_tr = trial_row(build("ref", duration=20.0), with_phase_at_liftoff=True)["phi_tr"]   # as fig5_4
     rows, curves = [], {}
     for name, (extra, coord) in push_controllers(phi_tr).items():
         forces, table = push_trials(out, _slug(name), quick, workers, extra, coord)

@@ -5,7 +5,9 @@ from pathlib import Path
 
 from quadruped_description.model import LEGS
 
-from ..configuration import legs_for
+from quadruped_analysis.spec import build, legs_for
+from quadruped_runtime.lockstep import DEFAULT_STEP_LIMIT
+
 from .common import _bar_plot, _fmt, _trials, _write
 
 # ------------------------------------------------------------------ ablation of the model's open choices
@@ -54,10 +56,10 @@ def ablation(out: Path, quick: bool, workers: int):
 
 # ------------------------------------------------------------------ frozen controllers (not in the thesis)
 FREEZE_VARIANTS = {   # name: (what the simulator gives the lost leg, the controller's step limit)
-    "hold, no step limit (first round)": ("hold", None),
-    "hold, step limit": ("hold", -1),
+    "hold, no step limit": ("hold", None),
+    "hold, step limit": ("hold", DEFAULT_STEP_LIMIT),
     "App. D posture, no step limit": ("stand", None),
-    "App. D posture, step limit (now)": ("stand", -1),
+    "App. D posture, step limit (the default)": ("stand", DEFAULT_STEP_LIMIT),
 }
 
 
@@ -65,8 +67,8 @@ def freeze_trial(job) -> bool:
     """One leg's controller frozen for a while in the REF walk (8 s): did the robot fall?"""
     from .. import inprocess
     leg, start, duration, lost_leg, max_step = job
-    series = inprocess.run(legs_for(), duration=8.0, freeze=(leg, start, duration), lost_leg=lost_leg,
-                           max_step_ns=max_step)
+    series = inprocess.simulate(build("ref", duration=8.0), freeze=(leg, start, duration), lost_leg=lost_leg,
+                                max_step_ns=max_step)
     return bool(series.summary()["fell"] or series.t[-1] < 8.0 - 1e-6)
 
 
@@ -93,8 +95,8 @@ def freeze(out: Path, quick: bool, workers: int):
           f"One leg's controller answers nothing for 0.5 s or 1 s of sim time from one of {len(onsets)} onsets "
           f"({onsets[0]:g} s on, 49 ms apart, i.e. spread over a cycle) on each of the 4 legs: {per} freezes per "
           "duration. The simulator gives the lost leg its last command ('hold') or the App. D posture with Table 4.3's "
-          "stance gains; when the controller answers again it steps either the whole gap at once (no step limit, the "
-          "first round) or at most 5 control periods (lockstep.MAX_STEP_PERIODS).\n",
+          "stance gains; when the controller answers again it steps either the whole gap at once (no step limit) "
+          "or at most 5 control periods (lockstep.MAX_STEP_PERIODS).\n",
           "| simulator / controller | falls, 0.5 s | falls, 1 s | all |", "|---|---|---|---|"]
     md += [f"| {r[0]} | {r[1]} / {per} | {r[2]} / {per} | {r[3]} / {2 * per} |" for r in rows]
     _write(out, "freeze", ["variant", "falls_0.5s", "falls_1s", "falls"], rows, "\n".join(md) + "\n")

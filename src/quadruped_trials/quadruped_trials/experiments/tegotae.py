@@ -6,8 +6,8 @@ from pathlib import Path
 
 from quadruped_description.model import LEGS
 
-from ..configuration import legs_for
-from ..trial import run_trial
+from quadruped_analysis.spec import build, legs_for
+from ..trial import trial_row
 from .chapter4 import curve, fig4_10_adjusted_sets, fig4_15_sets
 from .chapter5 import PUSH_TRIAL, push_trials, survival
 from .common import _mean_of, _push_panels, _trials, _write, largest_below_first_failure
@@ -28,7 +28,6 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
     import matplotlib.pyplot as plt
 
     from .. import figures, inprocess
-    from ..configuration import legs_for as legs
 
     omegas = [8.0, 12.5, 15.7, 20.0, 30.0] if quick else [6.0, 8.0, 10.0, 12.5, 15.7, 20.0, 25.0, 30.0, 35.0, 40.0, 50.0,
                                                            60.0]
@@ -117,7 +116,7 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
         if g in ("fell", "no stepping"):
             continue
         o, sg = points[len(points) // 2]
-        series = inprocess.run(legs(sets={"omega": o, "sigma": sg}, controllers=["tegotae"]), duration=20.0)
+        series = inprocess.simulate(build("ref", {"omega": o, "sigma": sg}, ["tegotae"], duration=20.0))
         summ = {**series.summary(t_start=judge), "label": f"Tegotae, omega {o:g} rad/s, sigma {sg:g} rad/(N s)"}
         figures.gait_diagram(series, summ, out / f"tegotae_gait_{g}.png")
     return rows
@@ -129,7 +128,7 @@ def tegotae_push(out: Path, quick: bool, workers: int):
     after the push is the one each controller walks without it (walk for the thesis's, the Tegotae's own class)."""
 
     controllers = {"thesis (load exit)": ("load_exit", []), "tegotae": ("tegotae", ["tegotae"])}
-    unpushed = {name: run_trial({"legs": legs_for(controllers=c), "duration": PUSH_TRIAL, "judge_from": 7.0})["gait"]
+    unpushed = {name: trial_row(build("ref", controllers=c, duration=PUSH_TRIAL), judge_from=7.0)["gait"]
                 for name, (_, c) in controllers.items()}
     rows, curves = [], {}
     for name, (slug, c) in controllers.items():     # the thesis's trials are push_survival's load-exit ones

@@ -5,7 +5,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from leg_controller import gait_metrics
+from . import gait_metrics
+from quadruped_description import interface
 from quadruped_description.interface import leg_state_topic, phase_state_topic, unpack_leg_effort
 from quadruped_description.model import CONTROL_PERIOD, GRAVITY, LEGS, TOTAL_MASS
 from quadruped_description.frames import world_velocity
@@ -29,7 +30,7 @@ class Series:
     def arrays(self) -> dict:
         return {k: np.asarray(v) for k, v in self.__dict__.items()}
 
-    def summary(self, t_start: float = 3.0) -> dict:
+    def summary(self, t_start: float = gait_metrics.STEADY_FROM) -> dict:
         """Gait metrics from t_start."""
         a = self.arrays()
         if len(a["t"]) == 0:
@@ -81,7 +82,7 @@ class SeriesBuilder:
     Duplicates (a re-published state) replace.
     """
     LEGS = LEGS
-    TOPICS = tuple(phase_state_topic(leg) for leg in LEGS) + ("/odom",)
+    TOPICS = tuple(phase_state_topic(leg) for leg in LEGS) + (interface.ODOM,)
     POWER_TOPICS = tuple(leg_state_topic(leg) for leg in LEGS)   # optional: the joints' power, for a bag
 
     def __init__(self):
@@ -90,7 +91,7 @@ class SeriesBuilder:
     def add(self, topic: str, msg):
         ns = to_ns(msg.header.stamp)
         row = self.rows.setdefault(ns, {})
-        if topic == "/odom":
+        if topic == interface.ODOM:
             p, q = msg.pose.pose.position, msg.pose.pose.orientation
             lin = msg.twist.twist.linear                  # in base_link (REP-105): the forward speed in odom
             quat = (q.x, q.y, q.z, q.w)
@@ -147,7 +148,7 @@ def timing_from_bag(bag) -> dict:
     from quadruped_recorder.bag import decoded
 
     last = None
-    for _, _, msg in decoded(bag, {"/diagnostics"}):
+    for _, _, msg in decoded(bag, {interface.DIAGNOSTICS}):
         for st in msg.status:
             if st.name == TIMING_STATUS:
                 last = st

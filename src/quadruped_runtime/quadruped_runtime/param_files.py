@@ -1,16 +1,14 @@
-"""Read leg-controller parameters from ROS 2 parameter files, as the nodes would get them.
+"""Read a leg controller's parameters from ROS 2 parameter files, as its nodes would get them (no rclpy).
 
-For the in-process runner and the trial tool: for each leg, the "/**" section then the
-``leg_controller_<LEG>`` section of each file in order, later values winning, validated
-against the parameter table (errors name the file and the key).
+For a trial's specification: for each leg, the "/**" section then the ``<PREFIX>_<LEG>`` section of each
+file in order, later values winning, validated against the controller's parameter table (errors name the
+file and the key).
 """
 from __future__ import annotations
 
 import yaml
 
 from quadruped_description.model import LEGS
-
-from .params import validate
 
 
 def _sections(path: str) -> dict:
@@ -31,13 +29,13 @@ def _sections(path: str) -> dict:
     return out
 
 
-def load(paths, overrides: dict | None = None, validate=validate, prefix: str = "leg_controller",
-         others=(), skip=frozenset(), legs=LEGS) -> dict:
+def load(paths, validate, prefix: str, overrides: dict | None = None, others=(), skip=frozenset(),
+         legs=LEGS) -> dict:
     """{leg: validated parameter dict}; ``overrides`` maps 'KEY' (all legs) or 'LEG.KEY' to a value.
 
-    Another controller with the same node interface (tegotae_controller) loads its files with its own
-    ``validate`` and node-name ``prefix``; sections of the ``others`` prefixes are left to them, and ``skip``
-    names '/**' keys that belong to another controller's table (as a ROS node ignores what it does not declare).
+    ``validate`` is the controller's table's, ``prefix`` its node names' (quadruped_runtime.controllers);
+    sections of the ``others`` prefixes are left to them, and ``skip`` names '/**' keys that belong to another
+    controller's table (as a ROS node ignores what it does not declare).
     """
     raw = {leg: {"leg": leg} for leg in legs}
     known = {"**"} | {f"{p}_{leg}" for p in (prefix, *others) for leg in LEGS}

@@ -1,7 +1,8 @@
 """The smallest harness to test a controller against the thesis's robot (needs rclpy).
 
 The project's simulator, in lock-step, in the test's isolated context: a test adds its controller
-node(s), steps N control periods (deterministically: each step waits for every controller's
+node(s), or a trial specification's (quadruped_analysis.spec; what the harness cannot honour, such as a push,
+is refused by name), steps N control periods (deterministically: each step waits for every controller's
 answer), and reads what the robot did.
 """
 from __future__ import annotations
@@ -15,16 +16,20 @@ from quadruped_runtime import qos
 
 
 class LockstepSim:
-    def __init__(self, graph, legs=None, **params):
+    def __init__(self, graph, legs=None, spec=None, **params):
+        """The simulator waiting for the controllers of ``legs`` (default all four), with ``spec.sim`` (a
+        TrialSpec) and then ``params`` as its parameters."""
         from rclpy.parameter import Parameter
 
+        from quadruped_analysis.series import SeriesBuilder
         from quadruped_sim.simulator_node import Simulator
-        from quadruped_trials.series import SeriesBuilder
 
-        self.graph = graph
-        legs = list(legs or LEGS)
+        if spec is not None:
+            spec.refuse_for("harness")
+        self.graph, self.spec = graph, spec
+        self.legs = legs = list(legs or LEGS)
         overrides = [Parameter("wait_for_legs", value=legs), Parameter("realtime_factor", value=0.0)]
-        overrides += [Parameter(k, value=v) for k, v in params.items()]
+        overrides += [Parameter(k, value=v) for k, v in {**(spec.sim if spec else {}), **params}.items()]
         self.sim = graph.add(Simulator, parameter_overrides=overrides)
         self.phase: dict[str, dict] = {}        # the last phase state of each leg
         self._series = SeriesBuilder()
@@ -33,7 +38,7 @@ class LockstepSim:
             probe.create_subscription(JointState, interface.phase_state_topic(leg),
                                       lambda m, leg=leg: self._on_phase(leg, m), qos.COMMAND)
         self.trunk = []                           # (t, height, roll, pitch) of every /odom
-        probe.create_subscription(Odometry, "/odom", self._on_odom, qos.STATE)
+        probe.create_subscription(Odometry, interface.ODOM, self._on_odom, qos.STATE)
 
     def _on_odom(self, msg):
         from quadruped_description.orientation import roll_pitch_yaw
@@ -41,7 +46,7 @@ class LockstepSim:
         roll, pitch, _ = roll_pitch_yaw((q.x, q.y, q.z, q.w))
         self.trunk.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, msg.pose.pose.position.z,
                            roll, pitch))
-        self._series.add("/odom", msg)
+        self._series.add(interface.ODOM, msg)
 
     def _on_phase(self, leg, msg):
         self.phase[leg] = dict(zip(msg.name, msg.position))
@@ -50,6 +55,17 @@ class LockstepSim:
     def add(self, factory, *args, **kwargs):
         """Add a controller node (``factory(*args, context=..., **kwargs)``) to the graph."""
         return self.graph.add(factory, *args, **kwargs)
+
+    def add_controllers(self) -> list:
+        """The specification's controller node on each of the legs (the REF walk's without a spec)."""
+        from rclpy.parameter import Parameter
+
+        from quadruped_analysis.spec import build
+        from quadruped_runtime.controllers import import_object
+
+        spec = self.spec or build("ref")
+        return [self.add(import_object(spec.controller(leg).node), leg=leg, parameter_overrides=[
+            Parameter(k, value=v) for k, v in spec.leg_overrides(leg).items()]) for leg in self.legs]
 
     @property
     def time(self) -> float:
@@ -80,13 +96,13 @@ class LockstepSim:
 
     def fell(self) -> bool:
         """Whether the trunk fell at any /odom so far (gait_metrics.fallen: too low or too tilted)."""
-        from leg_controller.gait_metrics import fell
+        from quadruped_analysis.gait_metrics import fell
         if not self.trunk:
             return False
         _, z, roll, pitch = zip(*self.trunk)
         return fell(z, roll, pitch)[0]
 
     def series(self):
-        """What the robot did so far, as the analysis reads a bag (quadruped_trials.series.Series); needs
+        """What the robot did so far, as the analysis reads a bag (quadruped_analysis.series.Series); needs
         every leg's /<LEG>/phase_state (the project's controllers publish them)."""
         return self._series.series()

@@ -12,6 +12,8 @@ import numpy as np
 
 from quadruped_description.model import LEGS
 
+STEADY_FROM = 3.0    # s: the steady state's start (App. D's transient is over by ~1.6 s)
+
 # Sec 4.5.1: the interval of gamma regarded as a walk (a pace has gamma = 0, a trot 0.5)
 WALK_BAND = (0.125, 0.375)
 
@@ -155,7 +157,7 @@ def fell(z, roll, pitch):
     return (True, int(idx[0])) if len(idx) else (False, -1)
 
 
-def summarize(t, stance, roll, x, z, pitch=None, t_start=3.0, ground_z=None):
+def summarize(t, stance, roll, x, z, pitch=None, t_start=STEADY_FROM, ground_z=None):
     """The gait summary used everywhere (trials, reports, experiments). NaN where undefined."""
     t = np.asarray(t)
     stance = np.asarray(stance, dtype=bool)

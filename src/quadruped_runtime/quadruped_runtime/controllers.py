@@ -1,0 +1,125 @@
+"""The leg controllers a trial can run, found by name through the entry-point group ``quadruped.controllers``
+(no rclpy).
+
+As pytest finds its plugins (``pytest11``) and ros2_control its controllers (pluginlib), a package makes a
+controller known by declaring, in its setup.py / pyproject.toml::
+
+    entry_points={"quadruped.controllers": ["NAME = my_package.plugin:CONTROLLER"]}
+
+where ``CONTROLLER`` is a :class:`Controller`. Nothing else lists controllers: ``quadruped trial
+--controller NAME``, ``quadruped sweep``, the in-process runner, docs/interfaces.md's tables (docgen) and the
+sweep cache's code version all read this group. A controller is
+
+* a pure **core**: ``Core(params)`` with ``step(dt, theta, f_n, omega_mod, chi_mod) -> interface.Output``,
+  ``update(changes)``, ``params`` and ``take_over(stance, phi, q, qd, f_n_lo, phi_aep)``;
+* a **parameter table**: a module with ``PARAMETERS`` (starting with :data:`NODE_PARAMETERS`) and
+  ``validate(values, source)``;
+* a **node**: a subclass of ``quadruped_runtime.leg_node.LegNode`` naming the two above (lifecycle,
+  lock-step answers, the per-leg topics of docs/interfaces.md);
+* optionally a ROS package with ``ros2 run`` executables (one node; several in one process) and
+  parameter files under its share/config. Without them it runs in the composed layout (every node in the
+  trial's own process) and in the in-process runner.
+"""
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass, field
+from importlib.metadata import entry_points
+
+from quadruped_description.model import LEGS
+
+from .parameters import Param
+
+GROUP = "quadruped.controllers"
+DEFAULT = "thesis"            # the thesis's controller (leg_controller): every leg unless told otherwise
+
+# What every leg-controller node declares (quadruped_runtime.leg_node: lifecycle, lock-step with a
+# modulating node); each controller's table starts with these.
+NODE_PARAMETERS = (
+    Param("leg", "HL", "which leg this controller drives (fixed for the node's life)", choices=LEGS,
+          read_only=True),
+    Param("autostart", True, "activate at start-up (lifecycle); false: configure only and wait, inactive "
+          "but following the leg's state, for a swap (quadruped swap) to bring it in", read_only=True),
+    Param("wait_for_modulation", False, "lock-step with the ascending coordination node (forelegs): from the "
+          "second period on, answer a state only once the modulation computed from the previous period has "
+          "arrived, as the in-process runner does; without it for 0.5 s, go on with zero modulation",
+          read_only=True),
+)
+
+
+@dataclass(frozen=True)
+class Controller:
+    """A leg controller a trial can run on a leg (see the module's docstring)."""
+    name: str
+    core: str                      # module:class of the pure core
+    params: str                    # module holding PARAMETERS and validate
+    node: str                      # module:class of its node (a LegNode)
+    package: str | None = None     # ROS package of its executables and parameter files (None: composed only)
+    executable: str | None = None  # one node: ros2 run PACKAGE EXECUTABLE --ros-args -p leg:=LEG
+    container: str | None = None   # several in one process (--layout roles)
+    files: tuple = ()              # its parameter files (share/PACKAGE/config), applied in order
+    patterns: dict = field(default_factory=dict)   # walking pattern -> files instead (the thesis's: --pattern)
+
+    @property
+    def prefix(self) -> str:
+        """Its nodes' names: PREFIX_LEG."""
+        return self.executable or f"{self.name}_controller"
+
+    def table(self):
+        """Its parameter module (PARAMETERS, validate)."""
+        return import_object(self.params)
+
+    def parameter_names(self) -> set:
+        return {p.name for p in self.table().PARAMETERS}
+
+    def config_files(self, pattern: str | None = None) -> list:
+        """Its parameter files for a walking pattern (only a controller with ``patterns`` has several)."""
+        from .share import config_file
+
+        if self.patterns:
+            if pattern not in self.patterns:
+                raise ValueError(f"--pattern {pattern!r}: expected one of {', '.join(self.patterns)}")
+            names = self.patterns[pattern]
+        else:
+            names = self.files
+        return [str(config_file(self.package, f)) for f in names]
+
+
+def registry() -> dict:
+    """{name: Controller} of every installed controller (the entry-point group, read each call: a package
+    installed meanwhile is found). A malformed entry is an error naming it."""
+    out = {}
+    for ep in sorted(entry_points(group=GROUP), key=lambda e: (e.name != DEFAULT, e.name)):   # the default first
+        c = ep.load()
+        if not isinstance(c, Controller) or c.name != ep.name:
+            raise RuntimeError(f"entry point {GROUP} {ep.name} = {ep.value}: expected a "
+                               f"quadruped_runtime.controllers.Controller named {ep.name!r}, got {c!r}")
+        out.setdefault(ep.name, c)      # the same distribution seen twice on sys.path: the first wins
+    if DEFAULT not in out:
+        raise RuntimeError(f"no {DEFAULT!r} controller in the entry-point group {GROUP}: is leg_controller "
+                           "installed (colcon build, source env.sh)?")
+    return out
+
+
+def get(name: str) -> Controller:
+    known = registry()
+    if name not in known:
+        raise ValueError(f"unknown controller {name!r}: expected one of {', '.join(known)}")
+    return known[name]
+
+
+def of(params: dict) -> Controller:
+    """The controller a leg's parameter dict is for (the thesis's carry no 'controller' key)."""
+    return get(params.get("controller", DEFAULT))
+
+
+def make_core(params: dict):
+    """The pure controller core for one leg's parameters (the in-process runner's, the node's)."""
+    return import_object(of(params).core)({k: v for k, v in params.items() if k != "controller"})
+
+
+def import_object(path: str):
+    """``module:attribute`` (or a module) by its dotted path."""
+    module, _, name = path.partition(":")
+    m = importlib.import_module(module)
+    return getattr(m, name) if name else m
