@@ -4,11 +4,16 @@ import math
 import pytest
 
 from leg_controller import transitions
-from leg_controller.config import load
 from leg_controller.controller import LegController
 from leg_controller.gains import stance_gains
 from leg_controller.oscillator import Oscillator, nominal_omega, phi_aep
 from leg_controller.params import DEFAULTS, validate
+from quadruped_runtime.param_files import load as load_files
+
+
+def load(paths):
+    """The thesis controller's parameter files, as its nodes read them."""
+    return load_files(paths, validate, "leg_controller")
 
 THETA0 = (0.589, 1.5675, 1.5675)   # App. D pose
 

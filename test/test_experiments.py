@@ -1,4 +1,4 @@
-"""The thesis experiments run on quadruped sweep: the same trial as run_trial, the model's open choices, and the
+"""The thesis experiments run on quadruped sweep: the same trial as trial_row, the model's open choices, and the
 "largest value below the first failure" rule."""
 import numpy as np
 import pytest
@@ -6,7 +6,7 @@ import pytest
 from quadruped_description import model
 from quadruped_trials import sweep, trial
 from quadruped_trials.experiments import chapter4, common
-from quadruped_trials.configuration import legs_for
+from quadruped_analysis.spec import build
 
 
 def test_largest_below_first_failure():
@@ -16,11 +16,11 @@ def test_largest_below_first_failure():
     assert f([(2, True), (4, True)]) == 4
 
 
-def test_a_chapter4_curve_is_the_sweep_of_run_trial(tmp_path):
+def test_a_chapter4_curve_is_the_sweep_of_trial_row(tmp_path):
     rows = chapter4._sweep("curve", [0.9, 1.2], lambda v: {"c": v, "FL.dy_aep": 0.012}, "c", tmp_path, 2, "note",
                               duration=6.0)
     for v, row in zip((0.9, 1.2), rows):
-        direct = trial.run_trial({"legs": legs_for(sets={"c": v, "FL.dy_aep": 0.012}), "duration": 6.0})
+        direct = trial.trial_row(build("ref", {"c": v, "FL.dy_aep": 0.012}, duration=6.0))
         assert row[2] is not None and row[2:4] == [direct["T_tot_s"], direct["gamma"]] and row[4] == direct["beta"]["HL"]
     assert (tmp_path / "curve.csv").exists() and len(list((tmp_path / ".cache" / "curve.cache").glob("*.json"))) == 2
 
@@ -31,16 +31,16 @@ def test_model_choices_reach_the_urdf_and_the_sweep():
     assert 'xyz="0.1 0.06 0"' in moved and 'sphere radius="0.02"' in moved and 'xyz="0.1 0.06 0"' not in model.urdf()
     with pytest.raises(ValueError, match="hip_x"):
         model.urdf(hip=0.1)
-    cfg = sweep.trial_config({"model.trunk_inertia_scale": 2, "sim.friction": 0.9}, duration=1.0)
-    assert cfg["world"] == {"friction": 0.9, "model": {"trunk_inertia_scale": 2.0}}
-    with pytest.raises(ValueError, match="model choices"):
-        sweep.trial_config({"model.mass": 1.0})
+    spec = sweep.trial_spec({"model.trunk_inertia_scale": 2, "sim.friction": 0.9}, duration=1.0)
+    world = spec.world_config()
+    assert world.friction == 0.9 and world.model == {"trunk_inertia_scale": 2.0}
+    with pytest.raises(ValueError, match="model constants"):
+        sweep.trial_spec({"model.mass": 1.0})
 
 
 def test_a_model_choice_changes_the_trajectory():
     from quadruped_trials import inprocess
-    from quadruped_sim.world import WorldConfig
-    ref = inprocess.run(legs_for(), WorldConfig(), 0.5).arrays()
-    heavy = inprocess.run(legs_for(), WorldConfig(model={"sensor_mass": 0.1}), 0.5).arrays()
+    ref = inprocess.simulate(build("ref", duration=0.5)).arrays()
+    heavy = inprocess.simulate(build("ref", {"model.sensor_mass": 0.1}, duration=0.5)).arrays()
     assert not np.array_equal(ref["base"], heavy["base"])
     assert np.isfinite(heavy["base"]).all()

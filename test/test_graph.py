@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 from mcap.reader import make_reader
 
-from leg_controller.config import load
-from quadruped_description import model
+from quadruped_description import interface, model
 from quadruped_trials import inprocess
-from quadruped_trials.bringup import GraphSpec, run_composed, run_graph
+from quadruped_analysis.spec import build, legs_for
+from quadruped_trials.bringup import run_composed, run_graph
 from quadruped_trials.cli import main as cli
 from quadruped_analysis.series import series_from_bag
 from test_sim_node import Commander
@@ -29,10 +29,9 @@ pytestmark = pytest.mark.graph
 def ref_walk(tmp_path_factory):
     """The reference trial through the graph (simulator, 4 leg controllers, recorder; processes)."""
     out = tmp_path_factory.mktemp("ref_walk")
-    legs = load([str(Path(CONFIG) / "ref.yaml")])
-    spec = GraphSpec(leg_params=legs)
-    series, bag, wall = run_graph(spec, out, 20.0)
-    return {"out": out, "series": series, "bag": bag, "wall": wall, "legs": legs}
+    spec = build("ref", duration=20.0, layout="nodes")
+    r = run_graph(spec, out)
+    return {"out": out, "series": r.series, "bag": r.bag, "wall": r.wall, "legs": spec.legs, "spec": spec}
 
 
 def test_simulator_process_driven_in_lockstep_from_this_process(processes, graph):
@@ -190,12 +189,11 @@ def test_two_runs_of_a_trial_record_the_same_messages(composed, tmp_path):
     every publisher has matched the recorder before the walk starts, and in one process the messages
     delivered in-process are the bytes DDS would carry (zeroed CDR padding)."""
     from quadruped_recorder.bag import read_messages
-    legs = load([str(Path(CONFIG) / "ref.yaml")])
+    spec = build("ref", duration=1.0, layout="composed" if composed else "nodes")
     wall_timed = {"/rosout", "/parameter_events", "/diagnostics"}
     runs = []
     for k in range(2):
-        spec = GraphSpec(leg_params=legs)
-        bag = (run_composed(spec, tmp_path / str(k), 1.0) if composed else run_graph(spec, tmp_path / str(k), 1.0))[1]
+        bag = (run_composed(spec, tmp_path / str(k)) if composed else run_graph(spec, tmp_path / str(k))).bag
         runs.append(sorted((topic, t, data) for topic, _, t, data in read_messages(bag) if topic not in wall_timed
                            and not topic.endswith("/transition_event")))
     assert len(runs[0]) > 5000 and runs[0] == runs[1]
@@ -203,7 +201,7 @@ def test_two_runs_of_a_trial_record_the_same_messages(composed, tmp_path):
 
 def test_inprocess_runner_matches_the_lockstep_graph(ref_walk):
     graph = ref_walk["series"].arrays()
-    local = inprocess.run(ref_walk["legs"], duration=20.0).arrays()
+    local = inprocess.simulate(ref_walk["spec"]).arrays()
     common, gi, li = np.intersect1d(graph["t"], local["t"], return_indices=True)
     assert len(common) > 9900
     assert np.array_equal(graph["base"][gi], local["base"][li])       # bit for bit
@@ -214,12 +212,9 @@ def test_inprocess_runner_matches_the_lockstep_graph(ref_walk):
 
 @pytest.mark.parametrize("composed", [False, True], ids=["processes", "composed"])
 def test_graph_with_coordination_matches_the_inprocess_runner(composed, tmp_path):
-    from coordination.ascending import AscendingCoordination
-    legs = load([str(Path(CONFIG) / "ref.yaml")])
-    spec = GraphSpec(leg_params=legs,
-                     coordination=True)
-    series = (run_composed(spec, tmp_path, 2.0) if composed else run_graph(spec, tmp_path, 2.0))[0]
-    local = inprocess.run(legs, duration=2.0, coordination=AscendingCoordination()).arrays()
+    spec = build("ref", duration=2.0, coordination=True, layout="composed" if composed else "nodes")
+    series = (run_composed(spec, tmp_path) if composed else run_graph(spec, tmp_path)).series
+    local = inprocess.simulate(spec).arrays()
     graph = series.arrays()
     common, gi, li = np.intersect1d(graph["t"], local["t"], return_indices=True)
     assert len(common) > 990
@@ -229,9 +224,7 @@ def test_graph_with_coordination_matches_the_inprocess_runner(composed, tmp_path
 
 
 def test_second_run_reproduces_the_trajectory(ref_walk, tmp_path):
-    legs = ref_walk["legs"]
-    spec = GraphSpec(leg_params=legs)
-    series, _, _ = run_graph(spec, tmp_path, 4.0)
+    series = run_graph(build("ref", duration=4.0, layout="nodes"), tmp_path).series
     a, b = series.arrays(), ref_walk["series"].arrays()
     common, ai, bi = np.intersect1d(a["t"], b["t"], return_indices=True)
     assert len(common) > 1900 and np.array_equal(a["base"][ai], b["base"][bi])
@@ -334,9 +327,10 @@ def test_killed_leg_controller_is_detected_held_and_replaced(processes, graph):
                      "FL back in lock-step")
 
 
-def run_swaps(spec, plan, tmp_path, duration, hold=False):
+def run_swaps(spec, extra, plan, tmp_path, hold=False):
     """A lock-step trial that swaps controllers (quadruped swap's Switcher) at the sim times of ``plan``
-    [(t, [(old, new), ...]), ...]; every swap must succeed. Returns (swaps done, series, bag). Without ``hold``
+    [(t, [(old, new), ...]), ...], with the ``extra`` processes; every swap must succeed. Returns (swaps done,
+    series, bag). Without ``hold``
     a swap comes when this process sees the time pass (a little later, by how busy the machine is); with it the
     world holds at exactly each time (the simulator's stop_at) while the swap is made, then runs on."""
     from dataclasses import replace
@@ -347,7 +341,8 @@ def run_swaps(spec, plan, tmp_path, duration, hold=False):
     from quadruped_trials.swap import Switcher
     done = []
     if hold:
-        spec = replace(spec, sim_params={**spec.sim_params, "stop_at": plan[0][0]})
+        spec = replace(spec, sim={**spec.sim, "stop_at": plan[0][0]})
+    duration = spec.duration
 
     def hold_at(monitor, t):
         cli = monitor.node.create_client(SetParameters, "/simulator/set_parameters")
@@ -366,9 +361,9 @@ def run_swaps(spec, plan, tmp_path, duration, hold=False):
             if hold:
                 hold_at(monitor, plan[len(done)][0] if len(done) < len(plan) else duration)
 
-    series, bag, _ = run_graph(spec, tmp_path, duration, on_tick=on_tick)
+    r = run_graph(spec, tmp_path, on_tick=on_tick, extra_nodes=extra)
     assert [d[1] for d in done] == [True] * len(plan), done
-    return done, series, bag
+    return done, r.series, r.bag
 
 
 def test_swap_controllers_mid_walk_is_bumpless(tmp_path):
@@ -377,19 +372,18 @@ def test_swap_controllers_mid_walk_is_bumpless(tmp_path):
     from quadruped_analysis import gait_metrics as gm
     from quadruped_trials.bringup import ros_value
 
-    legs = load([str(Path(CONFIG) / "ref.yaml")])
-    params = {k: {a: b for a, b in v.items() if a not in ("leg", "autostart")} for k, v in legs.items()}
+    spec = build("ref", duration=20.0, layout="nodes")
     extra = []
     for leg in model.LEGS:
         args = ["-p", f"leg:={leg}", "-p", "autostart:=false", "-r", f"__node:=leg_controller_{leg}_b"]
-        for k, v in params[leg].items():
-            args += ["-p", f"{k}:={ros_value(v)}"]
+        for k, v in spec.leg_overrides(leg).items():
+            if k != "autostart":
+                args += ["-p", f"{k}:={ros_value(v)}"]
         extra.append((f"leg_controller_{leg}_b", "leg_controller", "leg_controller", args))
-    spec = GraphSpec(leg_params=params, extra_nodes=extra)
     plan = [(5.0, [("leg_controller_FL", "leg_controller_FL_b")]),
             (10.0, [("leg_controller_FL_b", "leg_controller_FL")]
              + [(f"leg_controller_{leg}", f"leg_controller_{leg}_b") for leg in ("HL", "HR", "FR")])]
-    done, series, _ = run_swaps(spec, plan, tmp_path, 20.0)
+    done, series, _ = run_swaps(spec, extra, plan, tmp_path)
     a = series.arrays()
     assert not series.summary()["fell"] and a["t"][-1] >= 19.9
     for lo, hi in ((3.0, done[0][0]), (done[0][0] + 1.0, done[1][0]), (done[1][0] + 1.0, 20.0)):
@@ -467,8 +461,6 @@ def test_swap_to_tegotae_and_back_on_a_live_walk(tmp_path):
     replaces (the fraction of the swing or stance done) and starts from its last command."""
     from quadruped_analysis import gait_metrics as gm
     from quadruped_trials.bringup import ros_value
-    from quadruped_trials.configuration import legs_for
-
     teg = legs_for(controllers=["tegotae"])
     extra = []
     for leg in model.LEGS:
@@ -477,10 +469,10 @@ def test_swap_to_tegotae_and_back_on_a_live_walk(tmp_path):
             if k not in ("leg", "autostart", "controller"):
                 args += ["-p", f"{k}:={ros_value(v)}"]
         extra.append((f"tegotae_controller_{leg}", "tegotae_controller", "tegotae_controller", args))
-    spec = GraphSpec(leg_params=legs_for(), extra_nodes=extra)
+    spec = build("ref", duration=28.0, layout="nodes")
     to = [(f"leg_controller_{leg}", f"tegotae_controller_{leg}") for leg in model.LEGS]
     plan = [(10.0, to), (20.0, [(b, a) for a, b in to])]
-    done, series, bag = run_swaps(spec, plan, tmp_path, 28.0, hold=True)
+    done, series, bag = run_swaps(spec, extra, plan, tmp_path, hold=True)
     assert [round(d[0], 3) for d in done] == [10.0, 20.0]              # exactly at the planned states
     a = series.arrays()
     assert not series.summary()["fell"] and a["t"][-1] >= 27.9
@@ -489,7 +481,7 @@ def test_swap_to_tegotae_and_back_on_a_live_walk(tmp_path):
         g = gm.phase_difference(a["t"][m], a["stance"][m, 0], a["stance"][m, 1])
         assert len(g) >= 3 and gm.is_walk(g.mean()), (lo, hi, g)
     from quadruped_recorder.bag import decoded
-    aep = [dict(zip(m.name, m.position))["phi_aep"] for topic, _, m in decoded(bag, ["/FL/phase_state"])
+    aep = [dict(zip(m.name, m.position))["phi_aep"] for topic, _, m in decoded(bag, [interface.phase_state_topic("FL")])
            if done[0][0] + 0.5 <= m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 < done[1][0] - 0.5]
     assert aep and all(v == pytest.approx(np.pi) for v in aep)      # the Tegotae controller answered meanwhile
 
@@ -502,8 +494,7 @@ def test_a_tegotae_trial_through_the_graph(tmp_path):
     s = json.loads((out / "summary.json").read_text())
     assert not s["fell"] and s["sim_duration_s"] >= 19.9 and s["gait"] in gm_gaits() and s["configuration"][
         "controllers"] == {leg: "tegotae" for leg in model.LEGS}
-    from quadruped_trials.configuration import legs_for
-    ref = inprocess.run(legs_for(controllers=["tegotae"]), duration=20.0).summary()
+    ref = inprocess.simulate(build("ref", controllers=["tegotae"], duration=20.0)).summary()
     assert s["gamma"] == pytest.approx(ref["gamma"], abs=1e-9) and s["gait"] == ref["gait"]
     assert s["cost_of_transport"] == pytest.approx(ref["cost_of_transport"], rel=1e-9) and s["cost_of_transport"] > 0
 

@@ -56,7 +56,7 @@ def test_the_install_holds_copies_not_links_to_the_sources(installed):
                       ("tegotae_controller", "tegotae.yaml")):
         f = install / pkg / "share" / pkg / "config" / name
         assert f.is_file() and not f.is_symlink()
-    where = subprocess.run(["python3", "-c", "import quadruped_sim, quadruped_trials.configuration as c, "
+    where = subprocess.run(["python3", "-c", "import quadruped_sim, quadruped_sim.params as c, "
                             "quadruped_trials.experiments as e; "
                             "print(quadruped_sim.__file__); print(c.sim_file()); print(e.__file__)"],
                            cwd=base, env=env, capture_output=True, text=True, check=True).stdout.split()

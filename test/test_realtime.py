@@ -7,9 +7,9 @@ import pytest
 
 from quadruped_sim.timing import DelayedCommands, PeriodStats
 from quadruped_trials import inprocess
-from quadruped_trials.bringup import GraphSpec, run_composed
+from quadruped_analysis.spec import build
+from quadruped_trials.bringup import run_composed
 from quadruped_trials.cli import main as cli
-from quadruped_trials.configuration import legs_for
 from quadruped_analysis.series import timing_from_bag
 
 H = 2_000_000
@@ -56,14 +56,15 @@ def test_free_running_that_keeps_up_is_the_inprocess_runner_with_the_delay(graph
     from quadruped_description import frames, model
     from quadruped_sim.simulator_node import Simulator
 
-    legs = legs_for()
+    n = 300
+    spec = build("ref", duration=(n - 1) * 0.002)
+    legs = spec.legs
     sim = graph.add(Simulator, parameter_overrides=[Parameter("mode", value="free"), Parameter("start_paused", value=True),
                                                     Parameter("realtime_factor", value=1e-6),
                                                     Parameter("pace", value="fixed")])  # no tick of its own
     for leg in model.LEGS:
         graph.add(LegControllerNode, leg=leg, parameter_overrides=[
             Parameter(k, value=v) for k, v in legs[leg].items() if k != "leg"])
-    n = 300
     base = []
     graph.spin_until(lambda: all(sim.stepper.answered[leg] == 0 for leg in model.LEGS), 30, "the first answers")
     sim.paused = False        # (the bring-up's resume, without its timing bookkeeping)
@@ -75,8 +76,8 @@ def test_free_running_that_keeps_up_is_the_inprocess_runner_with_the_delay(graph
         sim._free_period()
     t = sim.timing.summary(0.0)
     assert t["on_time_pct"] == 100.0 and t["leg_periods"] == 4 * n
-    delayed = inprocess.run(legs, duration=(n - 1) * 0.002, actuation_delay=1).arrays()["base"][:, :3]
-    lockstep = inprocess.run(legs, duration=(n - 1) * 0.002).arrays()["base"][:, :3]
+    delayed = inprocess.simulate(spec, actuation_delay=1).arrays()["base"][:, :3]
+    lockstep = inprocess.simulate(spec).arrays()["base"][:, :3]
     assert np.array_equal(np.array(base), delayed)
     assert not np.array_equal(delayed, lockstep)
 
@@ -112,13 +113,12 @@ def test_free_running_trial_walks_and_reports_its_timing(tmp_path, capsys):
 
 @pytest.mark.graph
 def test_lockstep_with_a_realtime_cap_never_runs_ahead_of_the_wall_clock(tmp_path):
-    legs = legs_for()
-    spec = GraphSpec(leg_params=legs, sim_params={"realtime_factor": 0.5})
-    series, bag, wall, _ = run_composed(spec, tmp_path, 1.0)
-    assert wall >= 1.0 / 0.5 * 0.97                          # 1 s of sim took at least ~2 s of wall
-    rtf = timing_from_bag(bag)["realtime_factor_achieved"]
+    spec = build("ref", {"sim.realtime_factor": 0.5}, duration=1.0)
+    r = run_composed(spec, tmp_path)
+    assert r.wall >= 1.0 / 0.5 * 0.97                        # 1 s of sim took at least ~2 s of wall
+    rtf = timing_from_bag(r.bag)["realtime_factor_achieved"]
     assert 0 < rtf <= 0.51                                    # never ahead (how close to 0.5: quadruped bench)
-    local = inprocess.run(legs, duration=1.0).arrays()        # and it is still lock-step, bit for bit
-    graph = series.arrays()
+    local = inprocess.simulate(build("ref", duration=1.0)).arrays()   # and it is still lock-step, bit for bit
+    graph = r.series.arrays()
     common, gi, li = np.intersect1d(graph["t"], local["t"], return_indices=True)
     assert len(common) > 490 and np.array_equal(graph["base"][gi], local["base"][li])

@@ -26,22 +26,26 @@ def test_grids_cross_or_zip():
 
 
 def test_the_cache_key_is_the_whole_configuration():
-    a = sweep.trial_config({"c": 1.0}, duration=2.0)
+    def record(point, **kw):
+        return sweep.cache_record(sweep.trial_spec(point, **kw))
+    a = record({"c": 1.0}, duration=2.0)
     assert a["legs"]["FL"]["c"] == 1.0 and a["legs"]["FL"]["dy_aep"] == 0.01
-    assert sweep.key_of(a) == sweep.key_of(sweep.trial_config({"c": 1.0}, duration=2.0))
-    assert sweep.key_of(a) != sweep.key_of(sweep.trial_config({"c": 1.0}, duration=3.0))
-    assert sweep.key_of(a) != sweep.key_of(sweep.trial_config({"c": 1.0, "sim.friction": 0.9}, duration=2.0))
-    with pytest.raises(ValueError, match="sim."):
-        sweep.trial_config({"sim.gui": True})
+    assert sweep.key_of(a) == sweep.key_of(record({"c": 1.0}, duration=2.0))
+    assert sweep.key_of(a) != sweep.key_of(record({"c": 1.0}, duration=3.0))
+    assert sweep.key_of(a) != sweep.key_of(record({"c": 1.0, "sim.friction": 0.9}, duration=2.0))
+    assert sweep.key_of(a) != sweep.key_of(record({"c": 1.0, "model.hip_x": 0.1}, duration=2.0))
+    with pytest.raises(ValueError, match="sim.gui"):        # the in-process runner cannot honour it: refused
+        sweep.trial_spec({"sim.gui": True})
 
 
 def test_a_stopped_sweep_resumes_and_a_repeated_one_runs_nothing(tmp_path):
     axes = [sweep.parse_axis("c=0.8,1.0,1.2")]
     out = tmp_path / "s"
     # "killed" after the first trial: only its row reached the cache
-    first = sweep.trial_config({"c": 0.8}, duration=5.0)
+    spec = sweep.trial_spec({"c": 0.8}, duration=5.0)
+    first = sweep.cache_record(spec)
     cache = sweep.Cache(tmp_path / "s.cache")
-    cache.put(sweep.key_of(first), first, sweep.run_one(first))
+    cache.put(sweep.key_of(first), first, sweep.run_one(spec))
     stamp = (tmp_path / "s.cache" / f"{sweep.key_of(first)}.json").stat().st_mtime_ns
     rows = sweep.run_sweep(axes, out, duration=5.0, workers=1, progress=False)
     assert (tmp_path / "s.cache" / f"{sweep.key_of(first)}.json").stat().st_mtime_ns == stamp   # not re-run
@@ -56,7 +60,7 @@ def test_a_stopped_sweep_resumes_and_a_repeated_one_runs_nothing(tmp_path):
 
 
 def test_a_row_made_by_other_code_is_run_again(tmp_path):
-    config = sweep.trial_config({"c": 1.0}, duration=1.0)
+    config = sweep.cache_record(sweep.trial_spec({"c": 1.0}, duration=1.0))
     key = sweep.key_of(config)
     old = sweep.Cache(tmp_path, code="0" * 16)
     old.put(key, config, {**{m: None for m in sweep.METRICS}, "gamma": 99.0})
@@ -79,14 +83,14 @@ def test_the_code_version_covers_every_module_a_trial_runs():
     probe = (
         "import sys, os\n"
         "from quadruped_trials import sweep\n"
-        "sweep.run_one(sweep.trial_config({'c': 1.0, 'push.force': 5.0, 'terrain.type': 'fore_step', 'terrain.height': 0.01},"
+        "sweep.run_one(sweep.trial_spec({'c': 1.0, 'push.force': 5.0, 'terrain.type': 'fore_step', 'terrain.height': 0.01},"
         " duration=0.2, coordination=True, controllers=['HL=tegotae']))\n"
         "for name, m in list(sys.modules.items()):\n"
         "    f = getattr(m, '__file__', None)\n"
         f"    if f and os.path.realpath(f).startswith({src!r}): print(name)\n")
     loaded = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout.split()
     assert "quadruped_sim.world" in loaded and "tegotae_controller.controller" in loaded
-    covered = lambda m: any(m == c or m.startswith(c + ".") for c in sweep.TRIAL_CODE)  # noqa: E731
+    covered = lambda m: any(m == c or m.startswith(c + ".") for c in sweep.trial_code())  # noqa: E731
     assert [m for m in loaded if not covered(m) and m != "quadruped_trials"] == []
 
 

@@ -8,7 +8,8 @@ from rclpy.parameter import Parameter
 
 from quadruped_analysis import gait_metrics as gm
 from quadruped_description.kinematics import forward
-from quadruped_trials.configuration import legs_for, make_core, parse_controllers
+from quadruped_analysis.spec import build, legs_for, parse_controllers
+from quadruped_runtime.controllers import make_core
 from tegotae_controller import phase
 from tegotae_controller.controller import TegotaeController, phase_from
 from tegotae_controller.target import foot_target
@@ -140,7 +141,7 @@ def test_swaps_both_ways_keep_the_commanded_foot_continuous(monkeypatch):
             return self.last
 
     monkeypatch.setattr(inprocess, "make_core", Handover)
-    series = inprocess.run(legs_for(), duration=7.0)
+    series = inprocess.simulate(build("ref", duration=7.0))
     assert not series.summary()["fell"] and series.t[-1] >= 7.0 - 1e-9
     assert len(jumps["swap"]) == 8                                      # 4 legs, 2 swaps
     assert max(jumps["swap"]) <= 2.0 * max(jumps["other"]), (max(jumps["swap"]), max(jumps["other"]))

@@ -25,7 +25,7 @@ class Series:
     base: list = field(default_factory=list)       # x, y, z, roll, pitch, yaw, vx
     joints: list = field(default_factory=list)     # 12 joint angles
     ground: list = field(default_factory=list)     # ground height under the trunk (in-process runner only)
-    power: list = field(default_factory=list)      # sum over joints of |torque x joint speed| (W; in-process only)
+    power: list = field(default_factory=list)      # sum over joints of |torque x joint speed| (W; from /<LEG>/leg_state in a bag)
 
     def arrays(self) -> dict:
         return {k: np.asarray(v) for k, v in self.__dict__.items()}

@@ -36,8 +36,8 @@ SCHEMA = {
     "walk": ("bool", "no fall and gamma in the walk band gait_metrics.WALK_BAND"),
     "relative_phases": ("per leg (FL, HR, FR), 1", "touchdown of each leg after HL's, as a fraction of the cycle"),
     "gait": ("name", "nearest of Hildebrand's templates (walk, trot, pace, bound, ...), 'fell' or 'no stepping'"),
-    "cost_of_transport": ("1", "mechanical cost of transport: mean sum |torque x joint speed| / (m g v); in-process "
-                               "runs only (the bag does not carry the power), else null"),
+    "cost_of_transport": ("1", "mechanical cost of transport: mean sum over the joints of |torque x joint speed| / "
+                               "(m g v), the torques and speeds of /<LEG>/leg_state; null after a fall"),
     "samples_missing": ("count", "control periods between the first and last sample without a sample"),
     # ---- the run
     "layout": ("name", "how the graph ran: composed, roles or nodes (quadruped_analysis.spec.LAYOUTS)"),
