@@ -17,12 +17,7 @@ class LegControllerNode(leg_node.LegNode):
     SHOWN = ("stance_exit",)
 
 
-def main(args=None):
-    leg_node.main(LegControllerNode, args)
-
-
-def main_container(args=None):
-    leg_node.main_container(LegControllerNode, args)
+main, main_container = leg_node.mains(LegControllerNode)      # the console scripts (setup.py)
 
 
 if __name__ == "__main__":

@@ -93,6 +93,13 @@ def _standard_hash(type_name: str) -> str:
                     "referenced_type_descriptions": [refs[k] for k in sorted(refs)]})
 
 
+def message_class(type_name: str):
+    """The Python class of 'pkg/msg/Type' (its package must be installed)."""
+    import importlib
+    pkg, sub, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{sub}"), name)
+
+
 def schema_text(type_name: str) -> str:
     """The ros2msg schema of ``pkg/msg/Type``: its .msg text then each dependency once."""
     pkg, _, name = type_name.split("/")

@@ -9,7 +9,6 @@ metadata.yaml counts what the file holds.
 """
 from __future__ import annotations
 
-import importlib
 import sys
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -23,7 +22,7 @@ from quadruped_runtime.qos import LEAN_SUB
 from quadruped_runtime.node_main import UNINTERRUPTED, default_sim_time, run
 from quadruped_runtime.ros_parameters import declare
 
-from .bag import BagWriter, qos_yaml, schema_text, stamp_of
+from .bag import BagWriter, message_class, qos_yaml, schema_text, stamp_of
 
 PARAMETERS = (
     Param("out", "", "bag directory to create (must not exist or be empty)", read_only=True),
@@ -44,11 +43,6 @@ PARAMETERS = (
     Param("batch_period", 0.01, "wall seconds the recorder lets messages collect between wake-ups, then "
           "takes them all (it is off the lock-step path); 0 = wake for every message", 0.0, 1.0, read_only=True),
 )
-
-
-def _message_class(type_name: str):
-    pkg, sub, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.{sub}"), name)
 
 
 def _sim_stamped(type_name: str) -> bool:
@@ -138,7 +132,7 @@ class Recorder(Node):
             reliable = all(p.qos_profile.reliability == ReliabilityPolicy.RELIABLE for p in pubs)
             latched = all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in pubs)
             try:
-                cls = _message_class(type_name)
+                cls = message_class(type_name)
                 stamped = _sim_stamped(type_name)
             except (ImportError, AttributeError, FileNotFoundError) as e:
                 self.get_logger().warning(f"not recording {name}: {e}")

@@ -1,4 +1,4 @@
-"""Labelled sensor_msgs/JointState records as CDR bytes, without rclpy's message conversion (no rclpy).
+"""Labelled sensor_msgs/JointState records as CDR bytes, without rclpy's message conversion.
 
 The high-rate topics of the graph (leg states, joint commands, phase states, modulations) are
 ``sensor_msgs/JointState`` records with fixed labels in ``name`` and the values in ``position``
@@ -19,8 +19,9 @@ import struct
 
 import numpy as np
 
+from .stamps import NS
+
 _ENCAPSULATION = b"\x00\x01\x00\x00"    # CDR_LE, no options
-NS = 1_000_000_000
 
 
 def _string(out: bytearray, s: str, mask: bytearray):

@@ -262,3 +262,7 @@ def main_container(node_class, args=None):
         return [node_class(leg=interface.check_leg(leg)) for leg in legs]
     run(nodes, f"{node_class.NAME}s", argv)
 
+
+def mains(node_class):
+    """(main, main_container) of a controller package's console scripts, for ``node_class``."""
+    return (lambda args=None: main(node_class, args)), (lambda args=None: main_container(node_class, args))

@@ -35,9 +35,9 @@ PARAMETERS = (
     Param("actuation_delay", 1.0, "free mode: control periods from a state to the period its command acts in "
           "(the command answering period k acts from period k + d; lock-step has none); see quadruped_sim/timing.py",
           0.0, 50.0),
-    Param("physics_step", WorldConfig.physics_step, "physics step h_p (s), App. E.1", 1e-5, 0.01, read_only=True),
-    Param("control_period", WorldConfig.control_period, "control period h_c (s), App. E.1; a multiple of physics_step",
-          1e-4, 0.05, read_only=True),
+    # (the control period h_c = 2 ms of App. E.1 is model.CONTROL_PERIOD, the one every node uses: not a parameter)
+    Param("physics_step", WorldConfig.physics_step, "physics step h_p (s), App. E.1; the control period (2 ms) must "
+          "be a whole multiple of it", 1e-5, 0.002, read_only=True),
     Param("clock_period", 0.01, "sim seconds between /clock messages, rounded to whole control periods "
           "(Gazebo's habit: the state topics carry every period's stamp, and every node that follows sim "
           "time handles each /clock message)", 0.0, 1.0, open_lo=True),
@@ -60,6 +60,10 @@ def validate(values: dict, source: str = "simulator parameters") -> dict:
     out = validate_values(PARAMETERS, values, source)
     if out["actuation_delay"] != round(out["actuation_delay"]):
         raise ValueError(f"{source}: actuation_delay is a whole number of control periods, got {out['actuation_delay']}")
+    try:
+        WorldConfig(physics_step=out["physics_step"]).substeps
+    except ValueError as e:
+        raise ValueError(f"{source}: {e}") from None
     if out["mode"] == "free" and out["realtime_factor"] <= 0:
         raise ValueError(f"{source}: mode 'free' paces to the wall clock: realtime_factor must be > 0")
     try:
@@ -82,13 +86,12 @@ def file_values() -> dict:
 
 
 # The simulator parameters the in-process runner honours (the world's; the rest are the node's pacing)
-WORLD_KEYS = ("physics_step", "control_period", "torque_limit", "contact_stiffness", "contact_damping", "friction",
+WORLD_KEYS = ("physics_step", "torque_limit", "contact_stiffness", "contact_damping", "friction",
               "body_height", "terrain")
 
 
 def world_config(v: dict) -> WorldConfig:
     """WorldConfig from validated values (see validate)."""
-    return WorldConfig(physics_step=v["physics_step"], control_period=v["control_period"],
-                       torque_limit=v["torque_limit"], contact_stiffness=v["contact_stiffness"],
-                       contact_damping=v["contact_damping"], friction=v["friction"],
-                       body_height=v["body_height"], terrain=v["terrain"], gui=v["gui"])
+    return WorldConfig(physics_step=v["physics_step"], torque_limit=v["torque_limit"],
+                       contact_stiffness=v["contact_stiffness"], contact_damping=v["contact_damping"],
+                       friction=v["friction"], body_height=v["body_height"], terrain=v["terrain"], gui=v["gui"])

@@ -77,6 +77,41 @@ def run_trial(spec: TrialSpec, out_dir: Path, progress=None, **kwargs) -> Run:
     return run_graph(spec, out_dir, progress=progress, **kwargs)
 
 
+@dataclass(frozen=True)
+class GraphNode:
+    """One node of a trial's graph, as both layouts start it: ``ros2 run PACKAGE EXECUTABLE`` with ``params``
+    (and ``params_file``), or the class ``node`` (module:class) in this process with the same values."""
+    name: str
+    package: str
+    executable: str
+    node: str
+    params: dict
+    params_file: Path | None = None
+    leg: str | None = None        # a leg controller's leg
+
+
+def graph_nodes(spec: TrialSpec, bag_dir: Path) -> list:
+    """Every node of the trial's graph, in the order they start: the one list both layouts read."""
+    nodes = [GraphNode("simulator", "quadruped_sim", "simulator", "quadruped_sim.simulator_node:Simulator",
+                       {"stop_at": spec.duration, **spec.sim_overrides(), "start_paused": True}, sim_file()),
+             GraphNode("recorder", "quadruped_recorder", "recorder", "quadruped_recorder.recorder_node:Recorder",
+                       {"out": str(bag_dir), "skip_repeats": True,
+                        "types": [f"{t}={ty}" for t, ty in expected_topics(spec).items()]})]
+    for leg in LEGS:
+        c = spec.controller(leg)
+        nodes.append(GraphNode(spec.leg_node(leg), c.package, c.executable, c.node, spec.leg_overrides(leg), leg=leg))
+    if spec.coordination:
+        nodes.append(GraphNode("ascending_coordination", "coordination", "ascending_coordination",
+                               "coordination.coordination_node:CoordinationNode", {}))
+    if spec.push:
+        nodes.append(GraphNode("lateral_push", "perturbation", "lateral_push",
+                               "perturbation.lateral_push_node:LateralPushNode", dict(spec.push)))
+    if spec.foxglove is not None:
+        nodes.append(GraphNode("foxglove_view", "quadruped_view", "foxglove_view",
+                               "quadruped_view.foxglove_node:FoxgloveView", {"port": spec.foxglove}))
+    return nodes
+
+
 class ProcessGraph:
     """The trial's nodes as `ros2 run` processes (layouts nodes and roles)."""
 
@@ -105,37 +140,24 @@ class ProcessGraph:
 
     def start(self, bag_dir: Path):
         s = self.spec
-        sim_args = ["--params-file", str(sim_file()), "-p", "start_paused:=true", "-p", f"stop_at:={self.duration}"]
-        for k, v in s.sim_overrides().items():
-            sim_args += ["-p", f"{k}:={ros_value(v)}"]
-        self._start("simulator", "quadruped_sim", "simulator", sim_args)
-        self._start("recorder", "quadruped_recorder", "recorder", ["-p", f"out:={bag_dir}", "-p", "skip_repeats:=true",
-                                                                   "-p", "types:=" + ros_value(
-            [f"{t}={ty}" for t, ty in expected_topics(s).items()])])
+        nodes = graph_nodes(s, bag_dir)
+        legs = [n for n in nodes if n.leg is not None]
+        for n in nodes:
+            if n.leg is None or s.layout == "nodes":
+                args = ["--params-file", str(n.params_file)] if n.params_file else []
+                args += ["-p", f"leg:={n.leg}"] if n.leg else []
+                self._start(n.name, n.package, n.executable, args + [
+                    a for k, v in n.params.items() for a in ("-p", f"{k}:={ros_value(v)}")])
         if s.layout == "roles":
             # one process per controller kind, a node per leg: per-node values through a parameter file
-            for name in dict.fromkeys(s.controller(leg).name for leg in LEGS):
-                legs = [leg for leg in LEGS if s.controller(leg).name == name]
-                kind = s.controller(legs[0])
+            for name in dict.fromkeys(s.controller(n.leg).name for n in legs):
+                mine = [n for n in legs if s.controller(n.leg).name == name]
+                kind = s.controller(mine[0].leg)
                 legs_file = self.log_dir / f"{kind.container}.yaml"
-                legs_file.write_text(yaml.dump({s.leg_node(leg): {"ros__parameters": {
-                    "leg": leg, **s.leg_overrides(leg)}} for leg in legs}, Dumper=_PlainDumper))
-                self._start(kind.container, kind.package, kind.container, legs + ["--ros-args", "--params-file",
-                                                                                   str(legs_file)])
-        else:
-            for leg in LEGS:
-                args = ["-p", f"leg:={leg}"]
-                for k, v in s.leg_overrides(leg).items():
-                    args += ["-p", f"{k}:={ros_value(v)}"]
-                kind = s.controller(leg)
-                self._start(s.leg_node(leg), kind.package, kind.executable, args)
-        if s.coordination:
-            self._start("ascending_coordination", "coordination", "ascending_coordination", [])
-        if s.foxglove is not None:
-            self._start("foxglove_view", "quadruped_view", "foxglove_view", ["-p", f"port:={s.foxglove}"])
-        if s.push:
-            self._start("lateral_push", "perturbation", "lateral_push",
-                        [a for k, v in s.push.items() for a in ("-p", f"{k}:={ros_value(v)}")])
+                legs_file.write_text(yaml.dump({n.name: {"ros__parameters": {"leg": n.leg, **n.params}} for n in mine},
+                                               Dumper=_PlainDumper))
+                self._start(kind.container, kind.package, kind.container,
+                            [n.leg for n in mine] + ["--ros-args", "--params-file", str(legs_file)])
         for name, package, executable, args in self.extra_nodes:
             self._start(name, package, executable, args)
 
@@ -360,13 +382,9 @@ def run_composed(spec: TrialSpec, out_dir: Path) -> Run:
     component-container habit)."""
     from rclpy.parameter import Parameter
 
+    from quadruped_recorder.recorder_node import Recorder
     from quadruped_runtime.executor import make_executor
     from quadruped_runtime.intra_process import for_nodes
-
-    from coordination.coordination_node import CoordinationNode
-    from quadruped_sim.simulator_node import Simulator
-
-    from quadruped_recorder.recorder_node import Recorder
 
     spec.refuse_for("composed")
     duration = spec.duration
@@ -374,28 +392,14 @@ def run_composed(spec: TrialSpec, out_dir: Path) -> Run:
     bag_dir = out_dir / "bag"
     monitor = Monitor(follow_odom=False)
     ctx = monitor.context
-    sim_values = file_values()
-    sim_values.update(spec.sim_overrides(), stop_at=duration, start_paused=True)
     nodes = []
     ex = make_executor(ctx)
     intra = None
     try:
-        nodes.append(Simulator(context=ctx, parameter_overrides=[Parameter(k, value=v) for k, v in sim_values.items()]))
-        nodes.append(Recorder(context=ctx, parameter_overrides=[Parameter("out", value=str(bag_dir)),
-                                                                Parameter("skip_repeats", value=True), Parameter(
-            "types", value=[f"{t}={ty}" for t, ty in expected_topics(spec).items()])]))
-        for leg in LEGS:
-            nodes.append(import_object(spec.controller(leg).node)(leg=leg, context=ctx, parameter_overrides=[
-                Parameter(k, value=v) for k, v in spec.leg_overrides(leg).items()]))
-        if spec.coordination:
-            nodes.append(CoordinationNode(context=ctx))
-        if spec.push:
-            from perturbation.lateral_push_node import LateralPushNode
-            nodes.append(LateralPushNode(context=ctx, parameter_overrides=[
-                Parameter(k, value=v) for k, v in spec.push.items()]))
-        if spec.foxglove is not None:
-            from quadruped_view.foxglove_node import FoxgloveView
-            nodes.append(FoxgloveView(context=ctx, parameter_overrides=[Parameter("port", value=spec.foxglove)]))
+        for n in graph_nodes(spec, bag_dir):
+            values = {**(file_values() if n.params_file else {}), **n.params}     # (sim.yaml is the one file)
+            nodes.append(import_object(n.node)(context=ctx, **({"leg": n.leg} if n.leg else {}), parameter_overrides=[
+                Parameter(k, value=v) for k, v in values.items()]))
         for n in nodes + [monitor.node]:
             ex.add_node(n)
         intra = for_nodes(ex, nodes + [monitor.node])      # one process: in-process delivery

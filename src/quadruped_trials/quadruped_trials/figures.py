@@ -98,7 +98,7 @@ def phases(series: Series, summary: dict, path, last=2.0):
         ax.plot(t[m], a["phi"][m, LEGS.index(leg)], color=COLOURS[leg], lw=0.9, label=leg)
     ax.set_xlabel("sim time (s)")
     ax.set_ylabel("oscillator phase phi (rad)")
-    ax.set_title("Leg controller phases (held at phi_AEP and 2 pi while waiting for a transition)", fontsize=9)
+    ax.set_title("Leg controller phases (swing from 0 to phi_AEP, stance from phi_AEP to 2 pi)", fontsize=9)
     ax.legend(loc="upper right", fontsize=8, ncol=4)
     ax.grid(alpha=0.3)
     _save(fig, path)

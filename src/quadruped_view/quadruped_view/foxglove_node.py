@@ -20,7 +20,7 @@ from rclpy.serialization import deserialize_message
 
 from quadruped_description import interface
 from quadruped_description.model import LEGS
-from quadruped_recorder.bag import schema_text, stamp_of
+from quadruped_recorder.bag import message_class, schema_text, stamp_of
 from quadruped_runtime import qos
 from quadruped_runtime.node_main import default_sim_time, run
 from quadruped_runtime.parameters import Param
@@ -63,7 +63,7 @@ class FoxgloveView(Node):
         for topic, type_name in FORWARDED.items():
             if topic == interface.ROBOT_DESCRIPTION:
                 continue
-            self.create_subscription(_message_class(type_name), topic,
+            self.create_subscription(message_class(type_name), topic,
                                      lambda data, t=topic: self._forward(t, data), qos.STATE, raw=True,
                                      event_callbacks=qos.LEAN_SUB)
         self.get_logger().info(f"Foxglove live view on ws://{v['host']}:{self.port} (open it in the Foxglove app)")
@@ -102,12 +102,6 @@ class FoxgloveView(Node):
     def destroy_node(self):
         self.server.stop()
         return super().destroy_node()
-
-
-def _message_class(type_name: str):
-    import importlib
-    pkg, sub, name = type_name.split("/")
-    return getattr(importlib.import_module(f"{pkg}.{sub}"), name)
 
 
 def main(args=None):

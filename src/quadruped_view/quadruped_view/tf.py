@@ -9,9 +9,9 @@ from __future__ import annotations
 from functools import lru_cache
 
 from quadruped_description import frames
+from quadruped_runtime.stamps import NS
 
 TF_TYPE = "tf2_msgs/msg/TFMessage"
-NS = 1_000_000_000
 
 
 def _transform(stamp, parent, child, xyz, quat):

@@ -19,12 +19,7 @@ class TegotaeControllerNode(leg_node.LegNode):
     SHOWN = ("omega", "sigma")
 
 
-def main(args=None):
-    leg_node.main(TegotaeControllerNode, args)
-
-
-def main_container(args=None):
-    leg_node.main_container(TegotaeControllerNode, args)
+main, main_container = leg_node.mains(TegotaeControllerNode)      # the console scripts (setup.py)
 
 
 if __name__ == "__main__":

@@ -9,7 +9,7 @@ import numpy as np
 from quadruped_analysis.gait_metrics import WALK_BAND
 from quadruped_description.model import LEGS
 
-from quadruped_analysis.spec import build, legs_for
+from quadruped_analysis.spec import build
 from quadruped_analysis.survival import JUDGE, SETTLE
 from perturbation.push import LateralPush
 

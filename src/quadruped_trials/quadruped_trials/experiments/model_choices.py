@@ -5,7 +5,7 @@ from pathlib import Path
 
 from quadruped_description.model import LEGS
 
-from quadruped_analysis.spec import build, legs_for
+from quadruped_analysis.spec import build
 from quadruped_runtime.lockstep import DEFAULT_STEP_LIMIT
 
 from .common import _bar_plot, _fmt, _trials, _write

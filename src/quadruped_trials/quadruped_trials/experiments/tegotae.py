@@ -6,7 +6,7 @@ from pathlib import Path
 
 from quadruped_description.model import LEGS
 
-from quadruped_analysis.spec import build, legs_for
+from quadruped_analysis.spec import build
 from ..trial import trial_row
 from .chapter4 import curve, fig4_10_adjusted_sets, fig4_15_sets
 from .chapter5 import PUSH_TRIAL, push_trials, survival
