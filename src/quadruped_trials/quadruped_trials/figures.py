@@ -98,7 +98,8 @@ def phases(series: Series, summary: dict, path, last=2.0):
         ax.plot(t[m], a["phi"][m, LEGS.index(leg)], color=COLOURS[leg], lw=0.9, label=leg)
     ax.set_xlabel("sim time (s)")
     ax.set_ylabel("oscillator phase phi (rad)")
-    ax.set_title("Leg controller phases (swing from 0 to phi_AEP, stance from phi_AEP to 2 pi)", fontsize=9)
+    ax.set_title("Leg controller phases: swing 0 -> phi_AEP, stance phi_AEP -> 2 pi; a phase that reaches its end "
+                 "holds there until the transition (Eq 4.3, 4.7)", fontsize=9)
     ax.legend(loc="upper right", fontsize=8, ncol=4)
     ax.grid(alpha=0.3)
     _save(fig, path)
