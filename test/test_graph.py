@@ -137,25 +137,18 @@ def test_a_bag_read_in_file_order_goes_forward_in_time_and_holds_its_metadata(re
     assert "rosbag2_bagfile_information" in meta["rosbag2"]["serialized_metadata"]
 
 
-def test_tf_in_the_bag_places_every_link_and_rosbags_reads_every_message(ref_walk, tmp_path):
-    """A trial's bag gets /tf (tf2_msgs/TFMessage); rosbags, a reader that is not ours, decodes every
-    message of it; each /tf is odom -> base_link from /odom, then the joints' transforms from the
-    recorded joint angles; the rewritten file is still in log-time order."""
-    import shutil
-
+def test_rosbags_reads_every_message_with_the_bags_own_schemas_and_tf_places_every_link(ref_walk):
+    """rosbags, a reader that is not ours, decodes every message of a trial's bag from the schemas the bag
+    carries (no type store of its own); the live /tf is odom -> base_link from /odom, then the moving joints
+    from the recorded joint angles; /tf_static holds the fixed sensor mounts once; the file is in log-time order."""
     from rosbags.highlevel import AnyReader
-    from rosbags.typesys import Stores, get_typestore
 
     from quadruped_description import frames
     from quadruped_recorder.bag import info, read_messages
-    from quadruped_trials.transforms import add_tf
 
-    bag = tmp_path / "bag"
-    shutil.copytree(ref_walk["bag"], bag)
-    n_tf = add_tf(bag)
-    assert n_tf > 1900
-    decoded, odom, joints, tfs = 0, {}, {}, []
-    with AnyReader([bag], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as r:
+    bag = ref_walk["bag"]
+    decoded, odom, joints, tfs, static = 0, {}, {}, [], []
+    with AnyReader([bag]) as r:
         for conn, _, raw in r.messages():
             m = r.deserialize(raw, conn.msgtype)
             decoded += 1
@@ -165,14 +158,18 @@ def test_tf_in_the_bag_places_every_link_and_rosbags_reads_every_message(ref_wal
                 joints[(m.header.stamp.sec, m.header.stamp.nanosec)] = list(m.position)
             elif conn.topic == "/tf":
                 tfs.append(m)
+            elif conn.topic == "/tf_static":
+                static.append(m)
     assert decoded == sum(v["count"] for v in info(bag)["topics"].values())
-    assert len(tfs) == n_tf
+    assert len(tfs) > 1900 and len(static) == 1
+    assert [(t.header.frame_id, t.child_frame_id) for t in static[0].transforms] == [
+        (p, c) for p, c, _, _ in frames.fixed_transforms()]
     for m in tfs[::100]:
         key = (m.transforms[0].header.stamp.sec, m.transforms[0].header.stamp.nanosec)
         base = m.transforms[0]
         assert (base.header.frame_id, base.child_frame_id) == ("odom", "base_link")
         assert base.transform.translation.z == odom[key].pose.pose.position.z
-        expected = frames.joint_transforms(joints[key])
+        expected = frames.joint_transforms(joints[key], fixed=False)
         assert [(t.header.frame_id, t.child_frame_id) for t in m.transforms[1:]] == [(p, c) for p, c, _, _ in expected]
         for t, (_, _, xyz, quat) in zip(m.transforms[1:], expected):
             r = t.transform.rotation

@@ -27,11 +27,14 @@ NODES = [  # package, executable, extra ros args, what its log says once it is u
 
 
 def _clean_env(install: Path) -> dict:
-    """This process's environment without the repository's own install, then `install` sourced."""
+    """This process's environment without the repository's own install, then `install` sourced. Where the
+    workspace built tf2_msgs (the wheels have none) that one package stays, as a stock install's would."""
     own = str(Path(ROOT) / "ros2_ws" / "install")
+    standard = os.path.join(own, "tf2_msgs")
     env = {k: v for k, v in os.environ.items() if not k.startswith("COLCON")}
-    for key in ("AMENT_PREFIX_PATH", "PYTHONPATH", "CMAKE_PREFIX_PATH"):
-        env[key] = os.pathsep.join(p for p in env.get(key, "").split(os.pathsep) if p and own not in p)
+    for key in ("AMENT_PREFIX_PATH", "PYTHONPATH", "CMAKE_PREFIX_PATH", "LD_LIBRARY_PATH"):
+        env[key] = os.pathsep.join(p for p in env.get(key, "").split(os.pathsep)
+                                   if p and (own not in p or p.startswith(standard)))
     out = subprocess.run(["bash", "-c", f". {install}/local_setup.sh && env -0"], env=env, check=True,
                          capture_output=True).stdout
     return dict(item.split("=", 1) for item in out.decode().split("\0") if "=" in item)

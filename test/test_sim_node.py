@@ -84,6 +84,39 @@ def test_publishes_state_topics(graph):
     assert (got["/odom"].header.frame_id, got["/odom"].child_frame_id) == ("odom", "base_link")     # REP-105
 
 
+def test_live_tf_and_a_latched_tf_static_place_every_link(graph):
+    """/tf at the overview rate (odom -> base_link from /odom's pose, then each moving joint from its angle) and
+    /tf_static once, transient local, for the four fixed sensor mounts: a subscriber that comes later gets it."""
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from tf2_msgs.msg import TFMessage
+
+    from quadruped_description import frames
+
+    graph.add(Simulator, parameter_overrides=[Parameter("mode", value="free")])
+    probe = graph.add(Node, "probe")
+    tf, odom, joints, static = {}, {}, {}, []
+    probe.create_subscription(TFMessage, "/tf", lambda m: tf.setdefault(to_ns(m.transforms[0].header.stamp), m),
+                              qos.STATE)
+    probe.create_subscription(Odometry, "/odom", lambda m: odom.setdefault(to_ns(m.header.stamp), m), qos.STATE)
+    probe.create_subscription(JointState, "/joint_states", lambda m: joints.setdefault(to_ns(m.header.stamp), m),
+                              qos.STATE)
+    graph.spin_until(lambda: set(tf) & set(odom) & set(joints), 30, "/tf with the /odom and /joint_states it places")
+    latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    probe.create_subscription(TFMessage, "/tf_static", static.append, latched)     # after the simulator published
+    graph.spin_until(lambda: static, 30, "the latched /tf_static")
+    ns = min(set(tf) & set(odom) & set(joints))
+    m, o = tf[ns], odom[ns].pose.pose
+    assert (m.transforms[0].header.frame_id, m.transforms[0].child_frame_id) == ("odom", "base_link")
+    assert m.transforms[0].transform.translation.z == o.position.z
+    moving = frames.joint_transforms(list(joints[ns].position), fixed=False)
+    assert [(t.header.frame_id, t.child_frame_id) for t in m.transforms[1:]] == [(p, c) for p, c, _, _ in moving]
+    for t, (_, _, _, quat) in zip(m.transforms[1:], moving):
+        r = t.transform.rotation
+        assert (r.x, r.y, r.z, r.w) == pytest.approx(quat, abs=1e-12)
+    assert len(static) == 1 and [(t.header.frame_id, t.child_frame_id) for t in static[0].transforms] == [
+        (p, c) for p, c, _, _ in frames.fixed_transforms()] and len(static[0].transforms) == 4
+
+
 def test_imu_reads_the_trunk_acceleration_minus_gravity_in_the_trunk_frame(graph):
     graph.add(Simulator, parameter_overrides=[Parameter("mode", value="free"),
                                               Parameter("overview_period", value=0.002)])

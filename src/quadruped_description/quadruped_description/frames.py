@@ -45,13 +45,21 @@ def _pitch_quaternion(angle: float):
     return (0.0, math.sin(angle / 2.0), 0.0, math.cos(angle / 2.0))
 
 
-def joint_transforms(joint_angles):
+def joint_transforms(joint_angles, fixed: bool = True):
     """[(parent, child, translation, rotation quaternion x y z w)] of every URDF joint, for the 12 joint
     angles in model.JOINT_NAMES order: the origin's pitch and the joint's rotation about its y axis
-    compose into one pitch (every joint is a pitch joint)."""
+    compose into one pitch (every joint is a pitch joint). ``fixed=False``: the moving joints only (what
+    /tf carries; the fixed sensor mounts are fixed_transforms(), on /tf_static)."""
     out = []
     for i, leg in enumerate(model.LEGS):
         for j, (_, parent, child, xyz, pitch, axis) in enumerate(model.leg_joints(leg)):
-            angle = pitch + (axis * joint_angles[3 * i + j] if axis else 0.0)
-            out.append((parent, child, tuple(float(c) for c in xyz), _pitch_quaternion(angle)))
+            if axis or fixed:
+                angle = pitch + (axis * joint_angles[3 * i + j] if axis else 0.0)
+                out.append((parent, child, tuple(float(c) for c in xyz), _pitch_quaternion(angle)))
     return out
+
+
+def fixed_transforms():
+    """The URDF's fixed joints (the four foot-sensor mounts), as joint_transforms gives them: for /tf_static."""
+    return [(parent, child, tuple(float(c) for c in xyz), _pitch_quaternion(pitch))
+            for leg in model.LEGS for (_, parent, child, xyz, pitch, axis) in model.leg_joints(leg) if not axis]

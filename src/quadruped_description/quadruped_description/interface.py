@@ -22,7 +22,8 @@ IMU = "/imu"
 TRUNK_RPY = "/trunk_rpy"           # roll, pitch, yaw of the trunk (rad)
 DIAGNOSTICS = "/diagnostics"
 ROBOT_DESCRIPTION = "/robot_description"
-TF = "/tf"
+TF = "/tf"                         # tf2_msgs/TFMessage: odom -> base_link and the moving joints, overview rate
+TF_STATIC = "/tf_static"           # tf2_msgs/TFMessage: the fixed joints, once (transient local)
 TRUNK_WRENCH = "/trunk_wrench"     # a force on the trunk, to the simulator (its stamp: when it ends)
 PUSH_APPLIED = "/lateral_push/applied"   # the push as applied (its stamp: when it starts)
 
@@ -190,7 +191,7 @@ def graph_topics(modulated=()) -> dict:
     joint_state = "sensor_msgs/msg/JointState"
     t = {CLOCK: "rosgraph_msgs/msg/Clock", JOINT_STATES: joint_state, ODOM: "nav_msgs/msg/Odometry",
          IMU: "sensor_msgs/msg/Imu", TRUNK_RPY: "geometry_msgs/msg/Vector3Stamped",
-         DIAGNOSTICS: "diagnostic_msgs/msg/DiagnosticArray"}
+         DIAGNOSTICS: "diagnostic_msgs/msg/DiagnosticArray", TF: "tf2_msgs/msg/TFMessage"}
     for leg in LEGS:
         t.update({leg_state_topic(leg): joint_state, command_topic(leg): joint_state,
                   phase_state_topic(leg): joint_state})
@@ -204,4 +205,5 @@ PUSH_TOPICS = {TRUNK_WRENCH: "geometry_msgs/msg/WrenchStamped", PUSH_APPLIED: "g
 def declared_topics() -> dict:
     """{topic: type} of everything the graph's nodes publish, the coordination and the push included: what a
     recorder records each topic as unless told otherwise."""
-    return {**graph_topics(("FL", "FR")), **PUSH_TOPICS, ROBOT_DESCRIPTION: "std_msgs/msg/String"}
+    return {**graph_topics(("FL", "FR")), **PUSH_TOPICS, ROBOT_DESCRIPTION: "std_msgs/msg/String",
+            TF_STATIC: "tf2_msgs/msg/TFMessage"}

@@ -31,12 +31,9 @@ from quadruped_runtime.cdr import Template
 from quadruped_runtime.codec import LabelledCodec
 from quadruped_runtime.lockstep import Stepper, Verdict
 
-from .params import PARAMETERS, validate, world_config
+from tf2_msgs.msg import TFMessage
 
-try:
-    from tf2_msgs.msg import TFMessage
-except ImportError:          # not installable from PyPI: no live /tf (docs/interfaces.md)
-    TFMessage = None
+from .params import PARAMETERS, validate, world_config
 from .pace import Pacer
 from .timing import DelayedCommands, PeriodStats
 from .world import World
@@ -73,10 +70,12 @@ class Simulator(Node):
         self.pub_rpy = self.create_publisher(Vector3Stamped, interface.TRUNK_RPY, STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_diag = self.create_publisher(DiagnosticArray, interface.DIAGNOSTICS, COMMAND_QOS)
         self.pub_description = self.create_publisher(String, interface.ROBOT_DESCRIPTION, LATCHED_QOS)
-        # /tf where tf2_msgs is installed (a stock Jazzy install; not the PyPI wheels, where the bags and
-        # the Foxglove view carry it instead: quadruped_view)
-        self.pub_tf = self.create_publisher(TFMessage, interface.TF, STATE_QOS) if TFMessage is not None else None
+        # /tf (odom -> base_link and the moving joints, at the overview rate) and /tf_static (the fixed sensor
+        # mounts, once, latched): tf2_msgs from a stock Jazzy install, or built from third_party/ (make build)
+        self.pub_tf = self.create_publisher(TFMessage, interface.TF, STATE_QOS)
+        self.pub_tf_static = self.create_publisher(TFMessage, interface.TF_STATIC, LATCHED_QOS)
         self.pub_description.publish(String(data=model.urdf()))
+        self.pub_tf_static.publish(TFMessage(transforms=[_transform(stamp(0), *tf) for tf in frames.fixed_transforms()]))
         # the high-rate labelled records go out and come in serialized (quadruped_runtime.codec)
         self._state_codecs = [LabelledCodec(interface.leg_state_labels(leg)) for leg in model.LEGS]
         self._command_codecs = [LabelledCodec(interface.command_labels(leg)) for leg in model.LEGS]
@@ -358,8 +357,7 @@ class Simulator(Node):
             s.base_orientation, s.base_linear_velocity, s.base_angular_velocity) for v in xyz))
         self.pub_odom.publish(o.data())
         if self._due(s.time_ns, "overview_period"):
-            if self.pub_tf is not None:
-                self.pub_tf.publish(TFMessage(transforms=transforms(t, position, s.base_orientation, s.position)))
+            self.pub_tf.publish(TFMessage(transforms=transforms(t, position, s.base_orientation, s.position)))
             m, n = self._tpl_joints, len(s.position)
             m.stamp(s.time_ns)
             m.pack("position", f"{n}d", *s.position)
@@ -436,20 +434,22 @@ class Simulator(Node):
         return super().destroy_node()
 
 
-def transforms(stamp, position, orientation, joint_angles) -> list:
-    """geometry_msgs/TransformStamped of odom -> base_link (``position`` (x, y, z), ``orientation``
-    (x, y, z, w): /odom's pose) and of every URDF joint (quadruped_description.frames), for /tf."""
+def _transform(stamp, parent, child, xyz, quat):
     from geometry_msgs.msg import TransformStamped
 
-    def one(parent, child, xyz, quat):
-        m = TransformStamped()
-        m.header.stamp, m.header.frame_id, m.child_frame_id = stamp, parent, child
-        tr, ro = m.transform.translation, m.transform.rotation
-        tr.x, tr.y, tr.z = (float(v) for v in xyz)
-        ro.x, ro.y, ro.z, ro.w = (float(v) for v in quat)
-        return m
-    base = one(frames.ODOM, frames.BASE, position, orientation)
-    return [base] + [one(*tf) for tf in frames.joint_transforms(joint_angles)]
+    m = TransformStamped()
+    m.header.stamp, m.header.frame_id, m.child_frame_id = stamp, parent, child
+    tr, ro = m.transform.translation, m.transform.rotation
+    tr.x, tr.y, tr.z = (float(v) for v in xyz)
+    ro.x, ro.y, ro.z, ro.w = (float(v) for v in quat)
+    return m
+
+
+def transforms(stamp, position, orientation, joint_angles) -> list:
+    """geometry_msgs/TransformStamped of odom -> base_link (``position`` (x, y, z), ``orientation``
+    (x, y, z, w): /odom's pose) and of every moving URDF joint (quadruped_description.frames), for /tf."""
+    return [_transform(stamp, frames.ODOM, frames.BASE, position, orientation)] + [
+        _transform(stamp, *tf) for tf in frames.joint_transforms(joint_angles, fixed=False)]
 
 
 def main(args=None):

@@ -358,7 +358,7 @@ def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: f
         # and the clip of the walk's last 3 s had 75 frames instead of 76.)
         last, end = monitor.odom_ns, time.monotonic() + 6.0
         # Stopped on a fall (paused between overview periods), only the per-period topics have it.
-        overview = (interface.CLOCK, interface.JOINT_STATES, interface.IMU, interface.TRUNK_RPY)
+        overview = (interface.CLOCK, interface.JOINT_STATES, interface.IMU, interface.TRUNK_RPY, interface.TF)
         tail = [t for t in first_state_topics(spec)
                 if (spec.is_lockstep or t == interface.ODOM or t in overview or t in {interface.leg_state_topic(leg) for leg in LEGS})
                 and not (monitor.fallen and t in overview)]

@@ -92,8 +92,6 @@ def cmd_trial(a):
             return 1
         finally:
             signal.signal(signal.SIGINT, previous)
-    from .transforms import add_tf
-    add_tf(run.bag)                       # /tf for 3D viewers (no tf2_msgs here: computed from the bag)
     summary = summary_file.trial_summary(spec, run)
     summary_file.write(out / "summary.json", summary)
     figs = figures.all_figures(run.series, summary, out)
