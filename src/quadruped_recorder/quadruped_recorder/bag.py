@@ -146,11 +146,12 @@ def qos_yaml(reliable: bool, transient_local: bool, depth: int) -> list:
              "avoid_ros_namespace_conventions": False}]
 
 
-def stamp_of(data: bytes) -> int | None:
-    """Header/Time stamp (ns) at the start of a little-endian CDR message, for types that begin with one."""
-    if len(data) < 12 or data[1] != 0x01:
+def stamp_of(data: bytes, offset: int = 4) -> int | None:
+    """Header/Time stamp (ns) at ``offset`` of a little-endian CDR message: 4 for types that begin with one,
+    8 for a sequence whose elements do (tf2_msgs/TFMessage: its first transform's; none when it is empty)."""
+    if len(data) < offset + 8 or data[1] != 0x01 or (offset == 8 and struct.unpack_from("<I", data, 4)[0] == 0):
         return None
-    sec, nsec = struct.unpack_from("<iI", data, 4)
+    sec, nsec = struct.unpack_from("<iI", data, offset)
     return sec * 1_000_000_000 + nsec
 
 

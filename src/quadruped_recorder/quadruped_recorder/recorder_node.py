@@ -45,17 +45,20 @@ PARAMETERS = (
 )
 
 
-def _sim_stamped(type_name: str) -> bool:
-    """Whether a message's own stamp is the sim time it refers to: types that start with a
-    std_msgs/Header (every state topic of the graph) and /clock. Other stamps are node or wall
-    time (rcl_interfaces' Log and ParameterEvent); those messages get the receive time."""
+def _stamp_offset(type_name: str) -> int | None:
+    """Where a message's own stamp is, when it is the sim time the message refers to (bag.stamp_of): types
+    that start with a std_msgs/Header (every state topic of the graph) and /clock at 4, tf2_msgs/TFMessage
+    (its first transform's header) at 8. Other stamps are node or wall time (rcl_interfaces' Log and
+    ParameterEvent): None, those messages get the receive time."""
     if type_name == "rosgraph_msgs/msg/Clock":
-        return True
+        return 4
+    if type_name == "tf2_msgs/msg/TFMessage":
+        return 8
     for line in schema_text(type_name).splitlines():
         line = line.split("#", 1)[0].strip()
         if line:
-            return line.split()[0] in ("std_msgs/Header", "Header")
-    return False
+            return 4 if line.split()[0] in ("std_msgs/Header", "Header") else None
+    return None
 
 
 class Recorder(Node):
@@ -133,7 +136,7 @@ class Recorder(Node):
             latched = all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in pubs)
             try:
                 cls = message_class(type_name)
-                stamped = _sim_stamped(type_name)
+                stamped = _stamp_offset(type_name)
             except (ImportError, AttributeError, FileNotFoundError) as e:
                 self.get_logger().warning(f"not recording {name}: {e}")
                 self._subs[name] = None
@@ -147,7 +150,7 @@ class Recorder(Node):
                 cls, name, lambda data, n=name, s=stamped: self._write(n, s, data), qos, raw=True,
                 event_callbacks=LEAN_SUB)   # its QoS follows the publishers' offers: nothing to warn about
 
-    def _write(self, topic: str, stamped: bool, data: bytes):
+    def _write(self, topic: str, stamped: int | None, data: bytes):
         if self.bag.closed:
             return
         if self.skip_repeats:
@@ -155,7 +158,7 @@ class Recorder(Node):
                 self.repeats += 1
                 return
             self._previous[topic] = data
-        t = stamp_of(data) if stamped else None
+        t = stamp_of(data, stamped) if stamped else None
         if t is not None:
             self.newest[topic] = max(t, self.newest.get(topic, -1))
         t = t if t is not None else self.get_clock().now().nanoseconds
