@@ -95,6 +95,10 @@ class Simulator(Node):
         self._tpl_imu = Template(Imu(header=Header(frame_id=frames.BASE)))
         self._tpl_rpy = Template(Vector3Stamped(header=Header(frame_id=frames.ODOM)))
         self._tpl_clock = Template(ClockMsg())
+        tf = TFMessage(transforms=transforms(stamp(0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0), [0.0] * n))
+        self._tpl_tf = Template(tf)       # odom -> base_link, then the moving joints: stamp, translation + rotation
+        self._tf_paths = [(f"transforms[{i}].header.stamp.sec", f"transforms[{i}].transform.translation.x")
+                          for i in range(len(tf.transforms))]
 
         self.create_timer(0.05, self._watchdog, clock=self._steady)
         self.create_timer(1.0, self._publish_diagnostics, clock=self._steady)
@@ -342,7 +346,6 @@ class Simulator(Node):
     # ------------------------------------------------------------------ outputs
     def _publish_state(self):
         s = self.world.state()
-        t = stamp(s.time_ns)
         # what the leg controllers wait for goes out first: they compute while the rest is published
         for i, (pub, codec) in enumerate(zip(self.pub_legs, self._state_codecs)):
             j = slice(3 * i, 3 * i + 3)
@@ -357,7 +360,13 @@ class Simulator(Node):
             s.base_orientation, s.base_linear_velocity, s.base_angular_velocity) for v in xyz))
         self.pub_odom.publish(o.data())
         if self._due(s.time_ns, "overview_period"):
-            self.pub_tf.publish(TFMessage(transforms=transforms(t, position, s.base_orientation, s.position)))
+            tf = self._tpl_tf
+            places = [(position, s.base_orientation)] + [
+                (xyz, quat) for _, _, xyz, quat in frames.joint_transforms(s.position, fixed=False)]
+            for (stamp_path, pose_path), (xyz, quat) in zip(self._tf_paths, places):
+                tf.stamp(s.time_ns, stamp_path)
+                tf.pack(pose_path, "7d", *xyz, *quat)
+            self.pub_tf.publish(tf.data())
             m, n = self._tpl_joints, len(s.position)
             m.stamp(s.time_ns)
             m.pack("position", f"{n}d", *s.position)
