@@ -1,6 +1,5 @@
 """Real time: free-running trials, the actuation-delay model, the lock-step real-time cap."""
 import json
-import time
 
 import numpy as np
 import pytest

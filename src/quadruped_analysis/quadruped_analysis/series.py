@@ -97,12 +97,11 @@ class SeriesBuilder:
             quat = (q.x, q.y, q.z, q.w)
             row["odom"] = (p.x, p.y, p.z, world_velocity(quat, (lin.x, lin.y, lin.z))[0])
             row["rpy"] = roll_pitch_yaw(quat)
-        elif topic.endswith("/leg_state"):
+        elif topic in self.POWER_TOPICS:
             velocity, effort = unpack_leg_effort(msg.position)
-            row["power_" + topic.split("/")[1]] = leg_power(effort, velocity)
-        else:
-            leg = topic.split("/")[1]
-            row[leg] = dict(zip(msg.name, msg.position))
+            row["power_" + LEGS[self.POWER_TOPICS.index(topic)]] = leg_power(effort, velocity)
+        else:                                             # a phase state
+            row[LEGS[self.TOPICS.index(topic)]] = dict(zip(msg.name, msg.position))
 
     def series(self) -> Series:
         s = Series()

@@ -35,6 +35,8 @@ from quadruped_description import interface
 from quadruped_description.model import CONTROL_PERIOD, CONTROL_PERIOD_NS, LEGS
 from quadruped_runtime.stamps import to_msg, to_ns
 
+BENCH_STATE = "/bench/state"     # the bare pattern's state topic (rows d, f)
+
 
 
 def bench_world(seconds: float) -> float:
@@ -82,7 +84,7 @@ def _echo_node(context, leg):
         out.header.stamp = msg.header.stamp
         pub.publish(out)
 
-    node.create_subscription(JointState, "/bench/state", on_state, qos.STATE, event_callbacks=qos.LEAN_SUB)
+    node.create_subscription(JointState, BENCH_STATE, on_state, qos.STATE, event_callbacks=qos.LEAN_SUB)
     return node
 
 
@@ -97,7 +99,7 @@ class _Pinger:
 
         self.node = Node("bench_pinger", context=context)
         self.JointState = JointState
-        self.pub = self.node.create_publisher(JointState, "/bench/state", qos.STATE, event_callbacks=qos.LEAN_PUB)
+        self.pub = self.node.create_publisher(JointState, BENCH_STATE, qos.STATE, event_callbacks=qos.LEAN_PUB)
         self.got = set()
         for leg in LEGS:
             self.node.create_subscription(JointState, f"/bench/{leg}/answer", lambda m, leg=leg: self._on(leg, m),
@@ -185,7 +187,7 @@ def bench_bare(steps: int, composed: bool):
                                               env=dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")))
 
         def ready():
-            return (pinger.node.count_subscribers("/bench/state") >= 4
+            return (pinger.node.count_subscribers(BENCH_STATE) >= 4
                     and all(pinger.node.count_publishers(f"/bench/{leg}/answer") >= 1 for leg in LEGS))
         return _drive(ctx, ex, pinger, steps, ready)
     finally:
