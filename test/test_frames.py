@@ -59,7 +59,7 @@ def test_live_tf_and_tf_static_hold_what_the_foxglove_views_records_hold():
     from builtin_interfaces.msg import Time
 
     from quadruped_description import frames
-    from quadruped_sim.simulator_node import transforms
+    from quadruped_sim.transforms import transforms
     from quadruped_view.tf import tf_message
     angles = [0.3, 2.0, 1.9] * 4
     live = transforms(Time(sec=1, nanosec=5), (0.1, 0.0, 0.19), (0.0, 0.0, 0.0, 1.0), angles)

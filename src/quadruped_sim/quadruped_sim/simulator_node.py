@@ -33,6 +33,7 @@ from quadruped_runtime.lockstep import Stepper, Verdict
 
 from tf2_msgs.msg import TFMessage
 
+from . import transforms
 from .params import PARAMETERS, validate, world_config
 from .pace import Pacer
 from .timing import DelayedCommands, PeriodStats
@@ -75,7 +76,7 @@ class Simulator(Node):
         self.pub_tf = self.create_publisher(TFMessage, interface.TF, STATE_QOS)
         self.pub_tf_static = self.create_publisher(TFMessage, interface.TF_STATIC, LATCHED_QOS)
         self.pub_description.publish(String(data=model.urdf()))
-        self.pub_tf_static.publish(TFMessage(transforms=[_transform(stamp(0), *tf) for tf in frames.fixed_transforms()]))
+        self.pub_tf_static.publish(transforms.static_message())
         # the high-rate labelled records go out and come in serialized (quadruped_runtime.codec)
         self._state_codecs = [LabelledCodec(interface.leg_state_labels(leg)) for leg in model.LEGS]
         self._command_codecs = [LabelledCodec(interface.command_labels(leg)) for leg in model.LEGS]
@@ -95,10 +96,7 @@ class Simulator(Node):
         self._tpl_imu = Template(Imu(header=Header(frame_id=frames.BASE)))
         self._tpl_rpy = Template(Vector3Stamped(header=Header(frame_id=frames.ODOM)))
         self._tpl_clock = Template(ClockMsg())
-        tf = TFMessage(transforms=transforms(stamp(0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0), [0.0] * n))
-        self._tpl_tf = Template(tf)       # odom -> base_link, then the moving joints: stamp, translation + rotation
-        self._tf_paths = [(f"transforms[{i}].header.stamp.sec", f"transforms[{i}].transform.translation.x")
-                          for i in range(len(tf.transforms))]
+        self._tf = transforms.LiveTF(n)
 
         self.create_timer(0.05, self._watchdog, clock=self._steady)
         self.create_timer(1.0, self._publish_diagnostics, clock=self._steady)
@@ -360,13 +358,7 @@ class Simulator(Node):
             s.base_orientation, s.base_linear_velocity, s.base_angular_velocity) for v in xyz))
         self.pub_odom.publish(o.data())
         if self._due(s.time_ns, "overview_period"):
-            tf = self._tpl_tf
-            places = [(position, s.base_orientation)] + [
-                (xyz, quat) for _, _, xyz, quat in frames.joint_transforms(s.position, fixed=False)]
-            for (stamp_path, pose_path), (xyz, quat) in zip(self._tf_paths, places):
-                tf.stamp(s.time_ns, stamp_path)
-                tf.pack(pose_path, "7d", *xyz, *quat)
-            self.pub_tf.publish(tf.data())
+            self.pub_tf.publish(self._tf.data(s.time_ns, position, s.base_orientation, s.position))
             m, n = self._tpl_joints, len(s.position)
             m.stamp(s.time_ns)
             m.pack("position", f"{n}d", *s.position)
@@ -441,24 +433,6 @@ class Simulator(Node):
                                f"late {t['late_pct']:.2f} %, missing {t['missing_pct']:.2f} %")
         self.world.close()
         return super().destroy_node()
-
-
-def _transform(stamp, parent, child, xyz, quat):
-    from geometry_msgs.msg import TransformStamped
-
-    m = TransformStamped()
-    m.header.stamp, m.header.frame_id, m.child_frame_id = stamp, parent, child
-    tr, ro = m.transform.translation, m.transform.rotation
-    tr.x, tr.y, tr.z = (float(v) for v in xyz)
-    ro.x, ro.y, ro.z, ro.w = (float(v) for v in quat)
-    return m
-
-
-def transforms(stamp, position, orientation, joint_angles) -> list:
-    """geometry_msgs/TransformStamped of odom -> base_link (``position`` (x, y, z), ``orientation``
-    (x, y, z, w): /odom's pose) and of every moving URDF joint (quadruped_description.frames), for /tf."""
-    return [_transform(stamp, frames.ODOM, frames.BASE, position, orientation)] + [
-        _transform(stamp, *tf) for tf in frames.joint_transforms(joint_angles, fixed=False)]
 
 
 def main(args=None):
