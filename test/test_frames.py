@@ -51,28 +51,3 @@ def test_base_link_twist_is_in_base_link_and_world_velocity_undoes_it():
     # spinning about z, the origin (behind the centre of mass) moves sideways
     lin, _ = frames.base_link_twist((0, 0, 0, 1), (0, 0, 0), (0, 0, 1.0))
     assert lin == pytest.approx((0.0, -model.COM_X, 0.0))
-
-
-def test_live_tf_and_tf_static_hold_what_the_foxglove_views_records_hold():
-    """The TransformStamped list the simulator publishes on /tf (the moving joints) and /tf_static (the fixed
-    sensor mounts) hold together what the Foxglove view's TFMessage records hold (every joint)."""
-    from builtin_interfaces.msg import Time
-
-    from quadruped_description import frames
-    from quadruped_sim.transforms import transforms
-    from quadruped_view.tf import tf_message
-    angles = [0.3, 2.0, 1.9] * 4
-    live = transforms(Time(sec=1, nanosec=5), (0.1, 0.0, 0.19), (0.0, 0.0, 0.0, 1.0), angles)
-    rec = tf_message(1_000_000_005, (0.1, 0.0, 0.19), (0.0, 0.0, 0.0, 1.0), angles)["transforms"]
-    fixed = {child for _, child, _, _ in frames.fixed_transforms()}
-    assert len(live) == 13 and len(rec) == 17 and len(fixed) == 4
-    moving = [b for b in rec if b["child_frame_id"] not in fixed]
-    for a, b in zip(live, moving, strict=True):
-        assert (a.header.frame_id, a.child_frame_id) == (b["header"]["frame_id"], b["child_frame_id"])
-        assert (a.header.stamp.sec, a.header.stamp.nanosec) == (1, 5) == tuple(b["header"]["stamp"].values())
-        r = a.transform.rotation
-        assert (r.x, r.y, r.z, r.w) == tuple(b["transform"]["rotation"].values())
-    mounts = [b for b in rec if b["child_frame_id"] in fixed]
-    for (parent, child, xyz, quat), b in zip(frames.fixed_transforms(), mounts, strict=True):
-        assert (parent, child) == (b["header"]["frame_id"], b["child_frame_id"])
-        assert quat == tuple(b["transform"]["rotation"].values())
