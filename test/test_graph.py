@@ -185,7 +185,7 @@ def test_two_runs_of_a_trial_record_the_same_messages(composed, tmp_path):
     state the simulator re-publishes while the bring-up waits (and its re-sent answers) is recorded once,
     every publisher has matched the recorder before the walk starts, and in one process the messages
     delivered in-process are the bytes DDS would carry (zeroed CDR padding)."""
-    from quadruped_recorder.bag import read_messages
+    from quadruped_recorder.bag import decoded, read_messages
     spec = build("ref", duration=1.0, layout="composed" if composed else "nodes")
     wall_timed = {"/rosout", "/parameter_events", "/diagnostics"}
     runs = []
@@ -193,6 +193,15 @@ def test_two_runs_of_a_trial_record_the_same_messages(composed, tmp_path):
         bag = (run_composed(spec, tmp_path / str(k)) if composed else run_graph(spec, tmp_path / str(k))).bag
         runs.append(sorted((topic, t, data) for topic, _, t, data in read_messages(bag) if topic not in wall_timed
                            and not topic.endswith("/transition_event")))
+        # and every leg controller's lifecycle from its first transition (the bring-up configures them once the
+        # recorder follows their transition events)
+        events = {}
+        for topic, _, m in decoded(bag, [f"/{spec.leg_node(leg)}/transition_event" for leg in model.LEGS]):
+            events.setdefault(topic, []).append((m.start_state.label, m.goal_state.label))
+        assert {t: e[:4] for t, e in events.items()} == {
+            f"/{spec.leg_node(leg)}/transition_event": [("unconfigured", "configuring"), ("configuring", "inactive"),
+                                                        ("inactive", "activating"), ("activating", "active")]
+            for leg in model.LEGS}, events
     assert len(runs[0]) > 5000 and runs[0] == runs[1]
 
 

@@ -40,6 +40,10 @@ NODE_PARAMETERS = (
           read_only=True),
     Param("autostart", True, "activate at start-up (lifecycle); false: configure only and wait, inactive "
           "but following the leg's state, for a swap (quadruped swap) to bring it in", read_only=True),
+    Param("configure_at_start", True, "configure (and, with autostart, activate) at start-up; false: stay "
+          "unconfigured until a lifecycle manager configures it (a trial's bring-up does, once its recorder "
+          "follows the node's transition_event, so that the bag holds every transition from the first)",
+          read_only=True),
     Param("wait_for_modulation", False, "lock-step with the ascending coordination node (forelegs): from the "
           "second period on, answer a state only once the modulation computed from the previous period has "
           "arrived, as the in-process runner does; without it for 0.5 s, go on with zero modulation",

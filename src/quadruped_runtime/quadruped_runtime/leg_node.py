@@ -12,7 +12,8 @@ publishers (only an active controller commands its leg); ``on_cleanup`` releases
 A configured but inactive controller listens to its leg's state and to the commands and
 phase states of whichever controller is active, so that when it is activated (quadruped
 swap) it takes over from the live state, bumpless. ``autostart`` true: configure and
-activate at start-up; false: configure only, and wait inactive for a swap.
+activate at start-up; false: configure only, and wait inactive for a swap. ``configure_at_start`` false: do
+neither, and wait unconfigured for a lifecycle manager (a trial's bring-up).
 """
 from __future__ import annotations
 
@@ -60,12 +61,14 @@ class LegNode(LifecycleNode):
         self._phase_codec = LabelledCodec(interface.PHASE_STATE_LABELS)
         self._mod_codec = LabelledCodec(interface.MODULATION_LABELS)
         self.last_answer = None      # (stamp, command bytes, phase-state bytes) last sent
-        self.trigger_configure()
-        if start["autostart"]:
-            self.trigger_activate()
+        if start["configure_at_start"]:
+            self.trigger_configure()
+            if start["autostart"]:
+                self.trigger_activate()
+        state = ("active" if self.active else "inactive: waiting to be activated" if self.controller is not None
+                 else "unconfigured: waiting to be configured")
         self.get_logger().info(f"{self.leg} {self.NAME.replace('_', ' ')} ready ("
-                               + "".join(f"{k.replace('_', ' ')}: {start[k]}, " for k in self.SHOWN)
-                               + f"{'active' if self.active else 'inactive: waiting to be activated'})")
+                               + "".join(f"{k.replace('_', ' ')}: {start[k]}, " for k in self.SHOWN) + f"{state})")
 
     @property
     def active(self) -> bool:

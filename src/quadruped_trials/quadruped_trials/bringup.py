@@ -33,6 +33,7 @@ from quadruped_runtime.controllers import import_object
 from quadruped_sim.params import file_values, sim_file
 
 from .monitor import Monitor, first_state_topics, topics_ready, wait_recorded, wait_registered
+from .swap import Switcher
 
 def ros_value(v) -> str:
     """A Python value as a `-p name:=value` literal (rcl reads it as YAML: a string YAML would read as
@@ -98,7 +99,8 @@ def graph_nodes(spec: TrialSpec, bag_dir: Path) -> list:
                         "types": [f"{t}={ty}" for t, ty in expected_topics(spec).items()]})]
     for leg in LEGS:
         c = spec.controller(leg)
-        nodes.append(GraphNode(spec.leg_node(leg), c.package, c.executable, c.node, spec.leg_overrides(leg), leg=leg))
+        nodes.append(GraphNode(spec.leg_node(leg), c.package, c.executable, c.node,
+                               {**spec.leg_overrides(leg), "configure_at_start": False}, leg=leg))
     if spec.coordination:
         nodes.append(GraphNode("ascending_coordination", "coordination", "ascending_coordination",
                                "coordination.coordination_node:CoordinationNode", {}))
@@ -196,11 +198,35 @@ class ProcessGraph:
 
 
 def expected_topics(spec: TrialSpec) -> dict:
-    """{topic: type} of the trial's graph."""
+    """{topic: type} of the trial's graph, the leg controllers' lifecycle transition events included."""
     t = interface.graph_topics(FORELEGS if spec.coordination else ())
     if spec.push:
         t.update(interface.PUSH_TOPICS)
+    t.update({f"/{spec.leg_node(leg)}/transition_event": "lifecycle_msgs/msg/TransitionEvent" for leg in LEGS})
     return t
+
+
+def before_configure(spec: TrialSpec) -> dict:
+    """The expected topics that exist before the leg controllers are configured (not their commands and phase
+    states): what the recorder must follow before the bring-up configures them, so that the bag holds every
+    lifecycle transition from the first."""
+    theirs = {t for leg in LEGS for t in (interface.command_topic(leg), interface.phase_state_topic(leg))}
+    return {t: ty for t, ty in expected_topics(spec).items() if t not in theirs}
+
+
+def start_legs(spec: TrialSpec, transition) -> None:
+    """Configure every leg controller, and activate those with autostart: ``transition(leg, 'configure' or
+    'activate')`` returns whether it succeeded."""
+    for leg in LEGS:
+        for name in ("configure", "activate") if spec.legs[leg].get("autostart", True) else ("configure",):
+            if not transition(leg, name):
+                raise RuntimeError(f"{spec.leg_node(leg)}: the lifecycle transition {name} failed")
+
+
+def _by_service(switch: Switcher, spec: TrialSpec, timeout: float):
+    from lifecycle_msgs.msg import Transition
+    ids = {"configure": Transition.TRANSITION_CONFIGURE, "activate": Transition.TRANSITION_ACTIVATE}
+    return lambda leg, name: switch.transition(spec.leg_node(leg), ids[name], timeout)
 
 
 def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: float = 60.0,
@@ -214,14 +240,17 @@ def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: f
     monitor = Monitor()
     try:
         graph.start(bag_dir)
-        topics = expected_topics(spec)
         end = time.monotonic() + bring_up_timeout
-        while not (monitor.publishers_on(topics) and monitor.subscribed_by("recorder", topics)
-                   and monitor.recorder_matched):
-            graph.check_alive()
-            if time.monotonic() > end:
-                raise RuntimeError(f"the graph did not come up within {bring_up_timeout} s (logs: {graph.log_dir})")
-            monitor.spin(0.1)
+        for topics in (before_configure(spec), expected_topics(spec)):
+            while not (monitor.publishers_on(topics) and monitor.subscribed_by("recorder", topics)
+                       and monitor.recorder_matched):
+                graph.check_alive()
+                if time.monotonic() > end:
+                    raise RuntimeError(f"the graph did not come up within {bring_up_timeout} s "
+                                       f"(logs: {graph.log_dir})")
+                monitor.spin(0.1)
+            if topics != expected_topics(spec):       # the recorder follows them: now the controllers start
+                start_legs(spec, _by_service(Switcher(monitor.node, monitor.spin), spec, bring_up_timeout))
         wait_registered(monitor, spec, bring_up_timeout, graph.check_alive, graph.log_dir)
         wait_recorded(monitor, spec, bring_up_timeout, graph.check_alive, graph.log_dir)
         monitor.set_paused(False)
@@ -279,6 +308,8 @@ def run_composed(spec: TrialSpec, out_dir: Path) -> Run:
     component-container habit)."""
     from rclpy.parameter import Parameter
 
+    from rclpy.lifecycle import TransitionCallbackReturn
+
     from quadruped_recorder.recorder_node import Recorder
     from quadruped_runtime.executor import make_executor
     from quadruped_runtime.intra_process import for_nodes
@@ -302,12 +333,16 @@ def run_composed(spec: TrialSpec, out_dir: Path) -> Run:
         intra = for_nodes(ex, nodes + [monitor.node])      # one process: in-process delivery
         monitor._ex = ex
         sim, rec = nodes[0], nodes[1]
-        topics = expected_topics(spec)
+        legs = {n.leg: node for n, node in zip(graph_nodes(spec, bag_dir), nodes) if n.leg}
         end = time.monotonic() + 30
-        while not topics_ready(rec, topics):
-            if time.monotonic() > end:
-                raise RuntimeError("composed graph: the recorder did not subscribe to every topic")
-            ex.spin_once(timeout_sec=0.05)
+        for topics in (before_configure(spec), expected_topics(spec)):
+            while not topics_ready(rec, topics):
+                if time.monotonic() > end:
+                    raise RuntimeError("composed graph: the recorder did not subscribe to every topic")
+                ex.spin_once(timeout_sec=0.05)
+            if topics != expected_topics(spec):       # the recorder follows them: now the controllers start
+                start_legs(spec, lambda leg, name: getattr(legs[leg], f"trigger_{name}")()
+                           == TransitionCallbackReturn.SUCCESS)
         wait_registered(monitor, spec, 30)
         monitor.set_paused(False)
         t0 = time.monotonic()
