@@ -225,8 +225,9 @@ def start_legs(spec: TrialSpec, transition) -> None:
 
 def _by_service(switch: Switcher, spec: TrialSpec, timeout: float):
     from lifecycle_msgs.msg import Transition
-    ids = {"configure": Transition.TRANSITION_CONFIGURE, "activate": Transition.TRANSITION_ACTIVATE}
-    return lambda leg, name: switch.transition(spec.leg_node(leg), ids[name], timeout)
+    ids = {"configure": (Transition.TRANSITION_CONFIGURE, "inactive"),
+           "activate": (Transition.TRANSITION_ACTIVATE, "active")}
+    return lambda leg, name: switch.bring_to(spec.leg_node(leg), *ids[name], timeout)
 
 
 def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: float = 60.0,

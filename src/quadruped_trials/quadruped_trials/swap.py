@@ -44,6 +44,21 @@ class Switcher:
     def transition(self, name, tid, timeout=5.0) -> bool:
         return bool(self._call(name, ChangeState, ChangeState.Request(transition=Transition(id=tid)), timeout).success)
 
+    def bring_to(self, name, tid, goal: str, timeout=60.0, attempt=2.0) -> bool:
+        """Make the transition ``tid`` unless ``name`` is in state ``goal`` already. A call made just as the nodes
+        discover each other can lose its request or its response (the server answers before it has matched the
+        client); such a call is made again after ``attempt`` s, the state checked first (get_state is safe to
+        repeat), until ``timeout``."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            left = min(attempt, end - time.monotonic())
+            try:
+                if self.state(name, left) == goal or self.transition(name, tid, left):
+                    return True
+            except RuntimeError:       # no answer within the attempt: ask again
+                continue
+        return False
+
     def switch(self, pairs, timeout=5.0):
         """pairs: [(old node name, new node name)]. Returns (ok, message)."""
         for old, new in pairs:
