@@ -242,7 +242,8 @@ def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: f
     try:
         graph.start(bag_dir)
         end = time.monotonic() + bring_up_timeout
-        for topics in (before_configure(spec), expected_topics(spec)):
+        every = expected_topics(spec)
+        for topics in (before_configure(spec), every):
             while not (monitor.publishers_on(topics) and monitor.subscribed_by("recorder", topics)
                        and monitor.recorder_matched):
                 graph.check_alive()
@@ -250,7 +251,7 @@ def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: f
                     raise RuntimeError(f"the graph did not come up within {bring_up_timeout} s "
                                        f"(logs: {graph.log_dir})")
                 monitor.spin(0.1)
-            if topics != expected_topics(spec):       # the recorder follows them: now the controllers start
+            if topics is not every:       # the recorder follows the first ones: now the controllers start
                 start_legs(spec, _by_service(Switcher(monitor.node, monitor.spin), spec, bring_up_timeout))
         wait_registered(monitor, spec, bring_up_timeout, graph.check_alive, graph.log_dir)
         wait_recorded(monitor, spec, bring_up_timeout, graph.check_alive, graph.log_dir)
@@ -336,12 +337,13 @@ def run_composed(spec: TrialSpec, out_dir: Path) -> Run:
         sim, rec = nodes[0], nodes[1]
         legs = {n.leg: node for n, node in zip(graph_nodes(spec, bag_dir), nodes) if n.leg}
         end = time.monotonic() + 30
-        for topics in (before_configure(spec), expected_topics(spec)):
+        every = expected_topics(spec)
+        for topics in (before_configure(spec), every):
             while not topics_ready(rec, topics):
                 if time.monotonic() > end:
                     raise RuntimeError("composed graph: the recorder did not subscribe to every topic")
                 ex.spin_once(timeout_sec=0.05)
-            if topics != expected_topics(spec):       # the recorder follows them: now the controllers start
+            if topics is not every:       # the recorder follows the first ones: now the controllers start
                 start_legs(spec, lambda leg, name: getattr(legs[leg], f"trigger_{name}")()
                            == TransitionCallbackReturn.SUCCESS)
         wait_registered(monitor, spec, 30)
