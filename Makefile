@@ -21,12 +21,12 @@ $(STAMP): requirements.txt
 
 # Interface packages (tf2_msgs where the environment has none) are CMake packages: they need a C/C++
 # compiler and CMake >= 3.21, and the venv on AMENT_PREFIX_PATH (where the wheels' typesupports are indexed).
-$(BUILD_STAMP): $(STAMP) $(SOURCES)
+$(BUILD_STAMP): $(STAMP) $(SOURCES) Makefile
 	@command -v cc >/dev/null && command -v c++ >/dev/null && command -v cmake >/dev/null || { echo "building the \
 	interface packages needs a C/C++ compiler and CMake >= 3.21 (e.g. apt install build-essential cmake)"; exit 1; }
 	set -o pipefail; $(RUN) export AMENT_PREFIX_PATH="$$VIRTUAL_ENV$${AMENT_PREFIX_PATH:+:$$AMENT_PREFIX_PATH}" && \
 	  paths="../src $$(python tools/interface_paths.py)" && cd ros2_ws && \
-	  colcon --log-base log build --base-paths $$paths --symlink-install --cmake-args -DBUILD_TESTING=OFF 2>&1 | tail -n 5
+	  colcon --log-base log build --base-paths $$paths --symlink-install --cmake-args -DBUILD_TESTING=OFF -DCMAKE_BUILD_TYPE=Release 2>&1 | tail -n 5
 	touch $@
 
 build: $(BUILD_STAMP)

@@ -22,3 +22,15 @@ def graph(ros_graph):
 @pytest.fixture
 def processes(ros_processes):
     return ros_processes
+
+
+def leg_command(leg: str, stamp, values, name: str | None = None):
+    """A quadruped_msgs/LegCommand for ``leg`` (its ``leg`` field ``name`` if given) from 15 values in the
+    order of interface.pack_command."""
+    from quadruped_msgs.msg import JointCommand, LegCommand
+
+    from quadruped_description.interface import COMMAND_INTERFACES
+
+    n = len(COMMAND_INTERFACES)
+    joints = [JointCommand(**dict(zip(COMMAND_INTERFACES, map(float, values[n * j:n * j + n])))) for j in range(3)]
+    return LegCommand(stamp=stamp, leg=leg if name is None else name, joints=joints)

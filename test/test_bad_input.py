@@ -60,7 +60,7 @@ def test_each_distinct_rejection_reason_is_logged_once(graph, capfd):
     good = interface.pack_command((0.1, 0.2, 0.3), (0, 0, 0), (1, 1, 1), (0, 0, 0))
     bad = [good[:k] + [math.nan] + good[k + 1:] for k in range(5)]          # five reasons, one kind
     for values in bad + bad:
-        cmd.send("FL", stamp, None, None, None, None, labels=interface.command_labels("FL"), values=values)
+        cmd.send("FL", stamp, None, None, None, None, values=values)
     graph.spin_until(lambda: sim.rejected["FL"].get("invalid", 0) >= 10, 10, "the rejections")
     lines = [ln for ln in capfd.readouterr().err.splitlines() if "rejected a FL joint command" in ln]
     assert len(lines) == 5, lines

@@ -1,11 +1,12 @@
 """The ascending-coordination node on a live in-process graph: it follows the forelegs' parameters."""
 import pytest
 from rclpy.parameter import Parameter
-from sensor_msgs.msg import JointState
+from quadruped_msgs.msg import Modulation, PhaseState
 
 from coordination.coordination_node import CoordinationNode
 from leg_controller.leg_controller_node import LegControllerNode
 from quadruped_description import model
+from quadruped_description.interface import MODULATION_FIELDS, PHASE_STATE_FIELDS
 from quadruped_runtime import qos
 from quadruped_runtime.stamps import to_ns
 from quadruped_sim.simulator_node import Simulator
@@ -16,11 +17,12 @@ class Tap:
 
     def __init__(self, node):
         self.phase, self.mod = {}, {}
-        node.create_subscription(JointState, "/FL/phase_state",
-                                 lambda m: self.phase.__setitem__(to_ns(m.header.stamp), dict(zip(m.name, m.position))),
+        fields = lambda m, names: {f: getattr(m, f) for f in names}  # noqa: E731
+        node.create_subscription(PhaseState, "/FL/phase_state",
+                                 lambda m: self.phase.__setitem__(to_ns(m.stamp), fields(m, PHASE_STATE_FIELDS)),
                                  qos.COMMAND)
-        node.create_subscription(JointState, "/FL/modulation",
-                                 lambda m: self.mod.__setitem__(to_ns(m.header.stamp), dict(zip(m.name, m.position))),
+        node.create_subscription(Modulation, "/FL/modulation",
+                                 lambda m: self.mod.__setitem__(to_ns(m.stamp), fields(m, MODULATION_FIELDS)),
                                  qos.COMMAND)
 
 

@@ -111,9 +111,9 @@ def test_bag_has_every_topic_with_its_schema_plain_mcap(ref_walk):
     expected = {"/clock": "rosgraph_msgs/msg/Clock", "/joint_states": "sensor_msgs/msg/JointState",
                 "/odom": "nav_msgs/msg/Odometry", "/trunk_rpy": "geometry_msgs/msg/Vector3Stamped"}
     for leg in model.LEGS:
-        expected[f"/{leg}/joint_command"] = "sensor_msgs/msg/JointState"
-        expected[f"/{leg}/phase_state"] = "sensor_msgs/msg/JointState"
-        expected[f"/{leg}/leg_state"] = "sensor_msgs/msg/JointState"
+        expected[f"/{leg}/joint_command"] = "quadruped_msgs/msg/LegCommand"
+        expected[f"/{leg}/phase_state"] = "quadruped_msgs/msg/PhaseState"
+        expected[f"/{leg}/leg_state"] = "quadruped_msgs/msg/LegState"
     for topic, type_name in expected.items():
         assert topic in topics, topic
         assert topics[topic].name == type_name and topics[topic].encoding == "ros2msg" and topics[topic].data
@@ -487,8 +487,8 @@ def test_swap_to_tegotae_and_back_on_a_live_walk(tmp_path):
         g = gm.phase_difference(a["t"][m], a["stance"][m, 0], a["stance"][m, 1])
         assert len(g) >= 3 and gm.is_walk(g.mean()), (lo, hi, g)
     from quadruped_recorder.bag import decoded
-    aep = [dict(zip(m.name, m.position))["phi_aep"] for topic, _, m in decoded(bag, [interface.phase_state_topic("FL")])
-           if done[0][0] + 0.5 <= m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 < done[1][0] - 0.5]
+    aep = [m.phi_aep for topic, _, m in decoded(bag, [interface.phase_state_topic("FL")])
+           if done[0][0] + 0.5 <= m.stamp.sec + m.stamp.nanosec * 1e-9 < done[1][0] - 0.5]
     assert aep and all(v == pytest.approx(np.pi) for v in aep)      # the Tegotae controller answered meanwhile
 
 

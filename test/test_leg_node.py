@@ -83,9 +83,12 @@ def test_lifecycle_deactivate_cleanup_and_back(graph):
     graph.spin_until(lambda: sim.world.time >= t + 0.05, 30, "lock-step on with the re-activated controller")
 
 
-def test_a_leg_state_with_wrong_labels_is_ignored(graph):
-    from sensor_msgs.msg import JointState
-    leg = graph.add(LegControllerNode, leg="FL")
+def test_another_legs_state_or_garbage_is_ignored(graph):
+    from quadruped_msgs.msg import LegState
     from rclpy.serialization import serialize_message
-    leg._on_leg_state(serialize_message(JointState(name=["FL_hip/position"], position=[0.3])))
+    leg = graph.add(LegControllerNode, leg="FL")
+    leg._on_leg_state(serialize_message(LegState(leg="HL", position=[0.3, 0.2, 0.1])))
+    leg._on_leg_state(b"\x00\x01\x00\x00\x07")
     assert leg._js_ns is None and leg._theta is None        # nothing taken, nothing answered
+    leg._on_leg_state(serialize_message(LegState(leg="FL", position=[0.3, 0.2, 0.1], foot_force=2.5)))
+    assert leg._js_ns == 0 and leg._theta == (0.3, 0.2, 0.1) and leg._f_n == 2.5     # its own leg's: taken

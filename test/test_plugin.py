@@ -9,7 +9,7 @@ def test_a_test_file_outside_the_project_uses_the_fixtures_without_a_conftest(tm
     pkg.mkdir()
     (pkg / "test_mine.py").write_text(textwrap.dedent('''
         from rclpy.node import Node
-        from sensor_msgs.msg import JointState
+        from quadruped_msgs.msg import JointCommand, LegCommand, LegState
 
         from quadruped_description import interface
         from quadruped_testing import asserts
@@ -19,18 +19,16 @@ def test_a_test_file_outside_the_project_uses_the_fixtures_without_a_conftest(tm
             """A trivial controller: every leg held where it is, stiffly."""
             def __init__(self, **kw):
                 super().__init__("stand", **kw)
-                self.pubs = {leg: self.create_publisher(JointState, interface.command_topic(leg), 10)
+                self.pubs = {leg: self.create_publisher(LegCommand, interface.command_topic(leg), 10)
                              for leg in ("HL", "FL", "HR", "FR")}
                 for leg in self.pubs:
-                    self.create_subscription(JointState, interface.leg_state_topic(leg),
+                    self.create_subscription(LegState, interface.leg_state_topic(leg),
                                              lambda m, leg=leg: self.answer(leg, m), 10)
 
             def answer(self, leg, m):
-                q = interface.unpack_leg_state(m.position)[0]
-                out = JointState(name=interface.command_labels(leg),
-                                 position=interface.pack_command(q, (0, 0, 0), (40, 20, 10), (0.5, 0.4, 0.3)))
-                out.header.stamp = m.header.stamp
-                self.pubs[leg].publish(out)
+                joints = [JointCommand(position=q, stiffness=kp, damping=kd)
+                          for q, kp, kd in zip(m.position, (40.0, 20.0, 10.0), (0.5, 0.4, 0.3))]
+                self.pubs[leg].publish(LegCommand(stamp=m.stamp, leg=leg, joints=joints))
 
 
         def test_stand_does_not_fall(lockstep_sim, ros_processes):

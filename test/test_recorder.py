@@ -1,6 +1,7 @@
 """The recorder in-process: a topic published with two types, and matching before a trial starts."""
 import pytest
 from rclpy.parameter import Parameter
+from quadruped_msgs.msg import LegCommand
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
@@ -32,27 +33,27 @@ def _publisher_node(graph, name, msg_type, topic="/FL/joint_command"):
 
 def test_an_intruder_type_does_not_take_the_topic_from_the_declared_one(graph, other, tmp_path):
     """A std_msgs/String publisher on /FL/joint_command, present before the recorder starts and before
-    the real publisher: the bag records the graph's own JointState (declared by default, as `ros2 run
+    the real publisher: the bag records the graph's own LegCommand (declared by default, as `ros2 run
     quadruped_recorder recorder` starts it), every one of them, and says why."""
     intruder = _publisher_node(other, "intruder", String)
     graph.spin_for(0.3)
     rec = graph.add(Recorder, parameter_overrides=[Parameter("out", value=str(tmp_path / "bag"))])  # types: the graph's
     graph.spin_for(0.3)
     assert "/FL/joint_command" not in rec.recording()          # only the intruder's type so far: wait
-    real = _publisher_node(graph, "leg_controller_FL", JointState)
+    real = _publisher_node(graph, "leg_controller_FL", LegCommand)
     graph.spin_until(lambda: (rec._discover() or True) and "/FL/joint_command" in rec.recording() and rec.matched(),
                      10, "the recorder subscribed to the declared type and matched its publisher")
     for k in range(20):
         intruder.pub.publish(String(data=f"noise {k}"))
-        m = JointState(name=["a"], position=[float(k)])
-        m.header.stamp.sec = k + 1
+        m = LegCommand(leg="FL")
+        m.stamp.sec = k + 1
         real.pub.publish(m)
     graph.spin_until(lambda: rec.bag.received >= 20, 10, "20 commands recorded")
     graph.spin_for(0.2)
     assert "/FL/joint_command" in rec.problems and "std_msgs/msg/String" in rec.problems["/FL/joint_command"]
     rec.close()
     topics = info(tmp_path / "bag")["topics"]
-    assert topics["/FL/joint_command"]["type"] == "sensor_msgs/msg/JointState"
+    assert topics["/FL/joint_command"]["type"] == "quadruped_msgs/msg/LegCommand"
     assert topics["/FL/joint_command"]["count"] == 20
 
 

@@ -7,7 +7,10 @@ from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
+from quadruped_msgs.msg import LegCommand, LegState
 from sensor_msgs.msg import Imu, JointState
+
+from conftest import leg_command
 
 from quadruped_description import interface, model
 from quadruped_runtime import qos
@@ -26,19 +29,19 @@ class Commander(Node):
         super().__init__("commander", **kw)
         self.legs = legs
         self.script = script or (lambda k, leg: (STAND, (0, 0, 0), (40, 20, 10), (0.56, 0.4, 0.28)))
-        self.pubs = {leg: self.create_publisher(JointState, interface.command_topic(leg), qos.COMMAND)
+        self.pubs = {leg: self.create_publisher(LegCommand, interface.command_topic(leg), qos.COMMAND)
                      for leg in legs}
         self.states = []
         self.answered = set()
         self.rows = {}
         for leg in model.LEGS:   # like a leg controller, from the per-leg states (every control period)
-            self.create_subscription(JointState, interface.leg_state_topic(leg),
+            self.create_subscription(LegState, interface.leg_state_topic(leg),
                                      lambda m, leg=leg: self.on_leg_state(leg, m), qos.STATE)
 
     def on_leg_state(self, leg, msg):
-        ns = to_ns(msg.header.stamp)
+        ns = to_ns(msg.stamp)
         row = self.rows.setdefault(ns, {})
-        row[leg] = interface.unpack_leg_state(msg.position)[0]
+        row[leg] = tuple(msg.position)
         if len(row) < len(model.LEGS) or ns in self.answered:
             return
         del self.rows[ns]
@@ -46,14 +49,16 @@ class Commander(Node):
         self.states.append((ns, [q for leg in model.LEGS for q in row[leg]]))   # model.JOINT_NAMES order
         k = len(self.states) - 1
         for leg in self.legs:
-            self.send(leg, msg.header.stamp, *self.script(k, leg))
+            self.send(leg, msg.stamp, *self.script(k, leg))
 
-    def send(self, leg, stamp, q, qd, kp, kd, labels=None, values=None):
-        m = JointState()
-        m.header.stamp = stamp
-        m.name = labels if labels is not None else interface.command_labels(leg)
-        m.position = values if values is not None else interface.pack_command(q, qd, kp, kd)
-        self.pubs[leg].publish(m)
+    def send(self, leg, stamp, q, qd, kp, kd, name=None, values=None):
+        """A command (``name``: what its ``leg`` field says, if not ``leg``; ``values``: the 15 values, or
+        bytes to publish as they are)."""
+        if isinstance(values, bytes):
+            self.pubs[leg].publish(values)
+            return
+        values = values if values is not None else interface.pack_command(q, qd, kp, kd)
+        self.pubs[leg].publish(leg_command(leg, stamp, values, name))
 
 
 def test_publishes_state_topics(graph):
@@ -63,9 +68,9 @@ def test_publishes_state_topics(graph):
     got = {}
     legs = {}
     for topic, T in (("/clock", Clock), ("/joint_states", JointState), ("/odom", Odometry),
-                     ("/FL/leg_state", JointState), ("/imu", Imu)):
+                     ("/FL/leg_state", LegState), ("/imu", Imu)):
         probe.create_subscription(T, topic, lambda m, t=topic: got.setdefault(t, m), qos.STATE)
-    probe.create_subscription(JointState, "/FL/leg_state", lambda m: legs.setdefault(to_ns(m.header.stamp), m),
+    probe.create_subscription(LegState, "/FL/leg_state", lambda m: legs.setdefault(to_ns(m.stamp), m),
                               qos.STATE)
     joints = {}
     probe.create_subscription(JointState, "/joint_states", lambda m: joints.setdefault(to_ns(m.header.stamp), m),
@@ -73,12 +78,13 @@ def test_publishes_state_topics(graph):
     graph.spin_until(lambda: len(got) == 5 and set(legs) & set(joints), 20, "the state topics")
     assert list(got["/joint_states"].name) == list(model.JOINT_NAMES)
     assert got["/odom"].pose.pose.position.z == pytest.approx(0.195, abs=0.01)
-    assert list(got["/FL/leg_state"].name) == interface.leg_state_labels("FL")
+    assert got["/FL/leg_state"].leg == "FL"
     ns = min(set(legs) & set(joints))
-    j, leg = joints[ns], legs[ns].position
+    j, leg = joints[ns], legs[ns]
     fl = [model.JOINT_NAMES.index(f"FL_{n}") for n in model.JOINTS]
-    assert list(leg[0:9]) == [v for i in fl for v in (j.position[i], j.velocity[i], j.effort[i])]
-    assert leg[9] >= 0.0                                   # f_n, the foot's normal force
+    for field in ("position", "velocity", "effort"):
+        assert list(getattr(leg, field)) == [getattr(j, field)[i] for i in fl]
+    assert leg.foot_force >= 0.0                           # f_n, the foot's normal force
     assert sim.world.time > 0  # free mode steps on its own
     assert got["/imu"].header.frame_id == "base_link" and got["/imu"].linear_acceleration_covariance[0] == 0.0
     assert (got["/odom"].header.frame_id, got["/odom"].child_frame_id) == ("odom", "base_link")     # REP-105
@@ -195,18 +201,17 @@ def test_lost_controller_is_reported_and_skipped(graph):
     graph.spin_until(lambda: "HR" not in sim.stepper.lost, 10, "HR back")
 
 
-@pytest.mark.parametrize("labels,values,kind", [
+@pytest.mark.parametrize("name,values,kind", [
     (None, [math.nan] + [0.0] * 14, "invalid"),
-    (None, [0.0] * 14, "invalid"),
-    (["FL_hip/position"] * 15, [0.0] * 15, "invalid"),
-    ([f"FL_toe/{i}" for i in interface.COMMAND_INTERFACES] * 3, [0.0] * 15, "invalid"),
-    (interface.command_labels("HR"), [0.0] * 15, "invalid"),                           # another leg's command
+    ("HR", [0.0] * 15, "invalid"),                                                     # another leg's command
+    ("", [0.0] * 15, "invalid"),                                                       # no leg named
     (None, [0.0, 0.0, 5e4] + [0.0] * 12, "invalid"),                                   # absurd stiffness
     (None, [0.0, math.inf] + [0.0] * 13, "invalid"),
+    (None, b"\x00\x01\x00\x00" + bytes(11), "undecodable"),                           # cut short
     ("stale", None, "stale stamp"),
     ("future", None, "future stamp"),
 ])
-def test_bad_command_is_rejected_and_previous_stays(graph, labels, values, kind):
+def test_bad_command_is_rejected_and_previous_stays(graph, name, values, kind):
     sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["FL"]),
                                                     Parameter("lockstep_timeout", value=30.0)])
     cmd = graph.add(Commander, legs=("FL",))
@@ -215,14 +220,13 @@ def test_bad_command_is_rejected_and_previous_stays(graph, labels, values, kind)
     graph.spin_for(0.3)          # the last answer lands; the simulator then holds, waiting for FL
     before = (sim.world.q_hat.copy(), sim.world.kp.copy())
     stamp = cmd.get_clock().now().to_msg()
-    special = labels if isinstance(labels, str) else None
+    special = name if name in ("stale", "future") else None
     ns = sim.world.time_ns + {"stale": -2_000_000, "future": 2_000_000}.get(special, 0)
     stamp.sec, stamp.nanosec = divmod(ns, 10**9)
     if special:
-        labels, values = None, interface.pack_command((0.1, 0.2, 0.3), (0, 0, 0), (1, 1, 1), (0, 0, 0))
+        name, values = None, interface.pack_command((0.1, 0.2, 0.3), (0, 0, 0), (1, 1, 1), (0, 0, 0))
     for _ in range(2):   # counted every time, reported once
-        cmd.send("FL", stamp, None, None, None, None,
-                 labels=labels if labels is not None else interface.command_labels("FL"), values=values)
+        cmd.send("FL", stamp, None, None, None, None, name=name, values=values)
     graph.spin_until(lambda: sum(sim.rejected["FL"].values()) >= 2, 10, "the rejections")
     assert sim.rejected["FL"] == {kind: 2}
     assert sim.last_reason["FL"]

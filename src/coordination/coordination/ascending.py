@@ -33,7 +33,7 @@ class AscendingCoordination:
         return self.omega_mod[fore]
 
     def update(self, states: dict) -> dict:
-        """states: leg -> a phase state (attributes as interface.PHASE_STATE_LABELS: stance, phi,
+        """states: leg -> a phase state (attributes as interface.PHASE_STATE_FIELDS: stance, phi,
         liftoff, touchdown, f_n_lo, chi_hat, omega_hat, phi_aep).
 
         Returns {leg: (omega_mod, chi_mod)} for the next control period; hind legs get (0, 0).

@@ -8,15 +8,17 @@ node stops they fall back to zero modulation (docs/interfaces.md).
 from __future__ import annotations
 
 from rclpy.node import Node
-from sensor_msgs.msg import JointState
+from rclpy.serialization import deserialize_message
+from quadruped_msgs.msg import Modulation, PhaseState
 
 from quadruped_description import interface
 from quadruped_runtime import qos
 from quadruped_description.model import LEGS
 from quadruped_runtime.node_main import default_sim_time, run
 from quadruped_runtime.parameters import Param
-from quadruped_runtime.codec import LabelledCodec
+from quadruped_runtime.codec import Record
 from quadruped_runtime.ros_parameters import declare
+from quadruped_runtime.stamps import to_ns
 
 from .ascending import PAIRS, AscendingCoordination
 
@@ -28,10 +30,10 @@ PARAMETERS = (
 
 
 class _State:
-    """A phase state as the core reads it: one attribute per label."""
+    """A phase state as the core reads it: one attribute per PhaseState field."""
 
     def __init__(self, values):
-        self.__dict__.update(zip(interface.PHASE_STATE_LABELS, values))
+        self.__dict__.update(zip(interface.PHASE_STATE_FIELDS, values))
 
 
 class CoordinationNode(Node):
@@ -45,12 +47,12 @@ class CoordinationNode(Node):
         # one modulation message per foreleg, holding the last period's values (sent again for a re-sent
         # phase state)
         self._out = {fore: b"" for _, fore in PAIRS}
-        self._phase_codec = LabelledCodec(interface.PHASE_STATE_LABELS)     # serialized records (codec)
-        self._mod_codec = LabelledCodec(interface.MODULATION_LABELS)
-        self.pubs = {fore: self.create_publisher(JointState, interface.modulation_topic(fore), qos.COMMAND,
+        self._phase_codecs = {leg: Record(PhaseState, leg) for leg in LEGS}     # serialized records (codec)
+        self._mod_codecs = {fore: Record(Modulation, fore) for _, fore in PAIRS}
+        self.pubs = {fore: self.create_publisher(Modulation, interface.modulation_topic(fore), qos.COMMAND,
                                                  event_callbacks=qos.LEAN_PUB) for _, fore in PAIRS}
         for leg in LEGS:
-            self.create_subscription(JointState, interface.phase_state_topic(leg),
+            self.create_subscription(PhaseState, interface.phase_state_topic(leg),
                                      lambda data, leg=leg: self._on_phase(leg, data), qos.COMMAND,
                                      raw=True, event_callbacks=qos.LEAN_SUB)
         self.get_logger().info("ascending coordination running (Eq 5.2-5.4)")
@@ -60,11 +62,18 @@ class CoordinationNode(Node):
         self.core = AscendingCoordination(v["chi_ampl"], v["lambda"], v["phi_s_fraction"])
 
     def _on_phase(self, leg: str, data: bytes):
-        decoded = self._phase_codec.decode(data)
-        if decoded is None:
-            self.get_logger().warning(f"ignored a {interface.phase_state_topic(leg)} message that is not a phase "
-                                      "state (docs/interfaces.md)", throttle_duration_sec=5.0)
-            return
+        codec = self._phase_codecs[leg]
+        decoded = codec.decode(data)
+        if decoded is None:       # another serializer's bytes: take the message if it is this leg's
+            try:
+                msg = deserialize_message(data, PhaseState)
+            except Exception:      # noqa: BLE001 - a malformed message is ignored, never a crash
+                msg = None
+            if msg is None or msg.leg != leg:
+                self.get_logger().warning(f"ignored a {interface.phase_state_topic(leg)} message that is not {leg}'s "
+                                          "phase state (docs/interfaces.md)", throttle_duration_sec=5.0)
+                return
+            decoded = to_ns(msg.stamp), codec.values_of(msg)
         ns, values = decoded
         if ns < self._done_ns:
             if ns != 0:
@@ -76,7 +85,7 @@ class CoordinationNode(Node):
                 self.pubs[fore].publish(m)
             return
         row = self.pending.setdefault(ns, {})
-        row[leg] = _State(values.tolist())
+        row[leg] = _State(values)
         if len(row) < len(LEGS):
             return
         del self.pending[ns]
@@ -85,7 +94,7 @@ class CoordinationNode(Node):
         out = self.core.update(row)
         self._done_ns = ns
         for fore in self._out:
-            self._out[fore] = self._mod_codec.encode(ns, out[fore])
+            self._out[fore] = self._mod_codecs[fore].encode(ns, out[fore])
             self.pubs[fore].publish(self._out[fore])
 
 

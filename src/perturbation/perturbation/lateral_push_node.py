@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
-from sensor_msgs.msg import JointState
+from quadruped_msgs.msg import PhaseState
 
 from quadruped_description import frames, interface
 from quadruped_runtime import qos
@@ -27,22 +27,21 @@ class LateralPushNode(Node):
         self.core = LateralPush(**v)
         self.pub = self.create_publisher(WrenchStamped, interface.TRUNK_WRENCH, qos.COMMAND)
         self.pub_applied = self.create_publisher(WrenchStamped, interface.PUSH_APPLIED, qos.COMMAND)
-        self.create_subscription(JointState, interface.phase_state_topic(v["leg"]), self._on_phase, qos.COMMAND,
+        self.create_subscription(PhaseState, interface.phase_state_topic(v["leg"]), self._on_phase, qos.COMMAND,
                                  event_callbacks=qos.LEAN_SUB)
         self.get_logger().info(f"will push {v['force']} N left for {v['duration']} s at {v['leg']} swing onset "
                                f"#{v['cycle']} after t = {v['after']} s")
 
-    def _on_phase(self, msg: JointState):
-        d = dict(zip(msg.name, msg.position))
-        ns = to_ns(msg.header.stamp)
-        if not self.core.due(ns * 1e-9, d.get("liftoff", 0.0) > 0.5):
+    def _on_phase(self, msg: PhaseState):
+        ns = to_ns(msg.stamp)
+        if not self.core.due(ns * 1e-9, msg.liftoff):
             return
         w = WrenchStamped()
         w.header.frame_id = frames.ODOM      # the world-fixed frame (REP-105)
         w.wrench.force.y = float(self.core.force)
         w.header.stamp = to_msg(ns + round(self.core.duration * 1e9))   # the sim time it ends
         self.pub.publish(w)
-        w.header.stamp = msg.header.stamp                              # the sim time it starts
+        w.header.stamp = msg.stamp                                     # the sim time it starts
         self.pub_applied.publish(w)
         self.get_logger().info(f"pushed {self.core.force} N left at t = {ns * 1e-9:.3f} s "
                                f"({self.core.leg} swing onset) for {self.core.duration} s")

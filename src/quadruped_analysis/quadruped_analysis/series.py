@@ -7,7 +7,7 @@ import numpy as np
 
 from . import gait_metrics
 from quadruped_description import interface
-from quadruped_description.interface import leg_state_topic, phase_state_topic, unpack_leg_effort
+from quadruped_description.interface import PHASE_STATE_FIELDS, leg_state_topic, phase_state_topic
 from quadruped_description.model import CONTROL_PERIOD, GRAVITY, LEGS, TOTAL_MASS
 from quadruped_description.frames import world_velocity
 from quadruped_description.orientation import roll_pitch_yaw
@@ -89,7 +89,7 @@ class SeriesBuilder:
         self.rows: dict[int, dict] = {}
 
     def add(self, topic: str, msg):
-        ns = to_ns(msg.header.stamp)
+        ns = to_ns(msg.header.stamp if topic == interface.ODOM else msg.stamp)    # quadruped_msgs: a stamp
         row = self.rows.setdefault(ns, {})
         if topic == interface.ODOM:
             p, q = msg.pose.pose.position, msg.pose.pose.orientation
@@ -98,10 +98,9 @@ class SeriesBuilder:
             row["odom"] = (p.x, p.y, p.z, world_velocity(quat, (lin.x, lin.y, lin.z))[0])
             row["rpy"] = roll_pitch_yaw(quat)
         elif topic in self.POWER_TOPICS:
-            velocity, effort = unpack_leg_effort(msg.position)
-            row["power_" + LEGS[self.POWER_TOPICS.index(topic)]] = leg_power(effort, velocity)
+            row["power_" + LEGS[self.POWER_TOPICS.index(topic)]] = leg_power(tuple(msg.effort), tuple(msg.velocity))
         else:                                             # a phase state
-            row[LEGS[self.TOPICS.index(topic)]] = dict(zip(msg.name, msg.position))
+            row[LEGS[self.TOPICS.index(topic)]] = {f: getattr(msg, f) for f in PHASE_STATE_FIELDS}
 
     def series(self) -> Series:
         s = Series()

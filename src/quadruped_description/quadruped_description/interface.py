@@ -1,11 +1,10 @@
-"""Topic names and the layout of the project's labelled messages (no rclpy).
+"""Topic names and the value layouts of the project's own messages (no rclpy).
 
-Only standard message types are used (docs/thesis.md, message types). Where a message must carry named
-values that no standard type has fields for, it is a ``sensor_msgs/JointState`` used
-as a *labelled record*: ``header.stamp`` is the time the record refers to, ``name[i]``
-labels ``position[i]``, and ``velocity`` / ``effort`` are empty. Joint-command labels
-follow ros2_control's ``<joint>/<interface>`` naming. docs/interfaces.md is the
-reference for every topic.
+The per-leg topics carry the quadruped_msgs types (src/quadruped_msgs/msg: LegState, LegCommand,
+PhaseState, Modulation), each a stamp, the leg's name and numbers; everything else is a standard type.
+The nodes exchange the per-leg messages as CDR bytes (quadruped_runtime.codec.Record); the functions
+here put a controller's numbers in each message's field order and check a command's values.
+docs/interfaces.md is the reference for every topic.
 """
 from __future__ import annotations
 
@@ -27,8 +26,8 @@ TF_STATIC = "/tf_static"           # tf2_msgs/TFMessage: the fixed joints, once 
 TRUNK_WRENCH = "/trunk_wrench"     # a force on the trunk, to the simulator (its stamp: when it ends)
 PUSH_APPLIED = "/lateral_push/applied"   # the push as applied (its stamp: when it starts)
 
-# ---- joint command: one per leg, the PD law's setpoint and gains (Eq 4.12)
-COMMAND_INTERFACES = ("position", "velocity", "stiffness", "damping", "effort")
+# ---- joint command: one per leg, the PD law's setpoint and gains (Eq 4.12): quadruped_msgs/LegCommand
+COMMAND_INTERFACES = ("position", "velocity", "stiffness", "damping", "effort")   # a JointCommand's fields
 MAX_STIFFNESS = 1000.0   # N m / rad: anything above is refused as absurd
 MAX_DAMPING = 20.0       # N m s / rad
 MAX_EFFORT = 50.0        # N m feed-forward
@@ -50,34 +49,20 @@ def modulation_topic(leg: str) -> str:
     return f"/{leg}/modulation"
 
 
-def command_labels(leg: str) -> list[str]:
+def command_names(leg: str) -> list[str]:
+    """What each command value is, in the order of pack_command (ros2_control's ``<joint>/<interface>``)."""
     return [f"{leg}_{j}/{i}" for j in JOINTS for i in COMMAND_INTERFACES]
 
 
-# ---- leg state: one per leg, what its controller reads (ros2_control-style state interfaces)
-STATE_INTERFACES = ("position", "velocity", "effort")
-
-
-def leg_state_labels(leg: str) -> list[str]:
-    """Per joint angle (rad), speed (rad/s), applied torque (N m); then the foot's normal force f_n (N)."""
-    return [f"{leg}_{j}/{i}" for j in JOINTS for i in STATE_INTERFACES] + [f"{leg}_foot/force.z"]
-
-
+# ---- leg state: one per leg, what its controller reads: quadruped_msgs/LegState
 def pack_leg_state(q, qd, tau, f_n) -> list[float]:
-    out = []
-    for j in range(3):
-        out += [float(q[j]), float(qd[j]), float(tau[j])]
-    return out + [float(f_n)]
+    """A LegState's values in field order: joint angles (rad), speeds (rad/s), torques (N m), f_n (N)."""
+    return [float(v) for v in q] + [float(v) for v in qd] + [float(v) for v in tau] + [float(f_n)]
 
 
 def unpack_leg_state(values) -> tuple[tuple[float, float, float], float]:
-    """(joint angles, f_n) from values in the order of leg_state_labels()."""
-    return (values[0], values[3], values[6]), values[9]
-
-
-def unpack_leg_effort(values) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
-    """(joint speeds, joint torques) from values in the order of leg_state_labels()."""
-    return (values[1], values[4], values[7]), (values[2], values[5], values[8])
+    """(joint angles, f_n) from a LegState's values in field order."""
+    return (values[0], values[1], values[2]), values[9]
 
 
 class CommandError(ValueError):
@@ -91,43 +76,27 @@ def check_leg(leg: str) -> str:
 
 
 def pack_command(q_hat, qd_hat, kp, kd, ff=(0.0, 0.0, 0.0)) -> list[float]:
-    """Values in the order of command_labels(): per joint position, velocity, K_P, K_D, effort."""
+    """A LegCommand's values in field order: per joint (hip, knee, ankle) position, velocity, K_P, K_D, effort."""
     out = []
     for j in range(3):
         out += [float(q_hat[j]), float(qd_hat[j]), float(kp[j]), float(kd[j]), float(ff[j])]
     return out
 
 
-def unpack_command(leg: str, labels, values):
-    """(q_hat, qd_hat, kp, kd, ff), each 3 floats, from a labelled command; CommandError if bad."""
-    labels = list(labels)
-    values = list(values)
-    expected = command_labels(leg)
-    if len(labels) != len(values):
-        raise CommandError(f"{len(labels)} labels but {len(values)} values")
-    if labels != expected:
-        if sorted(labels) == sorted(expected):
-            values = [values[labels.index(lab)] for lab in expected]
-        else:
-            unknown = sorted(set(labels) - set(expected))
-            missing = sorted(set(expected) - set(labels))
-            other = {lab.split("_", 1)[0] for lab in labels} - {leg}
-            if other and other <= set(LEGS):
-                raise CommandError(f"command for leg {'/'.join(sorted(other))} on leg {leg}'s topic")
-            raise CommandError(
-                "bad labels: " + ", ".join(
-                    ([f"unknown {unknown}"] if unknown else []) + ([f"missing {missing}"] if missing else [])
-                    + (["duplicated labels"] if not unknown and not missing else [])))
-    return check_command(leg, values)
+def command_of(leg: str, msg):
+    """(q_hat, qd_hat, kp, kd, ff), each 3 floats, from a LegCommand message object; CommandError if bad."""
+    if msg.leg != leg:
+        raise CommandError(f"command for leg {msg.leg!r} on leg {leg}'s topic")
+    return check_command(leg, [getattr(j, i) for j in msg.joints for i in COMMAND_INTERFACES])
 
 
 def check_command(leg: str, values):
-    """(q_hat, qd_hat, kp, kd, ff) from 15 values in the order of command_labels(); CommandError if
+    """(q_hat, qd_hat, kp, kd, ff) from 15 values in the order of pack_command(); CommandError if
     a value is not finite or a gain or effort is out of range."""
     values = [float(v) for v in values]
     for k, v in enumerate(values):
         if not math.isfinite(v):
-            raise CommandError(f"{command_labels(leg)[k]} is {v}")
+            raise CommandError(f"{command_names(leg)[k]} is {v}")
     cols = [values[k::5] for k in range(5)]
     for name, col, top in (("stiffness", cols[2], MAX_STIFFNESS), ("damping", cols[3], MAX_DAMPING)):
         for j, v in zip(JOINTS, col):
@@ -159,43 +128,38 @@ class Output:
     phi_aep: float
 
 
-# ---- phase state: one per leg, published by its leg controller at every control period.
-# Each label is also the name of the controller output it carries (Output above).
-PHASE_STATE_LABELS = (
-    "stance",      # 1 in stance, 0 in swing
-    "phi",         # oscillator phase (rad), Eq 4.3 / 4.7
-    "omega",       # oscillator angular frequency in use (rad/s)
-    "f_n",         # foot normal force the controller used (N)
-    "chi",         # stance-exit threshold in use chi^ + chi_mod (N)
-    "touchdown",   # 1 on the control period where swing -> stance happened
-    "liftoff",     # 1 on the control period where stance -> swing happened
-    "f_n_lo",      # f_n at the last lift-off (N), Eq 5.4
-    "chi_hat",     # nominal threshold chi^ in force (N): Eq 5.2, 5.4 follow a live change
-    "omega_hat",   # nominal angular frequency omega^ in force (rad/s), Eq 4.1, 5.4
-    "phi_aep",     # phi^_AEP in force (rad), Eq 4.2; Table 5.1's Phi_s, Phi_e of a hind leg
-)
+# ---- phase state: one per leg, published by its leg controller at every control period:
+# quadruped_msgs/PhaseState, whose fields (after stamp and leg) are these controller outputs (Output above)
+PHASE_STATE_FIELDS = ("stance", "touchdown", "liftoff", "phi", "omega", "f_n", "chi", "f_n_lo", "chi_hat",
+                      "omega_hat", "phi_aep")
+_FLAGS = ("stance", "touchdown", "liftoff")
 
 
-def pack_phase_state(output) -> list[float]:
-    """A controller output's values in the order of PHASE_STATE_LABELS."""
-    return [float(getattr(output, label)) for label in PHASE_STATE_LABELS]
+def pack_phase_state(output) -> list:
+    """A controller output's values in the PhaseState's field order."""
+    return [bool(getattr(output, f)) for f in _FLAGS] + [float(getattr(output, f)) for f in PHASE_STATE_FIELDS[3:]]
 
-# ---- modulation inputs of a leg controller (Eq 4.3, Sec 4.4.3): zero unless set
-MODULATION_LABELS = ("omega_mod", "chi_mod")
+
+# ---- modulation inputs of a leg controller (Eq 4.3, Sec 5.3): quadruped_msgs/Modulation; zero unless set
+MODULATION_FIELDS = ("omega_mod", "chi_mod")
+
+LEG_STATE_TYPE = "quadruped_msgs/msg/LegState"
+COMMAND_TYPE = "quadruped_msgs/msg/LegCommand"
+PHASE_STATE_TYPE = "quadruped_msgs/msg/PhaseState"
+MODULATION_TYPE = "quadruped_msgs/msg/Modulation"
 
 
 def graph_topics(modulated=()) -> dict:
     """{topic: type} the graph publishes (docs/interfaces.md); ``modulated``: the legs the
     coordination modulates, if it runs. A recorder is told these types (a topic published with
     another type as well is recorded as its own)."""
-    joint_state = "sensor_msgs/msg/JointState"
-    t = {CLOCK: "rosgraph_msgs/msg/Clock", JOINT_STATES: joint_state, ODOM: "nav_msgs/msg/Odometry",
+    t = {CLOCK: "rosgraph_msgs/msg/Clock", JOINT_STATES: "sensor_msgs/msg/JointState", ODOM: "nav_msgs/msg/Odometry",
          IMU: "sensor_msgs/msg/Imu", TRUNK_RPY: "geometry_msgs/msg/Vector3Stamped",
          DIAGNOSTICS: "diagnostic_msgs/msg/DiagnosticArray", TF: "tf2_msgs/msg/TFMessage"}
     for leg in LEGS:
-        t.update({leg_state_topic(leg): joint_state, command_topic(leg): joint_state,
-                  phase_state_topic(leg): joint_state})
-    t.update({modulation_topic(leg): joint_state for leg in modulated})
+        t.update({leg_state_topic(leg): LEG_STATE_TYPE, command_topic(leg): COMMAND_TYPE,
+                  phase_state_topic(leg): PHASE_STATE_TYPE})
+    t.update({modulation_topic(leg): MODULATION_TYPE for leg in modulated})
     return t
 
 

@@ -47,7 +47,8 @@ PARAMETERS = (
 
 def _stamp_offset(type_name: str) -> int | None:
     """Where a message's own stamp is, when it is the sim time the message refers to (bag.stamp_of): types
-    that start with a std_msgs/Header (every state topic of the graph) and /clock at 4, tf2_msgs/TFMessage
+    that start with a std_msgs/Header or a builtin_interfaces/Time (every state topic of the graph, the
+    quadruped_msgs types) and /clock at 4, tf2_msgs/TFMessage
     (its first transform's header) at 8. Other stamps are node or wall time (rcl_interfaces' Log and
     ParameterEvent): None, those messages get the receive time."""
     if type_name == "rosgraph_msgs/msg/Clock":
@@ -57,7 +58,7 @@ def _stamp_offset(type_name: str) -> int | None:
     for line in schema_text(type_name).splitlines():
         line = line.split("#", 1)[0].strip()
         if line:
-            return 4 if line.split()[0] in ("std_msgs/Header", "Header") else None
+            return 4 if line.split()[0] in ("std_msgs/Header", "Header", "builtin_interfaces/Time") else None
     return None
 
 

@@ -44,12 +44,13 @@ def _align(off: int, a: int, gaps: list) -> int:
 
 def _walk(value, t, off: int, gaps: list, path: str = "", leaves: dict | None = None) -> int:
     """The offset after ``value`` (of rosidl type ``t``) placed at ``off``; its padding gaps appended to
-    ``gaps`` and, with ``leaves``, the offset of each number (or first number of an array) by field path."""
+    ``gaps`` and, with ``leaves``, (offset, type name, count) of each number (or contiguous array of numbers)
+    by field path."""
     if isinstance(t, BasicType):
         a = _SIZE[t.typename]
         off = _align(off, a, gaps)
         if leaves is not None:
-            leaves[path] = off
+            leaves[path] = (off, t.typename, 1)
         return off + a
     if isinstance(t, AbstractWString):
         raise _Unknown(t)
@@ -71,7 +72,7 @@ def _walk(value, t, off: int, gaps: list, path: str = "", leaves: dict | None = 
             a = _SIZE[vt.typename]
             off = _align(off, a, gaps)
             if leaves is not None:
-                leaves[path] = off
+                leaves[path] = (off, vt.typename, len(value))
             return off + a * len(value)
         for i, v in enumerate(value):
             off = _walk(v, vt, off, gaps, f"{path}[{i}]", leaves)
@@ -113,8 +114,9 @@ class Template:
     def __init__(self, prototype):
         from rclpy.serialization import serialize_message
 
-        self.offsets: dict[str, int] = {}
-        end, _ = _layout(prototype, self.offsets)
+        self.leaves: dict[str, tuple] = {}
+        end, _ = _layout(prototype, self.leaves)
+        self.offsets = {path: leaf[0] for path, leaf in self.leaves.items()}
         self._buf = bytearray(zero_padding(prototype, serialize_message(prototype)))
         if len(self._buf) != 4 + end:
             raise ValueError(f"{type(prototype).__name__}: a layout this module does not know")

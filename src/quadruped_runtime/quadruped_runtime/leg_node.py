@@ -24,13 +24,13 @@ from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message
-from sensor_msgs.msg import JointState
+from quadruped_msgs.msg import LegCommand, LegState, Modulation, PhaseState
 
 from quadruped_description import interface
 from quadruped_description.model import CONTROL_PERIOD_NS
 
 from . import qos
-from .codec import LabelledCodec
+from .codec import Record
 from .lockstep import Action, Answerer
 from .node_main import default_sim_time, run
 from .ros_parameters import declare
@@ -55,11 +55,11 @@ class LegNode(LifecycleNode):
         self.leg = interface.check_leg(start["leg"])
         self.controller = None      # the core: exists while configured
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        # the high-rate records go out and come in serialized (quadruped_runtime.codec)
-        self._state_codec = LabelledCodec(interface.leg_state_labels(self.leg))
-        self._cmd_codec = LabelledCodec(interface.command_labels(self.leg))
-        self._phase_codec = LabelledCodec(interface.PHASE_STATE_LABELS)
-        self._mod_codec = LabelledCodec(interface.MODULATION_LABELS)
+        # the per-leg records go out and come in serialized (quadruped_runtime.codec)
+        self._state_codec = Record(LegState, self.leg)
+        self._cmd_codec = Record(LegCommand, self.leg)
+        self._phase_codec = Record(PhaseState, self.leg)
+        self._mod_codec = Record(Modulation, self.leg)
         self.last_answer = None      # (stamp, command bytes, phase-state bytes) last sent
         if start["configure_at_start"]:
             self.trigger_configure()
@@ -85,14 +85,14 @@ class LegNode(LifecycleNode):
         self._theta, self._js_ns, self._f_n = None, None, 0.0
         self.omega_mod = self.chi_mod = 0.0
         self._seen_cmd = self._seen_phase = None
-        self.pub_cmd = self.create_lifecycle_publisher(JointState, interface.command_topic(self.leg), qos.COMMAND,
+        self.pub_cmd = self.create_lifecycle_publisher(LegCommand, interface.command_topic(self.leg), qos.COMMAND,
                                                        event_callbacks=qos.LEAN_PUB)
-        self.pub_phase = self.create_lifecycle_publisher(JointState, interface.phase_state_topic(self.leg),
+        self.pub_phase = self.create_lifecycle_publisher(PhaseState, interface.phase_state_topic(self.leg),
                                                          qos.COMMAND, event_callbacks=qos.LEAN_PUB)
         self._subs = [
-            self.create_subscription(JointState, interface.leg_state_topic(self.leg), self._on_leg_state,
+            self.create_subscription(LegState, interface.leg_state_topic(self.leg), self._on_leg_state,
                                      qos.LATEST, raw=True, event_callbacks=qos.LEAN_SUB),
-            self.create_subscription(JointState, interface.modulation_topic(self.leg), self._on_modulation,
+            self.create_subscription(Modulation, interface.modulation_topic(self.leg), self._on_modulation,
                                      qos.COMMAND, raw=True, event_callbacks=qos.LEAN_SUB)]
         self._timer = self.create_timer(0.1, self._check_modulation, clock=self._steady)
         self._tracking = []
@@ -137,20 +137,21 @@ class LegNode(LifecycleNode):
         for sub in self._tracking:
             self.destroy_subscription(sub)
         self._tracking = [] if not on else [
-            self.create_subscription(JointState, interface.command_topic(self.leg), self._on_other_command,
+            self.create_subscription(LegCommand, interface.command_topic(self.leg), self._on_other_command,
                                      qos.COMMAND, event_callbacks=qos.LEAN_SUB),
-            self.create_subscription(JointState, interface.phase_state_topic(self.leg), self._on_other_phase,
+            self.create_subscription(PhaseState, interface.phase_state_topic(self.leg), self._on_other_phase,
                                      qos.COMMAND, event_callbacks=qos.LEAN_SUB)]
 
-    def _on_other_command(self, msg: JointState):
+    def _on_other_command(self, msg: LegCommand):
         try:
-            q, qd, _, _, _ = interface.unpack_command(self.leg, msg.name, msg.position)
+            q, qd, _, _, _ = interface.command_of(self.leg, msg)
         except interface.CommandError:
             return
-        self._seen_cmd = (_ns(msg.header.stamp), q, qd)
+        self._seen_cmd = (_ns(msg.stamp), q, qd)
 
-    def _on_other_phase(self, msg: JointState):
-        self._seen_phase = dict(zip(msg.name, msg.position))
+    def _on_other_phase(self, msg: PhaseState):
+        if msg.leg == self.leg:
+            self._seen_phase = {f: getattr(msg, f) for f in interface.PHASE_STATE_FIELDS}
 
     # --------------------------------------------------------------- parameters
     def _on_params(self, changes: dict):
@@ -164,24 +165,26 @@ class LegNode(LifecycleNode):
     def _on_leg_state(self, data: bytes):
         decoded = self._state_codec.decode(data)
         if decoded is None:
-            labels = _labels_of(data)
-            self.get_logger().error(f"ignored a {interface.leg_state_topic(self.leg)} message with labels "
-                                    f"{labels}: expected {self._state_codec.names}", throttle_duration_sec=5.0)
-            return
+            msg = _deserialized(data, LegState)
+            if msg is None or msg.leg != self.leg:
+                self.get_logger().error(f"ignored a {interface.leg_state_topic(self.leg)} message "
+                                        + (f"for leg {msg.leg!r}" if msg is not None else "that does not decode"),
+                                        throttle_duration_sec=5.0)
+                return
+            decoded = _ns(msg.stamp), self._state_codec.values_of(msg)
         self._js_ns, values = decoded
-        self._theta, self._f_n = interface.unpack_leg_state(values.tolist())
+        self._theta, self._f_n = interface.unpack_leg_state(values)
         self._answer(resend=True)
 
     def _on_modulation(self, data: bytes):
         decoded = self._mod_codec.decode(data)
-        if decoded is None:       # other labels or layout: take what it names
-            msg = _deserialized(data)
-            if msg is None:
+        if decoded is None:       # another serializer's bytes: take the message
+            msg = _deserialized(data, Modulation)
+            if msg is None or msg.leg != self.leg:
                 return
-            ns, vals = _ns(msg.header.stamp), dict(zip(msg.name, msg.position))
-        else:
-            ns, vals = decoded[0], dict(zip(self._mod_codec.names, decoded[1].tolist()))
-        om, cm = vals.get("omega_mod", 0.0), vals.get("chi_mod", 0.0)
+            decoded = _ns(msg.stamp), self._mod_codec.values_of(msg)
+        ns, vals = decoded[0], dict(zip(interface.MODULATION_FIELDS, decoded[1]))
+        om, cm = vals["omega_mod"], vals["chi_mod"]
         if not (math.isfinite(om) and math.isfinite(cm)):
             self.get_logger().warning(f"ignored a non-finite modulation {vals}")
             return
@@ -223,16 +226,11 @@ class LegNode(LifecycleNode):
         self.pub_phase.publish(phase)
 
 
-def _deserialized(data: bytes) -> JointState | None:
+def _deserialized(data: bytes, msg_type):
     try:
-        return deserialize_message(data, JointState)
+        return deserialize_message(data, msg_type)
     except Exception:      # noqa: BLE001 - a malformed message is ignored, never a crash
         return None
-
-
-def _labels_of(data: bytes) -> list:
-    msg = _deserialized(data)
-    return list(msg.name) if msg is not None else ["(undecodable)"]
 
 
 def _leg_from_argv(argv) -> str | None:

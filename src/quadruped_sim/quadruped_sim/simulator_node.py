@@ -16,6 +16,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock as ClockMsg
+from quadruped_msgs.msg import LegCommand, LegState
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Header, String
 from std_srvs.srv import SetBool, Trigger
@@ -28,7 +29,7 @@ from quadruped_description.orientation import roll_pitch_yaw, rotate_inverse, sp
 from quadruped_runtime.ros_parameters import declare
 
 from quadruped_runtime.cdr import Template
-from quadruped_runtime.codec import LabelledCodec
+from quadruped_runtime.codec import Record
 from quadruped_runtime.lockstep import Stepper, Verdict
 
 from tf2_msgs.msg import TFMessage
@@ -64,7 +65,7 @@ class Simulator(Node):
 
         self.pub_clock = self.create_publisher(ClockMsg, interface.CLOCK, STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_joints = self.create_publisher(JointState, interface.JOINT_STATES, STATE_QOS, event_callbacks=qos.LEAN_PUB)
-        self.pub_legs = [self.create_publisher(JointState, interface.leg_state_topic(leg), STATE_QOS,
+        self.pub_legs = [self.create_publisher(LegState, interface.leg_state_topic(leg), STATE_QOS,
                                                event_callbacks=qos.LEAN_PUB) for leg in model.LEGS]
         self.pub_odom = self.create_publisher(Odometry, interface.ODOM, STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_imu = self.create_publisher(Imu, interface.IMU, STATE_QOS, event_callbacks=qos.LEAN_PUB)
@@ -77,11 +78,11 @@ class Simulator(Node):
         self.pub_tf_static = self.create_publisher(TFMessage, interface.TF_STATIC, LATCHED_QOS)
         self.pub_description.publish(String(data=model.urdf()))
         self.pub_tf_static.publish(transforms.static_message())
-        # the high-rate labelled records go out and come in serialized (quadruped_runtime.codec)
-        self._state_codecs = [LabelledCodec(interface.leg_state_labels(leg)) for leg in model.LEGS]
-        self._command_codecs = [LabelledCodec(interface.command_labels(leg)) for leg in model.LEGS]
+        # the per-leg records go out and come in serialized (quadruped_runtime.codec)
+        self._state_codecs = [Record(LegState, leg) for leg in model.LEGS]
+        self._command_codecs = [Record(LegCommand, leg) for leg in model.LEGS]
         for i, leg in enumerate(model.LEGS):
-            self.create_subscription(JointState, interface.command_topic(leg),
+            self.create_subscription(LegCommand, interface.command_topic(leg),
                                      lambda data, i=i, leg=leg: self._on_command_bytes(i, leg, data), COMMAND_QOS,
                                      raw=True, event_callbacks=qos.LEAN_SUB)
         self.create_subscription(WrenchStamped, interface.TRUNK_WRENCH, self._on_wrench, COMMAND_QOS)
@@ -177,12 +178,12 @@ class Simulator(Node):
         self._publish_diagnostics()
 
     def _on_command_bytes(self, i: int, leg: str, data: bytes):
-        """A command as its controller sends it is decoded here; anything else (other labels or
-        layout, another publisher's message) is deserialized and checked in full."""
+        """A command as its controller sends it is decoded here; anything else (another leg's name, another
+        serializer's bytes) is deserialized and checked in full."""
         decoded = self._command_codecs[i].decode(data)
         if decoded is None:
             try:
-                msg = deserialize_message(data, JointState)
+                msg = deserialize_message(data, LegCommand)
             except Exception as e:      # noqa: BLE001 - nothing a publisher sends may stop the simulator
                 self._reject(leg, "undecodable", f"{type(e).__name__}: {e}")
                 return
@@ -196,17 +197,13 @@ class Simulator(Node):
             return
         self._accept(i, leg, ns, command)
 
-    def _on_command(self, i: int, leg: str, msg: JointState):
-        if msg.velocity or msg.effort:
-            self._reject(leg, "layout", "velocity/effort arrays must be empty: values go in position, "
-                         "labelled by name (docs/interfaces.md)")
-            return
+    def _on_command(self, i: int, leg: str, msg: LegCommand):
         try:
-            command = interface.unpack_command(leg, msg.name, msg.position)
+            command = interface.command_of(leg, msg)
         except interface.CommandError as e:
             self._reject(leg, "invalid", str(e))
             return
-        self._accept(i, leg, stamp_ns(msg.header.stamp), command)
+        self._accept(i, leg, stamp_ns(msg.stamp), command)
 
     def _accept(self, i: int, leg: str, ns: int, command):
         """A well-formed command answering the state ``ns``: the lock-step protocol decides."""

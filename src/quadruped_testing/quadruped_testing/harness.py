@@ -7,8 +7,8 @@ answer), and reads what the robot did.
 """
 from __future__ import annotations
 
-from sensor_msgs.msg import JointState
 from nav_msgs.msg import Odometry
+from quadruped_msgs.msg import PhaseState
 
 from quadruped_description import interface
 from quadruped_description.model import CONTROL_PERIOD_NS, LEGS
@@ -35,7 +35,7 @@ class LockstepSim:
         self._series = SeriesBuilder()
         probe = self.sim                          # the simulator's own node listens too: no extra node
         for leg in LEGS:
-            probe.create_subscription(JointState, interface.phase_state_topic(leg),
+            probe.create_subscription(PhaseState, interface.phase_state_topic(leg),
                                       lambda m, leg=leg: self._on_phase(leg, m), qos.COMMAND)
         self.trunk = []                           # (t, height, roll, pitch) of every /odom
         probe.create_subscription(Odometry, interface.ODOM, self._on_odom, qos.STATE)
@@ -49,7 +49,7 @@ class LockstepSim:
         self._series.add(interface.ODOM, msg)
 
     def _on_phase(self, leg, msg):
-        self.phase[leg] = dict(zip(msg.name, msg.position))
+        self.phase[leg] = {f: getattr(msg, f) for f in interface.PHASE_STATE_FIELDS}
         self._series.add(interface.phase_state_topic(leg), msg)
 
     def add(self, factory, *args, **kwargs):

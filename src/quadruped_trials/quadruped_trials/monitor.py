@@ -67,13 +67,13 @@ class Monitor:
 
     def watch_modulation(self, on: bool):
         """During bring-up: note when the coordination has answered the first period for each foreleg."""
-        from sensor_msgs.msg import JointState
+        from quadruped_msgs.msg import Modulation
 
         from quadruped_runtime import qos
         for sub in self._mod_subs:
             self.node.destroy_subscription(sub)
         self._mod_subs = [] if not on else [
-            self.node.create_subscription(JointState, interface.modulation_topic(leg), lambda m, leg=leg: self.modulated.add(leg),
+            self.node.create_subscription(Modulation, interface.modulation_topic(leg), lambda m, leg=leg: self.modulated.add(leg),
                                           qos.COMMAND, event_callbacks=qos.LEAN_SUB) for leg in FORELEGS]
 
     def _on_clock(self, msg):

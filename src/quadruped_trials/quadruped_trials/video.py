@@ -32,7 +32,7 @@ def _read(bag, start: float, end: float):
     poses, joints, stance = {}, {}, {}
     lo, hi = round((start - 1.0) * 1e9), round(end * 1e9)
     for topic, _, msg in decoded(bag, topics):
-        ns = to_ns(msg.header.stamp)
+        ns = to_ns(msg.header.stamp if hasattr(msg, "header") else msg.stamp)
         if not lo <= ns <= hi:
             continue
         if topic == interface.ODOM:
@@ -42,7 +42,7 @@ def _read(bag, start: float, end: float):
             joints[ns] = list(msg.position)
         else:
             leg = topic.split("/")[1]
-            stance.setdefault(ns, {})[leg] = dict(zip(msg.name, msg.position))["stance"] > 0.5
+            stance.setdefault(ns, {})[leg] = bool(msg.stance)
     return poses, joints, stance
 
 

@@ -27,8 +27,8 @@ LATCHED = {interface.ROBOT_DESCRIPTION: "std_msgs/msg/String", interface.TF_STAT
 FORWARDED = {**LATCHED, interface.TF: TF_TYPE, interface.ODOM: "nav_msgs/msg/Odometry",
              interface.JOINT_STATES: "sensor_msgs/msg/JointState", interface.TRUNK_RPY: "geometry_msgs/msg/Vector3Stamped",
              interface.IMU: "sensor_msgs/msg/Imu",
-             **{interface.phase_state_topic(leg): "sensor_msgs/msg/JointState" for leg in LEGS},
-             **{interface.leg_state_topic(leg): "sensor_msgs/msg/JointState" for leg in LEGS}}
+             **{interface.phase_state_topic(leg): interface.PHASE_STATE_TYPE for leg in LEGS},
+             **{interface.leg_state_topic(leg): interface.LEG_STATE_TYPE for leg in LEGS}}
 
 PARAMETERS = (
     Param("host", "127.0.0.1", "address the WebSocket server binds (loopback by default)", read_only=True),
