@@ -18,6 +18,11 @@ def test_parameter_tables_are_current():
     assert tables() in DOC, "run: python -m quadruped_trials.docgen docs"
 
 
+def test_message_tables_are_current():
+    from quadruped_trials.docgen import messages
+    assert messages() in DOC, "run: python -m quadruped_trials.docgen docs"
+
+
 def test_summary_schema_is_current():
     from quadruped_trials.docgen import summary_doc
     assert summary_doc() == (Path(__file__).parent.parent / "docs" / "summary.md").read_text(), \

@@ -7,5 +7,5 @@ string<=2 leg                   # FL, FR, HL or HR
 
 float64[3] position             # joint angle theta (rad)
 float64[3] velocity             # joint speed (rad/s)
-float64[3] effort               # torque the joint's actuator applied in the last period (N m)
+float64[3] effort               # torque the joint's actuator applied at the last physics step (N m)
 float64 foot_force              # normal force of the ground on the foot f_n (N, >= 0; 0 in the air), App. E.2
