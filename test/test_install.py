@@ -4,6 +4,7 @@ import os
 import shutil
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -46,8 +47,12 @@ def installed(tmp_path_factory):
     for d in ("src", "config", "ros2_ws"):
         shutil.copytree(Path(ROOT) / d, base / d, symlinks=True,
                         ignore=shutil.ignore_patterns("build", "install", "log", "__pycache__"))
-    build = subprocess.run(["colcon", "--log-base", "log", "build", "--base-paths", "../src"], cwd=base / "ros2_ws", capture_output=True,
-                           text=True, timeout=600)
+    # the underlay on AMENT_PREFIX_PATH as a stock install has /opt/ros/jazzy (here the wheels' venv: the
+    # interface package quadruped_msgs finds the rosidl typesupports through it), as `make build` does
+    env = {**os.environ, "AMENT_PREFIX_PATH": os.pathsep.join([sys.prefix, os.environ.get("AMENT_PREFIX_PATH", "")])}
+    build = subprocess.run(["colcon", "--log-base", "log", "build", "--base-paths", "../src", "--cmake-args",
+                            "-DCMAKE_BUILD_TYPE=Release"], cwd=base / "ros2_ws", capture_output=True, text=True,
+                           timeout=900, env=env)
     assert build.returncode == 0, build.stdout[-3000:] + build.stderr[-3000:]
     install = base / "ros2_ws" / "install"
     return base, install, _clean_env(install)

@@ -80,3 +80,22 @@ def test_the_bag_file_is_in_log_time_order_even_when_messages_come_late(tmp_path
     w.close()
     times = [t for _, _, t, _ in read_messages(tmp_path / "bag")]
     assert times == sorted(times) and len(times) == 8
+
+
+def test_report_names_a_bag_of_the_old_labelled_layout_in_one_line(tmp_path, capsys):
+    """A bag recorded before quadruped_msgs (per-leg topics as labelled JointState) is refused by name, exit 2."""
+    from rclpy.serialization import serialize_message
+
+    from quadruped_recorder.bag import BagWriter
+    from quadruped_trials.cli import main as cli
+
+    w = BagWriter(tmp_path / "old", reorder_window_ns=0)
+    w.add_topic("/FL/phase_state", "sensor_msgs/msg/JointState", [])
+    old = JointState(name=["stance", "phi"], position=[1.0, 0.5])
+    old.header.stamp.nanosec = 2_000_000
+    w.write("/FL/phase_state", serialize_message(old), 2_000_000)
+    w.close()
+    assert cli(["report", str(tmp_path / "old"), "--out", str(tmp_path / "report")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "recorded before quadruped_msgs" in err[0] and "/FL/phase_state" in err[0], err
+    assert not (tmp_path / "report" / "summary.json").exists()
