@@ -1,5 +1,6 @@
 from setuptools import setup
 
+# config/ is a link to the repository's config/: the Fast DDS profiles the nodes can run with
 package_name = 'quadruped_runtime'
 
 setup(
@@ -9,6 +10,7 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', ['config/fastdds_data_sharing.xml']),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

@@ -47,18 +47,18 @@ PARAMETERS = (
 
 def _stamp_offset(type_name: str) -> int | None:
     """Where a message's own stamp is, when it is the sim time the message refers to (bag.stamp_of): types
-    that start with a std_msgs/Header or a builtin_interfaces/Time (every state topic of the graph, the
-    quadruped_msgs types) and /clock at 4, tf2_msgs/TFMessage
+    that start with a std_msgs/Header (every state topic of the graph), the quadruped_msgs types (a
+    builtin_interfaces/Time first) and /clock at 4, tf2_msgs/TFMessage
     (its first transform's header) at 8. Other stamps are node or wall time (rcl_interfaces' Log and
     ParameterEvent): None, those messages get the receive time."""
-    if type_name == "rosgraph_msgs/msg/Clock":
+    if type_name == "rosgraph_msgs/msg/Clock" or type_name.startswith("quadruped_msgs/"):
         return 4
     if type_name == "tf2_msgs/msg/TFMessage":
         return 8
     for line in schema_text(type_name).splitlines():
         line = line.split("#", 1)[0].strip()
         if line:
-            return 4 if line.split()[0] in ("std_msgs/Header", "Header", "builtin_interfaces/Time") else None
+            return 4 if line.split()[0] in ("std_msgs/Header", "Header") else None
     return None
 
 

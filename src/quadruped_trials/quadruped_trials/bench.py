@@ -10,6 +10,8 @@
 (e) the graph of (c) composed: every node still its own node, all in one process on one
     executor, delivering in-process (quadruped_runtime.intra_process); (e0) the same through DDS
 (f) the bare pattern of (e), in one process, in-process; (f0) through DDS
+(g) Fast DDS data sharing against the default transport, a bounded message between two processes
+    (quadruped_trials.bench_transport)
 free-running: the REF walk against the wall clock at the default pace (adaptive, R <= 1), in the
     three layouts: achieved real-time factor, the pace, answer latency, on-time / late / missing
     periods, the gait against lock-step's
@@ -322,6 +324,9 @@ def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = N
         with intra_process(False):
             print("measuring (f0) the same through DDS ...", flush=True)
             res["f_bare_composed_dds"], _ = bench_bare(steps, True)
+        print("measuring (g) a bounded message between two processes, with and without data sharing ...", flush=True)
+        from .bench_transport import bench_data_sharing
+        res["g_data_sharing"] = bench_data_sharing()
         for layout in FREE_LAYOUTS:
             print(f"measuring free-running REF at the default pace (adaptive, R <= 1), {free_seconds:g} s, layout "
                   f"{layout} ...", flush=True)
@@ -375,6 +380,10 @@ def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = N
             print(f"({key}) CPU per 2 ms period (ms): " + ", ".join(f"{k} {v:.2f}" for k, v in g["cpu_ms_per_period"].items())
                   + f"; total {sum(g['cpu_ms_per_period'].values()):.2f}; publishes {g['publishes_per_period']:.1f}, "
                   f"deliveries {g['deliveries_per_period']:.1f} per period")
+    g = res["g_data_sharing"]
+    print(f"(g) round trip of rosgraph_msgs/Clock between two processes (ms): p50 {g['plain_p50_ms']:.3f} without, "
+          f"{g['data_sharing_p50_ms']:.3f} with data sharing (ratio {g['ratio']:.2f}; p99 {g['plain_p99_ms']:.3f} / "
+          f"{g['data_sharing_p99_ms']:.3f}; data-sharing segments seen: {g['data_sharing_segments']})")
     print(f"\nfree-running REF at the default pace, {free_seconds:g} s (lock-step gamma {lockstep_gamma:.3f}); "
           f"targets: on time {TARGETS['free_on_time_pct']} %, |d gamma| {TARGETS['free_gamma_diff']}, "
           f"I_r {TARGETS['free_I_r']}, no fall")
