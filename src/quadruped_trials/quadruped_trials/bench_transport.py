@@ -10,6 +10,7 @@ the project's executor, taken as bytes. Interleaved, with and without the profil
 """
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -51,28 +52,22 @@ def echo_main():
         rclpy.try_shutdown()
 
 
-def _round_trips(n: int, env: dict) -> tuple[list, int]:
-    """n round trips (s) against an echo process started with ``env``; and how many data-sharing segments
-    Fast DDS had open in /dev/shm meanwhile (0: data sharing was not used)."""
+def ping_main(n: int):
+    """The pinging process: n round trips against the echo (after 100 for warm-up); prints them (s) as JSON,
+    with how many data-sharing segments Fast DDS had open in /dev/shm meanwhile (0: it was not used)."""
     import rclpy
     from rclpy.node import Node
     from rclpy.serialization import serialize_message
     from rosgraph_msgs.msg import Clock
 
     from quadruped_runtime.executor import make_executor
-    echo = subprocess.Popen([sys.executable, "-m", "quadruped_trials.bench_transport", "--echo"], env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    saved = dict(os.environ)
-    os.environ.clear()
-    os.environ.update(env)                 # Fast DDS reads its profile when the context starts
-    context = rclpy.Context()
+    rclpy.init()
     try:
-        rclpy.init(context=context)
-        node = Node("bench_ds_ping", context=context)
+        node = Node("bench_ds_ping")
         pub = node.create_publisher(Clock, PING, _qos())
         got = []
         node.create_subscription(Clock, PONG, got.append, _qos(), raw=True)
-        ex = make_executor(context)
+        ex = make_executor()
         ex.add_node(node)
         end = time.monotonic() + 60
         while pub.get_subscription_count() == 0 or node.count_publishers(PONG) == 0:
@@ -80,7 +75,7 @@ def _round_trips(n: int, env: dict) -> tuple[list, int]:
             if time.monotonic() > end:
                 raise RuntimeError("the echo process did not match in 60 s")
         data, rtt = serialize_message(Clock()), []
-        for k in range(n + 100):             # the first 100: warm-up
+        for k in range(n + 100):
             got.clear()
             t0 = time.perf_counter()
             pub.publish(data)
@@ -89,13 +84,23 @@ def _round_trips(n: int, env: dict) -> tuple[list, int]:
             if k >= 100:
                 rtt.append(time.perf_counter() - t0)
         segments = sum("datasharing" in f for f in os.listdir("/dev/shm")) if os.path.isdir("/dev/shm") else 0
-        ex.shutdown()
-        node.destroy_node()
-        return rtt, segments
+        print(json.dumps({"rtt": rtt, "segments": segments}))
     finally:
-        rclpy.try_shutdown(context=context)
-        os.environ.clear()
-        os.environ.update(saved)
+        rclpy.try_shutdown()
+
+
+def _round_trips(n: int, env: dict) -> tuple[list, int]:
+    """n round trips (s) between two processes started with ``env``, and the data-sharing segments seen."""
+    me = [sys.executable, "-m", "quadruped_trials.bench_transport"]
+    echo = subprocess.Popen(me + ["--echo"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    try:
+        r = subprocess.run(me + ["--ping", str(n)], env=env, capture_output=True, text=True, timeout=300)
+        if r.returncode != 0:
+            raise RuntimeError(f"bench (g) ping: {r.stderr.strip().splitlines()[-1:]}")
+        d = json.loads(r.stdout.strip().splitlines()[-1])
+        return d["rtt"], d["segments"]
+    finally:
         echo.terminate()
         echo.wait(10)
 
@@ -124,5 +129,7 @@ def bench_data_sharing(n: int = 3000, rounds: int = 2) -> dict:
 if __name__ == "__main__":
     if sys.argv[1:] == ["--echo"]:
         echo_main()
+    elif sys.argv[1:2] == ["--ping"]:
+        ping_main(int(sys.argv[2]))
     else:
         print(bench_data_sharing())
