@@ -32,7 +32,10 @@ def _qos():
 
 
 def echo_main():
-    """The echo process: every ping back as a pong (bytes in, bytes out)."""
+    """The echo process: every ping back as a pong (bytes in, bytes out); it ends with the process that
+    started it, however that one ends."""
+    import threading
+
     import rclpy
     from rclpy.node import Node
     from rosgraph_msgs.msg import Clock
@@ -44,6 +47,13 @@ def echo_main():
     node.create_subscription(Clock, PING, pub.publish, _qos(), raw=True)
     ex = make_executor()
     ex.add_node(node)
+    parent = os.getppid()
+
+    def orphaned():
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(0)
+    threading.Thread(target=orphaned, daemon=True).start()
     try:
         spin_forever(ex)
     except BaseException:

@@ -13,12 +13,13 @@ from pathlib import Path
 from .chapter4 import fig4_7, fig4_8, fig4_10, fig4_10_adjusted, fig4_15, fig4_15_adjusted
 from .chapter5 import fig5_4, push_survival, table5_2, terrain_survival
 from .model_choices import ablation, freeze
+from .stiffness import leg_stiffness
 from .tegotae import tegotae_gaits, tegotae_push
 
 EXPERIMENTS = {"fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10, "fig4_10_adjusted": fig4_10_adjusted,
                "fig4_15": fig4_15, "fig4_15_adjusted": fig4_15_adjusted, "fig5_4": fig5_4, "push_survival": push_survival,
                "table5_2": table5_2, "terrain_survival": terrain_survival, "ablation": ablation, "freeze": freeze,
-               "tegotae_gaits": tegotae_gaits, "tegotae_push": tegotae_push}
+               "tegotae_gaits": tegotae_gaits, "tegotae_push": tegotae_push, "leg_stiffness": leg_stiffness}
 
 
 def run_experiment(name: str, out: Path, quick: bool = False, workers: int | None = None):
