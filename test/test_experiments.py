@@ -44,3 +44,20 @@ def test_a_model_choice_changes_the_trajectory():
     heavy = inprocess.simulate(build("ref", {"model.sensor_mass": 0.1}, duration=0.5)).arrays()
     assert not np.array_equal(ref["base"], heavy["base"])
     assert np.isfinite(heavy["base"]).all()
+
+
+def test_leg_stiffness_reads_the_swing_path_as_the_controller_draws_it():
+    """experiments.stiffness's 'path still above its end' is the implemented swing (C.12/C.17) for a lift-off at
+    the AEP's height: sampled at tau, the path's height above its end point."""
+    import math
+
+    from leg_controller.swing import SwingTrajectory
+    from quadruped_trials.experiments.stiffness import swing_height_left
+
+    phi_aep = 1.5
+    traj = SwingTrajectory(r_lo=(-0.05, 0.18), v_lo=(0.0, 0.0), r_aep=(0.05, 0.18), phi_aep=phi_aep)
+    for tau in (0.25, 0.5, 0.83, 0.95):
+        (_, y), _ = traj.sample(tau * phi_aep, 0.0, 0.0)
+        assert 0.18 - y == pytest.approx(swing_height_left(tau), abs=1e-12)      # y down: above = smaller y
+    assert swing_height_left(0.83) == pytest.approx(0.0052, abs=1e-4) and math.isclose(swing_height_left(1.0), 0.0,
+                                                                                      abs_tol=1e-12)
