@@ -5,8 +5,9 @@ bounded type and, with rmw_fastrtps, a profile that turns it on (config/fastdds_
 RMW_FASTRTPS_USE_QOS_FROM_XML=1: rmw_fastrtps switches it off otherwise). The per-leg quadruped_msgs
 are not bounded for Fast DDS (their ``string<=2 leg``: rosidl_typesupport_fastrtps counts any string as
 unbounded), so this row measures a bounded standard type of the same order of size, rosgraph_msgs/Clock,
-the way the graph uses its topics: a round trip between two processes, a publisher and an echo, each on
-the project's executor, taken as bytes. Interleaved, with and without the profile; the ratio is the answer.
+the way the graph uses its topics: a round trip between two processes, a publisher and an echo, both on the
+project's executor (QUADRUPED_EXECUTOR, as the graph's nodes). Interleaved, with and without the profile; the
+ratio is the answer.
 """
 from __future__ import annotations
 
@@ -44,7 +45,7 @@ def echo_main():
     rclpy.init()
     node = Node("bench_ds_echo")
     pub = node.create_publisher(Clock, PONG, _qos())
-    node.create_subscription(Clock, PING, pub.publish, _qos(), raw=True)
+    node.create_subscription(Clock, PING, pub.publish, _qos())
     ex = make_executor()
     ex.add_node(node)
     parent = os.getppid()
@@ -76,7 +77,7 @@ def ping_main(n: int):
         node = Node("bench_ds_ping")
         pub = node.create_publisher(Clock, PING, _qos())
         got = []
-        node.create_subscription(Clock, PONG, got.append, _qos(), raw=True)
+        node.create_subscription(Clock, PONG, got.append, _qos())
         ex = make_executor()
         ex.add_node(node)
         end = time.monotonic() + 60
@@ -85,13 +86,17 @@ def ping_main(n: int):
             if time.monotonic() > end:
                 raise RuntimeError("the echo process did not match in 60 s")
         data, rtt = serialize_message(Clock()), []
-        for k in range(n + 100):
+        for k in range(n + 100):           # the first 100: warm-up (and matching: a lost ping is sent again)
             got.clear()
-            t0 = time.perf_counter()
+            t0 = sent = time.perf_counter()
             pub.publish(data)
+            again = False
             while not got:
-                ex.spin_once(timeout_sec=1.0)
-            if k >= 100:
+                ex.spin_once(timeout_sec=0.1)
+                if not got and time.perf_counter() - sent > 0.5:
+                    pub.publish(data)
+                    sent, again = time.perf_counter(), True
+            if k >= 100 and not again:
                 rtt.append(time.perf_counter() - t0)
         segments = sum("datasharing" in f for f in os.listdir("/dev/shm")) if os.path.isdir("/dev/shm") else 0
         print(json.dumps({"rtt": rtt, "segments": segments}))
@@ -121,6 +126,7 @@ def bench_data_sharing(n: int = 3000, rounds: int = 2) -> dict:
 
     base = {k: v for k, v in os.environ.items() if k not in ("FASTRTPS_DEFAULT_PROFILES_FILE",
                                                               "RMW_FASTRTPS_USE_QOS_FROM_XML")}
+    base.setdefault("QUADRUPED_EXECUTOR", "events")
     shared = {**base, "FASTRTPS_DEFAULT_PROFILES_FILE": str(profile_path()), "RMW_FASTRTPS_USE_QOS_FROM_XML": "1"}
     out = {"plain": [], "data_sharing": [], "segments": 0}
     for _ in range(rounds):
