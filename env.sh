@@ -1,9 +1,18 @@
 # Source me: `source env.sh`. Gives a shell where the workspace is on the path, `ros2 run`
-# works, and DDS stays on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST).
+# works, and DDS stays on this machine: the project's Fast DDS profile (config/fastdds_loopback.xml:
+# every socket on 127.0.0.1, discovery by unicast peers there), or ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+# where you chose a profile or an RMW of your own. A range you set yourself is kept.
 # `make build` (or `make test` / `make walk`) creates .venv and ros2_ws/install first.
 _qw_root="$(cd "$(dirname "${BASH_SOURCE[0]:-$0}")" && pwd)"
-export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
+if [ -z "${ROS_AUTOMATIC_DISCOVERY_RANGE:-}" ]; then
+  if [ -z "${FASTRTPS_DEFAULT_PROFILES_FILE:-}" ] && [ "${RMW_IMPLEMENTATION#rmw_fastrtps}" != "$RMW_IMPLEMENTATION" ]; then
+    export FASTRTPS_DEFAULT_PROFILES_FILE="$_qw_root/config/fastdds_loopback.xml"
+    export ROS_AUTOMATIC_DISCOVERY_RANGE=SYSTEM_DEFAULT     # discovery as the profile says, not rmw's own set-up
+  else
+    export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+  fi
+fi
 export PYTHONUNBUFFERED=1
 if [ -f "$_qw_root/.venv/bin/activate" ]; then
   # shellcheck disable=SC1091

@@ -71,7 +71,15 @@ def test_a_value_error_without_a_signal_exits_2_naming_it():
 
 
 def test_executables_keep_dds_on_loopback_unless_told_otherwise():
-    from quadruped_runtime.node_main import loopback_defaults
-    assert loopback_defaults({}) == {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
-    assert loopback_defaults({"ROS_AUTOMATIC_DISCOVERY_RANGE": ""}) == {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+    from quadruped_runtime.node_main import loopback_defaults, loopback_env
+    ours = {"FASTRTPS_DEFAULT_PROFILES_FILE": "/p/fastdds_loopback.xml", "ROS_AUTOMATIC_DISCOVERY_RANGE": "SYSTEM_DEFAULT"}
+    assert loopback_defaults({}, "/p/fastdds_loopback.xml") == ours                  # nothing chosen: our profile
+    assert loopback_defaults({"ROS_AUTOMATIC_DISCOVERY_RANGE": ""}, "/p/fastdds_loopback.xml") == ours
+    assert loopback_defaults({}).get("FASTRTPS_DEFAULT_PROFILES_FILE", "").endswith("fastdds_loopback.xml")  # installed
     assert loopback_defaults({"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}) == {}     # a graph across machines
+    for own in ({"FASTRTPS_DEFAULT_PROFILES_FILE": "/mine.xml"}, {"RMW_IMPLEMENTATION": "rmw_cyclonedds_cpp"}):
+        assert loopback_defaults(own) == {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+    # what tests and a trial's processes get: always loopback, whatever the shell chose
+    assert loopback_env({"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"})["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+    assert loopback_env({"ROS_AUTOMATIC_DISCOVERY_RANGE": "SYSTEM_DEFAULT"})["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+    assert loopback_env(ours) == ours

@@ -10,7 +10,7 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        ('share/' + package_name + '/config', ['config/fastdds_data_sharing.xml']),
+        ('share/' + package_name + '/config', ['config/fastdds_loopback.xml', 'config/fastdds_data_sharing.xml']),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

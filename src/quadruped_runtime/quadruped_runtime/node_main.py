@@ -6,14 +6,40 @@ import signal
 import sys
 
 # DDS stays on this machine unless the user chose otherwise: what env.sh sets, for executables
-# started without it (`ros2 run` from a plain `source install/setup.bash`).
-LOOPBACK_DEFAULTS = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+# started without it (`ros2 run` from a plain `source install/setup.bash`), the tests and the trials' children.
+PROFILE_VARIABLE = "FASTRTPS_DEFAULT_PROFILES_FILE"
+RANGE_VARIABLE = "ROS_AUTOMATIC_DISCOVERY_RANGE"
+LOOPBACK_PROFILE = "fastdds_loopback.xml"      # share/quadruped_runtime/config: every socket on 127.0.0.1
 
 
-def loopback_defaults(environ) -> dict:
-    """The variables of LOOPBACK_DEFAULTS that ``environ`` does not set (an explicit choice, even
-    SUBNET for a graph that spans machines, is kept)."""
-    return {k: v for k, v in LOOPBACK_DEFAULTS.items() if not environ.get(k)}
+def loopback_defaults(environ, profile: str | None = None) -> dict:
+    """What ``environ`` lacks to keep DDS on this machine. Nothing chosen: the project's Fast DDS profile
+    (``profile``, default the installed fastdds_loopback.xml: sockets on 127.0.0.1 only, discovery by unicast
+    peers there) with the range SYSTEM_DEFAULT, which leaves discovery to the profile (rmw_fastrtps's own
+    LOCALHOST set-up binds its sockets on every interface). An explicit range, even SUBNET for a graph across
+    machines, is kept; a profile of one's own, another RMW than Fast DDS, or no installed profile: LOCALHOST."""
+    if environ.get(RANGE_VARIABLE):
+        return {}
+    fast_dds = environ.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp").startswith("rmw_fastrtps")
+    if environ.get(PROFILE_VARIABLE) or not fast_dds:
+        return {RANGE_VARIABLE: "LOCALHOST"}
+    if profile is None:
+        try:
+            from .share import config_file
+            profile = str(config_file("quadruped_runtime", LOOPBACK_PROFILE))
+        except (FileNotFoundError, ImportError):
+            return {RANGE_VARIABLE: "LOCALHOST"}
+    return {PROFILE_VARIABLE: profile, RANGE_VARIABLE: "SYSTEM_DEFAULT"}
+
+
+def loopback_env(environ) -> dict:
+    """``environ`` with loopback_defaults applied, and LOCALHOST instead of a range that would leave the
+    machine (what the tests and a trial's own processes always run with)."""
+    env = {**environ, **loopback_defaults(environ)}
+    ours = env.get(PROFILE_VARIABLE, "").endswith(LOOPBACK_PROFILE) and env[RANGE_VARIABLE] == "SYSTEM_DEFAULT"
+    if env[RANGE_VARIABLE] != "LOCALHOST" and not ours:
+        env[RANGE_VARIABLE] = "LOCALHOST"
+    return env
 
 
 class Uninterrupted:

@@ -12,7 +12,9 @@ With the workspace sourced, every pytest run loads it (entry point ``pytest11``)
   (trunk pose, foot forces, phase states) and the gait metrics (quadruped_testing.harness).
 
 Assertion helpers are in ``quadruped_testing.asserts``. Every test process gets its own ROS domain
-id (``QUADRUPED_TEST_DOMAIN_ID`` chooses it) and ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``.
+id (``QUADRUPED_TEST_DOMAIN_ID`` chooses it) and DDS on loopback only: the project's Fast DDS profile
+(config/fastdds_loopback.xml) unless the environment chose ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``
+(quadruped_runtime.node_main.loopback_env).
 """
 from __future__ import annotations
 
@@ -23,9 +25,9 @@ import time
 
 import pytest
 
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-if os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] != "LOCALHOST":
-    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"      # tests never leave this machine
+from quadruped_runtime.node_main import loopback_env  # noqa: E402
+
+os.environ.update(loopback_env(os.environ))        # tests never leave this machine (before any rclpy.init)
 DOMAIN_ID = int(os.environ.get("QUADRUPED_TEST_DOMAIN_ID", 1 + os.getpid() % 200))
 os.environ["ROS_DOMAIN_ID"] = str(DOMAIN_ID)
 

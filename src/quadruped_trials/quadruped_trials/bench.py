@@ -169,6 +169,7 @@ def bench_bare(steps: int, composed: bool):
     from quadruped_runtime.executor import make_executor
 
     from quadruped_runtime.intra_process import for_nodes
+    from quadruped_runtime.node_main import loopback_env
 
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
@@ -186,7 +187,7 @@ def bench_bare(steps: int, composed: bool):
         else:
             for leg in LEGS:
                 procs.append(subprocess.Popen([sys.executable, "-m", "quadruped_trials.bench", "--echo", leg],
-                                              env=dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")))
+                                              env=loopback_env(os.environ)))
 
         def ready():
             return (pinger.node.count_subscribers(BENCH_STATE) >= 4

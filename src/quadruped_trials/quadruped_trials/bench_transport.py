@@ -124,10 +124,12 @@ def bench_data_sharing(n: int = 3000, rounds: int = 2) -> dict:
     """Median round trip (ms) without and with data sharing, interleaved ``rounds`` times."""
     import numpy as np
 
-    base = {k: v for k, v in os.environ.items() if k not in ("FASTRTPS_DEFAULT_PROFILES_FILE",
-                                                              "RMW_FASTRTPS_USE_QOS_FROM_XML")}
+    from quadruped_runtime.node_main import loopback_env
+
+    base = {k: v for k, v in loopback_env(os.environ).items() if k != "RMW_FASTRTPS_USE_QOS_FROM_XML"}
     base.setdefault("QUADRUPED_EXECUTOR", "events")
-    shared = {**base, "FASTRTPS_DEFAULT_PROFILES_FILE": str(profile_path()), "RMW_FASTRTPS_USE_QOS_FROM_XML": "1"}
+    shared = {**base, "FASTRTPS_DEFAULT_PROFILES_FILE": str(profile_path()), "RMW_FASTRTPS_USE_QOS_FROM_XML": "1",
+              "ROS_AUTOMATIC_DISCOVERY_RANGE": "SYSTEM_DEFAULT"}    # its participant: the loopback profile's
     out = {"plain": [], "data_sharing": [], "segments": 0}
     for _ in range(rounds):
         for key, env in (("plain", base), ("data_sharing", shared)):

@@ -24,6 +24,7 @@ from pathlib import Path
 import yaml
 
 from coordination.ascending import FORELEGS
+from quadruped_runtime.node_main import loopback_env
 from quadruped_description import interface
 from quadruped_description.model import LEGS
 
@@ -124,7 +125,7 @@ class ProcessGraph:
         self.out = Path(out_dir)
         self.log_dir = Path(log_dir or self.out / "logs")
         self.procs: dict[str, subprocess.Popen] = {}
-        self.env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+        self.env = loopback_env(os.environ)      # a trial's processes never leave this machine
 
     # ----------------------------------------------------------------- processes
     def _start(self, name, package, executable, args):
