@@ -32,11 +32,21 @@ def _qos():
     return QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
 
 
-def echo_main():
-    """The echo process: every ping back as a pong (bytes in, bytes out); it ends with the process that
-    started it, however that one ends."""
+def _end_with_parent():
+    """This process ends with the one that started it, however that one ends (a killed bench)."""
     import threading
 
+    parent = os.getppid()
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(0)
+    threading.Thread(target=watch, daemon=True).start()
+
+
+def echo_main():
+    """The echo process: every ping back as a pong (bytes in, bytes out)."""
     import rclpy
     from rclpy.node import Node
     from rosgraph_msgs.msg import Clock
@@ -48,13 +58,7 @@ def echo_main():
     node.create_subscription(Clock, PING, pub.publish, _qos())
     ex = make_executor()
     ex.add_node(node)
-    parent = os.getppid()
-
-    def orphaned():
-        while os.getppid() == parent:
-            time.sleep(0.5)
-        os._exit(0)
-    threading.Thread(target=orphaned, daemon=True).start()
+    _end_with_parent()
     try:
         spin_forever(ex)
     except BaseException:
@@ -72,6 +76,7 @@ def ping_main(n: int):
     from rosgraph_msgs.msg import Clock
 
     from quadruped_runtime.executor import make_executor
+    _end_with_parent()
     rclpy.init()
     try:
         node = Node("bench_ds_ping")
