@@ -4,6 +4,7 @@ The reference walk (20 s of sim time) runs once per session and is shared by the
 tests that check the gait, the bag and the summary.
 """
 import json
+import os
 import signal
 import time
 from pathlib import Path
@@ -508,3 +509,52 @@ def test_a_tegotae_trial_through_the_graph(tmp_path):
 def gm_gaits():
     from quadruped_analysis.gait_metrics import GAITS
     return set(GAITS) | {"irregular"}
+
+
+def _udp_addresses(pid: int) -> list:
+    """The local addresses (hex, as /proc/net/udp[6] has them) of the UDP sockets of ``pid`` and its children."""
+    pids, seen = [pid], []
+    while pids:
+        p = pids.pop()
+        seen.append(p)
+        for task in Path(f"/proc/{p}/task").glob("*/children"):
+            pids += [int(c) for c in task.read_text().split()]
+    inodes = set()
+    for p in seen:
+        for fd in Path(f"/proc/{p}/fd").glob("*"):
+            try:
+                target = os.readlink(fd)
+            except OSError:
+                continue
+            if target.startswith("socket:["):
+                inodes.add(target[8:-1])
+    out = []
+    for table in ("/proc/net/udp", "/proc/net/udp6"):
+        for line in Path(table).read_text().splitlines()[1:]:
+            f = line.split()
+            if f[9] in inodes:
+                out.append(f[1].split(":")[0])
+    return out
+
+
+def test_every_dds_socket_is_on_loopback_and_the_nodes_still_meet(processes, graph):
+    """Issue 24: with the defaults (env.sh, or none: node_main.loopback_defaults) a simulator and a leg controller
+    started with `ros2 run`, and this test's own node, bind their UDP sockets on 127.0.0.1 only, and discover
+    each other (the controller answers, the test's node hears /clock)."""
+    from rclpy.node import Node
+    from rosgraph_msgs.msg import Clock
+
+    from quadruped_runtime import qos
+    if not os.environ.get("FASTRTPS_DEFAULT_PROFILES_FILE", "").endswith("fastdds_loopback.xml"):
+        pytest.skip("the environment chose its own DDS set-up (ROS_AUTOMATIC_DISCOVERY_RANGE or a profile)")
+    sim = processes.start("quadruped_sim", "simulator", "-p", "wait_for_legs:=[FL]")
+    leg = processes.start("leg_controller", "leg_controller", "-p", "leg:=FL")
+    node = graph.add(Node, "loopback_probe")
+    heard = []
+    node.create_subscription(Clock, "/clock", heard.append, qos.STATE)
+    graph.spin_until(lambda: len(heard) >= 20 and "FL controller registered" in processes.log(sim), 120,
+                     "the simulator stepping with FL's answers, heard here")
+    for name, pid in (("simulator", sim.pid), ("leg_controller", leg.pid), ("this test", os.getpid())):
+        addresses = _udp_addresses(pid)
+        assert addresses, name
+        assert set(addresses) <= {"0100007F"}, (name, addresses)       # 127.0.0.1, nothing else (no IPv6 either)
