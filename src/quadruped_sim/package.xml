@@ -7,6 +7,7 @@
   <maintainer email="maintainers@quadruped-walk.invalid">quadruped-walk maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>quadruped_msgs</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>quadruped_runtime</exec_depend>
