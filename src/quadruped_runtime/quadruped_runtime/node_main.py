@@ -111,7 +111,7 @@ def run(factory, name: str, args=None, on_exit=None):
     except RCLError as e:        # e.g. a params file that is not valid YAML: one line, no traceback
         print(f"{name}: {str(e).splitlines()[0]}", file=sys.stderr)
         sys.exit(2)
-    nodes = []
+    nodes, executor = [], None
     code = 0
     try:
         made = factory()
@@ -137,6 +137,13 @@ def run(factory, name: str, args=None, on_exit=None):
         else:
             raise
     finally:
+        if executor is not None:
+            # the executor lets go of every node before they are destroyed: rclpy's EventsExecutor otherwise
+            # still holds their entities' event callbacks (a segfault once at exit, in CI, under load)
+            try:
+                executor.shutdown(timeout_sec=5.0)
+            except Exception:      # noqa: BLE001 - stopping anyway
+                pass
         for n in nodes:
             if on_exit is not None:
                 on_exit(n)
