@@ -98,8 +98,12 @@ def test_the_node_has_the_leg_controllers_interfaces(graph):
     assert "load feedback" in node.describe_parameter("sigma").description
     graph.spin_until(lambda: sim.world.time >= 0.1, 60, "0.1 s of lock-step with a Tegotae leg")
     assert sim.stepper.registered == {"FL"} and not sim.rejected["FL"]
-    topics = dict(node.get_publisher_names_and_types_by_node(node.get_name(), "/"))
-    assert interface.command_topic("FL") in topics and interface.phase_state_topic("FL") in topics
+    wanted = {interface.command_topic("FL"): ["quadruped_msgs/msg/LegCommand"],
+              interface.phase_state_topic("FL"): ["quadruped_msgs/msg/PhaseState"]}
+    topics = lambda: dict(node.get_publisher_names_and_types_by_node(node.get_name(), "/"))  # noqa: E731
+    # the ROS graph is eventually consistent (a node's own entities reach it through discovery): wait for them
+    graph.spin_until(lambda: all(topics().get(t) == v for t, v in wanted.items()), 60,
+                     "the node's command and phase-state publishers in the ROS graph, with their types")
     refused = node.set_parameters([Parameter("sigma", value=-1.0)])[0]
     assert not refused.successful and "sigma" in refused.reason
     assert node.set_parameters([Parameter("omega", value=20.0)])[0].successful and node.controller.p["omega"] == 20.0
