@@ -129,19 +129,9 @@ class _Pinger:
 
 
 def echo_main(leg):
-    """A bare echo process (used by bench (d))."""
-    import rclpy
-    from quadruped_runtime.executor import make_executor, spin_forever
-    rclpy.init()
-    node = _echo_node(None, leg)
-    ex = make_executor()
-    ex.add_node(node)
-    try:
-        spin_forever(ex)
-    except BaseException:
-        pass
-    finally:
-        rclpy.try_shutdown()
+    """A bare echo process (used by bench (d)), run as every node executable runs."""
+    from quadruped_runtime.node_main import run
+    run(lambda: _echo_node(None, leg), f"echo_{leg}", [])
 
 
 def _drive(context, executor, pinger, steps, subscribers_ready):

@@ -46,25 +46,19 @@ def _end_with_parent():
 
 
 def echo_main():
-    """The echo process: every ping back as a pong (bytes in, bytes out)."""
-    import rclpy
+    """The echo process: every ping back as a pong, run as every node executable runs (node_main.run)."""
     from rclpy.node import Node
     from rosgraph_msgs.msg import Clock
 
-    from quadruped_runtime.executor import make_executor, spin_forever
-    rclpy.init()
-    node = Node("bench_ds_echo")
-    pub = node.create_publisher(Clock, PONG, _qos())
-    node.create_subscription(Clock, PING, pub.publish, _qos())
-    ex = make_executor()
-    ex.add_node(node)
+    from quadruped_runtime.node_main import run
+
+    def echo():
+        node = Node("bench_ds_echo")
+        pub = node.create_publisher(Clock, PONG, _qos())
+        node.create_subscription(Clock, PING, pub.publish, _qos())
+        return node
     _end_with_parent()
-    try:
-        spin_forever(ex)
-    except BaseException:
-        pass
-    finally:
-        rclpy.try_shutdown()
+    run(echo, "bench_ds_echo", [])
 
 
 def ping_main(n: int):
