@@ -34,3 +34,18 @@ def test_every_topic_is_documented():
               "/<LEG>/leg_state", "/<LEG>/joint_command", "/<LEG>/phase_state", "/<LEG>/modulation",
               "/trunk_wrench", "/lateral_push/applied", "/tf"):
         assert f"`{t}`" in DOC, t
+
+
+def test_readme_results_tables_are_the_committed_csvs():
+    """Every results table of the README is generated from results/*.csv (and none is typed by hand)."""
+    from quadruped_trials.results_doc import BLOCKS, BEGIN, END, blocks_in, render
+    root = Path(__file__).parent.parent
+    text = (root / "README.md").read_text()
+    assert sorted(blocks_in(text)) == sorted(BLOCKS)
+    assert render(text, root / "results") == text, "run: python -m quadruped_trials.results_doc README.md"
+    section = text[text.index("### What the thesis reports"):text.index("## Benchmark")]
+    for name in BLOCKS:
+        a, b = section.index(BEGIN.format(name)), section.index(END.format(name))
+        section = section[:a] + section[b:]
+    typed = [line for line in section.splitlines() if line.startswith("|")]
+    assert not typed, f"a results table typed by hand: {typed[0]}"

@@ -61,3 +61,42 @@ def test_leg_stiffness_reads_the_swing_path_as_the_controller_draws_it():
         assert 0.18 - y == pytest.approx(swing_height_left(tau), abs=1e-12)      # y down: above = smaller y
     assert swing_height_left(0.83) == pytest.approx(0.0052, abs=1e-4) and math.isclose(swing_height_left(1.0), 0.0,
                                                                                       abs_tol=1e-12)
+
+
+def _row(gamma=0.2, hind=0.67, fore=0.67, fell=False, i_r=5.0):
+    return {"fell": fell, "gamma": gamma, "beta_hind": hind, "beta_fore": fore, "regularity_index": i_r}
+
+
+def test_the_adjustment_target_is_the_thesis_sentence():
+    """Sec 4.6.1: "stable walk with gamma ~ 0.20 and beta_bar in [0.65, 0.70]", fore and hind each, I_r >= 1.8."""
+    from quadruped_trials.experiments.adjustments import miss
+    assert miss(_row()) == 0.0
+    assert miss(_row(gamma=0.23)) == pytest.approx(3.0)
+    assert miss(_row(hind=0.62, fore=0.72)) == pytest.approx(5.0)         # 0.03 below, 0.02 above
+    assert miss(_row(fell=True)) == miss(_row(i_r=1.0)) == miss(_row(gamma=None)) == float("inf")
+
+
+def test_the_adjustment_search_walks_to_the_best_neighbour(monkeypatch, tmp_path):
+    """The search itself, on a made-up landscape (no simulation): gamma grows with the fore c, beta with dy; it
+    refines from the coarse grid's best toward the target and reports every trial it ran."""
+    from quadruped_trials.experiments import adjustments as adj
+    runs = []
+
+    def fake(out, name, sets, workers):
+        runs.append(len(sets))
+        return [_row(gamma=0.2 + 0.1 * (s["FL.c"] - 0.5), hind=0.6 + 2 * s["FL.dy_aep"], fore=0.675) for s in sets]
+    monkeypatch.setattr(adj, "_run", fake)
+    best = adj.search(tmp_path, "t", {(0.15, 0.75): adj.coarse(0.15, 0.75)}, 1)
+    s, r, m, n = best[(0.15, 0.75)]
+    assert runs[0] == len(adj.C_GRID) * len(adj.DY_GRID) and n == sum(runs)
+    coarse_best = min(adj.miss(fake(None, None, [x], 1)[0]) for x in adj.coarse(0.15, 0.75))
+    assert m < coarse_best          # the refinement improved on the grid (here: to the target itself)
+    assert s["FL.c"] == s["FR.c"] and s["HL.c"] == s["HR.c"] and 0.4 <= s["FL.c"] <= 0.6 and s["FL.dy_aep"] >= 0.025
+    assert m <= adj.REACHED
+
+
+def test_experiment_all_names_every_experiment_and_refuses_unknown_ones():
+    from quadruped_trials.experiments import EXPERIMENTS, run_experiment
+    with pytest.raises(ValueError, match="unknown experiment 'fig9'"):
+        run_experiment("fig9", "/nonexistent")
+    assert {"patterns", "fig4_7", "fig4_8", "fig5_11", "sec5_2_3"} <= set(EXPERIMENTS)

@@ -4,7 +4,7 @@
                     [--layout composed|nodes|roles] [--mode lockstep|free] [--realtime-factor R] [--push LEG:F]
     quadruped report BAG [--out DIR]
     quadruped bag info BAG
-    quadruped experiment NAME [--quick] [--out DIR] [--jobs N]
+    quadruped experiment NAME|all [--quick] [--out DIR] [--jobs N]
     quadruped bench [--out FILE]
     quadruped video BAG [--out FILE.gif|FILE.mp4] [--from S] [--to S]
     quadruped sweep ...                 (a grid of in-process trials, cached; --dask)
@@ -210,8 +210,9 @@ def cmd_bag_info(a):
 def cmd_experiment(a):
     from .experiments import run_experiment
 
-    run_experiment(a.name, Path(a.out), quick=a.quick, workers=a.jobs)
-    print(f"results: {Path(a.out) / a.name}.csv, .md, .png")
+    for name in run_experiment(a.name, Path(a.out), quick=a.quick, workers=a.jobs):
+        made = [f"{name}.{x}" for x in ("csv", "md", "png") if (Path(a.out) / f"{name}.{x}").exists()]
+        print(f"results in {a.out}: {', '.join(made)}")
     return 0
 
 
@@ -320,7 +321,8 @@ def main(argv=None):
     bi.set_defaults(fn=cmd_bag_info)
     e = sub.add_parser("experiment", help="reproduce a thesis figure or table (in-process runner, parallel)")
     from .experiments import EXPERIMENTS
-    e.add_argument("name", choices=list(EXPERIMENTS), metavar="NAME", help=", ".join(EXPERIMENTS))
+    e.add_argument("name", choices=[*EXPERIMENTS, "all"], metavar="NAME",
+                   help=", ".join(EXPERIMENTS) + "; all: every one of them, in that order (every committed result)")
     e.add_argument("--quick", action="store_true", help="coarse version (a few minutes)")
     e.add_argument("--out", default="results", help="where to write NAME.csv/.md/.png")
     e.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")

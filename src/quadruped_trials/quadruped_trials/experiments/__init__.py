@@ -10,19 +10,26 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from .chapter4 import fig4_7, fig4_8, fig4_10, fig4_10_adjusted, fig4_15, fig4_15_adjusted
-from .chapter5 import fig5_4, push_survival, table5_2, terrain_survival
+from .adjustments import fig4_10_adjusted, fig4_15_adjusted
+from .chapter4 import fig4_7, fig4_8, fig4_10, fig4_15, patterns
+from .chapter5 import fig5_4, fig5_11, push_survival, sec5_2_3, table5_2, terrain_survival
 from .model_choices import ablation, freeze
 from .stiffness import leg_stiffness
 from .tegotae import tegotae_gaits, tegotae_push
 
-EXPERIMENTS = {"fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10, "fig4_10_adjusted": fig4_10_adjusted,
+EXPERIMENTS = {"patterns": patterns, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10, "fig4_10_adjusted": fig4_10_adjusted,
                "fig4_15": fig4_15, "fig4_15_adjusted": fig4_15_adjusted, "fig5_4": fig5_4, "push_survival": push_survival,
+               "fig5_11": fig5_11, "sec5_2_3": sec5_2_3,
                "table5_2": table5_2, "terrain_survival": terrain_survival, "ablation": ablation, "freeze": freeze,
                "tegotae_gaits": tegotae_gaits, "tegotae_push": tegotae_push, "leg_stiffness": leg_stiffness}
 
 
-def run_experiment(name: str, out: Path, quick: bool = False, workers: int | None = None):
-    if name not in EXPERIMENTS:
-        raise ValueError(f"unknown experiment {name!r}: choose from {', '.join(EXPERIMENTS)}")
-    return EXPERIMENTS[name](Path(out), quick, workers or os.cpu_count() or 1)
+def run_experiment(name: str, out: Path, quick: bool = False, workers: int | None = None) -> list[str]:
+    """Run one experiment (or "all": every one, in EXPERIMENTS' order); the names of those run."""
+    names = list(EXPERIMENTS) if name == "all" else [name]
+    for n in names:
+        if n not in EXPERIMENTS:
+            raise ValueError(f"unknown experiment {n!r}: choose from {', '.join(EXPERIMENTS)} or all")
+    for n in names:
+        EXPERIMENTS[n](Path(out), quick, workers or os.cpu_count() or 1)
+    return names

@@ -14,10 +14,13 @@ from quadruped_analysis.survival import JUDGE, SETTLE
 from perturbation.push import LateralPush
 
 from ..trial import trial_row
-from .common import _bar_plot, _push_panels, _slug, _trials, _write, largest_below_first_failure
+from .common import _bar_plot, _fmt, _push_panels, _slug, _trials, _write, largest_below_first_failure
 
 # ------------------------------------------------------------------ Fig 5.4
 PUSH_CONTROLLERS = ("phase exit", "load exit", "load exit + coordination")
+FIG5_4_THESIS = {"phase exit": "3-6 N at every timing (Sec 5.2.3)",
+                 "load exit": "HL ~2 N (Figs 5.8-5.9); FL, HR, FR > 3x the phase exit (15 N at FR rejected, Fig 5.6)",
+                 "load exit + coordination": "HL up to 25 N; others unchanged (Sec 5.3)"}
 
 
 def push_controllers(phi_tr: dict) -> dict:
@@ -39,8 +42,7 @@ def fig5_4(out: Path, quick: bool, workers: int):
         for leg in LEGS:
             table[(cname, leg)] = largest_below_first_failure(
                 [(r["push.force"], bool(r["walk"])) for r in trials if r["push.leg"] == leg])
-    thesis = {"phase exit": "3-6 N at every timing", "load exit": "HL ~2 N (Fig 5.8-5.9); FL, HR, FR high "
-              "(> 3x the phase exit; 15 N at FR rejected, Fig 5.6)", "load exit + coordination": "HL up to 25 N; others unchanged"}
+    thesis = FIG5_4_THESIS
     md = ["# Fig 5.4: maximum lateral push supported (N, 0.1 s toward the left at the swing onset of each leg)\n",
           f"Survived = no fall and the walk gait persists {SETTLE:.0f}-{SETTLE + JUDGE:.0f} s after the push "
           f"(gamma in [{WALK_BAND[0]}, {WALK_BAND[1]}], left/right roll extrema within 1.5x). Forces {res:g} to 40 N in steps of "
@@ -226,4 +228,68 @@ def push_survival(out: Path, quick: bool, workers: int):
     md += [f"| {r[0]} | {r[1]} | {r[2]:g} | {r[3]:g} | {'-' if r[4] is None else format(r[4], 'g')} |" for r in rows]
     _write(out, "push_survival", ["controller", "leg", "max_all_onsets_monotone", "max_all_onsets", "below_half"],
            rows, "\n".join(md) + "\n")
+    return rows
+
+
+# ------------------------------------------------------------------ Sec 5.4 / Fig 5.11: REF, LNG, FST under pushes
+PATTERNS = {"ref": "REF (Table 4.3)", "lng": "LNG (T_sw 0.25 s, config/lng.yaml)", "fst": "FST (beta^ 0.60)"}
+
+
+def fig5_11(out: Path, quick: bool, workers: int):
+    """Fig 5.11 (Sec 5.4): Fig 5.4's pushes (0.1 s toward the left at each leg's swing onset, forces up to 40 N)
+    on REF, LNG and FST with the full controller (load exit + ascending coordination, Sec 5.3, our reading: the
+    text does not say). The thesis gives no number: "the performances decreased in both cases" (LNG: larger roll;
+    FST: the longitudinal load transfer interferes)."""
+    res = 4.0 if quick else 2.0
+    forces = [float(f) for f in np.arange(res, 40.0 + 1e-9, res)]
+    rows = []
+    for pattern, label in PATTERNS.items():
+        name = "fig5_4_load_exit_coordination" if pattern == "ref" else f"fig5_11_{pattern}"   # REF: fig5_4's own
+        trials = _trials(out, name, [("push.leg", list(LEGS)), ("push.force", forces)],
+                         LateralPush.after + 1.0 + SETTLE + JUDGE, workers, pattern=pattern, coordination=True)
+        rows.append([label] + [largest_below_first_failure([(r["push.force"], bool(r["walk"])) for r in trials
+                                                            if r["push.leg"] == leg]) for leg in LEGS])
+    md = ["# Fig 5.11: maximum lateral push supported by REF, LNG and FST (N, load exit + coordination)\n",
+          (fig5_11.__doc__ or "").split("\n\n")[0].replace("\n    ", " ").strip() + f" Grid {res:g} N, as fig5_4.\n",
+          "| pattern | HL | FL | HR | FR | thesis |", "|---|---|---|---|---|---|"]
+    for r in rows:
+        md.append(f"| {r[0]} | " + " | ".join(f"{v:g}" for v in r[1:]) + " | "
+                  + ("the reference" if r[0].startswith("REF") else "lower than REF (no number in the text)") + " |")
+    _write(out, "fig5_11", ["pattern"] + list(LEGS), rows, "\n".join(md) + "\n")
+    _bar_plot(out / "fig5_11.png", rows, LEGS, "maximum lateral force supported (N)",
+              "Fig 5.11: REF, LNG and FST under lateral pushes (load exit + coordination)")
+    return rows
+
+
+# ------------------------------------------------------------------ Sec 5.2.3: the phase-based stance exit, unpushed
+PHI_OFFSETS = (0.0, 0.1, 0.2, 0.3, 0.5, 0.8)     # rad above the measured phi_tr
+
+
+def sec5_2_3(out: Path, quick: bool, workers: int):
+    """Sec 5.2.3 without a push: the phase-based stance exit (phi > phi_cnd) with phi_cnd = the measured phi_tr
+    on REF and on LNG ("the walking gait did not survive ... and the model fell"), and phi_cnd above phi_tr for
+    all legs and for the hind legs only ("the walking gait switched to a pace"); 20 s trials."""
+    rows = []
+    for pattern in ("ref", "lng"):
+        phi_tr = trial_row(build(pattern, duration=12.0), with_phase_at_liftoff=True)["phi_tr"]
+        for legs in ("all", "hind"):
+            offsets = PHI_OFFSETS if pattern == "ref" else (0.0,)
+            if legs == "hind" and offsets == (0.0,):
+                continue
+            sets = [{"stance_exit": "phase", **{f"{leg}.phi_cnd": round(float(phi_tr[leg]) + (
+                d if legs == "all" or leg[0] == "H" else 0.0), 4) for leg in LEGS}} for d in offsets]
+            table = _trials(out, f"sec5_2_3_{pattern}", [(k, [s[k] for s in sets]) for k in sets[0]], 20.0, workers,
+                            pattern=pattern, zipped=True)
+            for d, r in zip(offsets, table):
+                rows.append([pattern.upper(), legs, d, r["fell"], r["gait"], r["gamma"], r["regularity_index"]])
+    md = ["# Sec 5.2.3: the phase-based stance exit without a push\n",
+          (sec5_2_3.__doc__ or "").replace("\n    ", " ").strip() + "\n",
+          "| pattern | phi_cnd raised for | phi_cnd - phi_tr (rad) | fell | gait | gamma | I_r | thesis |",
+          "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        thesis = ("walks, quite unstable" if r[0] == "REF" and r[2] == 0 else "fell" if r[0] == "LNG"
+                  else "a pace")
+        md.append(f"| {r[0]} | {r[1]} | {r[2]:g} | {r[3]} | {r[4]} | {_fmt(r[5])} | {_fmt(r[6])} | {thesis} |")
+    _write(out, "sec5_2_3", ["pattern", "raised_for", "offset_rad", "fell", "gait", "gamma", "I_r"], rows,
+           "\n".join(md) + "\n")
     return rows

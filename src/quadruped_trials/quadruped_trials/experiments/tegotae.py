@@ -8,7 +8,8 @@ from quadruped_description.model import LEGS
 
 from quadruped_analysis.spec import build
 from ..trial import trial_row
-from .chapter4 import curve, fig4_10_adjusted_sets, fig4_15_sets
+from .adjustments import period_search
+from .chapter4 import curve, fig4_15_sets
 from .chapter5 import PUSH_TRIAL, push_trials, survival
 from .common import _mean_of, _push_panels, _trials, _write, largest_below_first_failure
 
@@ -36,12 +37,12 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
     run = _trials(out, "tegotae_gaits", [("omega", omegas), ("sigma", sigmas), ("controller", ["tegotae"])], 20.0,
                   workers)
     # the thesis controller over its own speed range: Fig 4.15's beta^ at T_sw 0.15 and Fig 4.10's T_sw with
-    # the Fig 4.11 adjustments (as fig4_15 and fig4_10_adjusted)
+    # the Fig 4.11 adjustments as searched (fig4_15's and fig4_10_adjusted's own trials)
     betas = [0.5, 0.55, 0.6, 0.65, 0.7, 0.75]
-    swings = [0.10, 0.125, 0.20, 0.25]
-    sets = [fig4_15_sets(b) for b in betas] + [fig4_10_adjusted_sets(t) for t in swings]
-    thesis = (curve(out, "fig4_15", betas, fig4_15_sets, workers)                       # those curves' own trials
-              + curve(out, "fig4_10_adjusted", swings, fig4_10_adjusted_sets, workers))
+    swings = (0.10, 0.125, 0.20, 0.25)
+    searched = period_search(out, workers, swings)
+    sets = [fig4_15_sets(b) for b in betas] + [searched[(t, 0.75)][0] for t in swings]
+    thesis = curve(out, "fig4_15", betas, fig4_15_sets, workers) + [searched[(t, 0.75)][1] for t in swings]
     rows = []
     for r in run:
         rows.append(["tegotae", r["omega"], r["sigma"], r["gait"], r["fell"], r["T_tot_s"],
