@@ -193,14 +193,46 @@ def _terrain(rows, get) -> list[str]:
                                                         for name, unit in dict.fromkeys((r["terrain"], r["unit"]) for r in rows)])
 
 
+THESIS_LATERAL_ANGLE = {"REF without": 1.9, "REF with": 6.7, "LNG without": 2.9, "LNG with": 4.8}   # Table 5.2
+
+
 def table5_2(res: Path) -> list[str]:
+    import math
+
+    from quadruped_description.model import HIP_WIDTH
     rows = read(res, "table5_2")
     at = {r["terrain"]: r for r in rows}
 
     def get(name, cond):
         k = cond.replace(" ", "_")
         return f"{at[name][k]:g} / {at[name]['thesis_' + k]:g}"
-    return _terrain(rows, get) + ["", _src("table5_2") + " Thesis: Table 5.2."]
+    tab = _terrain(rows, get)
+    angle = ["lateral step as a slope (°)"] + [
+        f"{math.degrees(math.atan(at['Lateral step'][c.replace(' ', '_')] / 1e3 / HIP_WIDTH)):.1f} / "
+        f"{THESIS_LATERAL_ANGLE[c]:g}" for c in THESIS_LATERAL_ANGLE]
+    at_row = next(i for i, line in enumerate(tab) if line.startswith("| Lateral step"))
+    tab.insert(at_row + 1, "| " + " | ".join(angle) + " |")
+    return tab + ["", _src("table5_2") + " Thesis: Table 5.2. The lateral step as a slope: atan(height / "
+                  f"{HIP_WIDTH:g} m, the hip width of Table 4.2), which gives the thesis's own angles from its heights."]
+
+
+def unloading(res: Path) -> list[str]:
+    from .experiments.traces import SCENARIOS
+    thesis = {(p, f): t for p, f, _, t in SCENARIOS}
+    rows = [[f"{r['force_N']:g} N at {r['push_leg']}", r["watch"], str(r["fell"]),
+             "never" if r["stance_s"] is None else f3(r["stance_s"]), f3(r["stance_unpushed_s"]),
+             "never" if r["liftoff_after_push_s"] is None else f3(r["liftoff_after_push_s"]), f3(r["liftoff_unpushed_s"]),
+             thesis[(r["push_leg"], r["force_N"])]] for r in read(res, "unloading")]
+    return _table(["push (0.1 s, toward the left)", "leg watched", "fell", "its stance (s)", "unpushed (s)",
+                   "its lift-off after the push (s)", "unpushed (s)", "thesis"], rows) + ["", _src("unloading")]
+
+
+def transient(res: Path) -> list[str]:
+    r = read(res, "transient")[0]
+    return [f"Roll amplitude settled from {f3(r['roll_settled_s'], '.2f')} s, every leg's cycle from "
+            f"{f3(max(v for k, v in r.items() if k.startswith('period_settled')), '.2f')} s: steady from "
+            f"{f3(r['settled_s'], '.2f')} s (thesis, App. D: \"after around 1.6 s\"; settled: within 10 % of the "
+            "steady value from then on). " + _src("transient")]
 
 
 def terrain_survival(res: Path) -> list[str]:
@@ -219,7 +251,8 @@ def ablation(res: Path) -> list[str]:
 
 
 BLOCKS = {f.__name__: f for f in (patterns, fig4_7, fig4_8, fig4_10, fig4_10_adjusted, fig4_15, fig4_15_adjusted,
-                                   fig5_4, push_survival, fig5_11, sec5_2_3, table5_2, terrain_survival, ablation)}
+                                   fig5_4, push_survival, fig5_11, sec5_2_3, unloading, table5_2, terrain_survival,
+                                   ablation, transient)}
 
 
 def block(name: str, results: Path) -> str:

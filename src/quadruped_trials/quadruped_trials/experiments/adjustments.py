@@ -7,7 +7,8 @@ the same for each beta^ (c_spd). So at every point we search fore c, hind c and 
 says of it (Delta y_AEP^F linear in T_tot, c_per ~ 1/T_tot^2, c_per^F falling slightly less than c_per^H).
 
 The search: a coarse grid over one c for all legs x Delta y_AEP^F, then up to REFINE_ROUNDS rounds of fore c x hind c x
-Delta y_AEP^F around the best point (each trial cached: a stopped search resumes). Fig 4.15's points start from the
+Delta y_AEP^F around the best point, in finer steps once the coarser ones stop improving (each trial cached: a
+stopped search resumes). Fig 4.15's points start from the
 point found at the next larger beta^ at the same swing ("decreasing Delta y_AEP^F* and increasing the gains, as beta^
 is reduced"), so they are searched in order of decreasing beta^.
 """
@@ -25,9 +26,10 @@ MIN_REGULARITY = 1.8                # Fig 4.7: under I_r 1.8 "the pattern was ei
 C_GRID = (0.18, 0.25, 0.4, 0.6, 0.9, 1.35, 2.0)
 DY_GRID = (0.0, 0.01, 0.02, 0.03)
 REACHED = 2.0                       # a point reaches the target when it misses it by at most 0.02 in all
-REFINE = (0.8, 1.0, 1.25)           # fore c and hind c, times the best so far
-REFINE_DY = (-0.005, 0.0, 0.005)    # Delta y_AEP^F, plus the best so far (m)
-REFINE_ROUNDS = 3
+# the refinement's steps: fore c and hind c times these, Delta y_AEP^F plus these (m); the finer ones once the
+# coarser ones no longer improve on the best so far
+STEPS = (((0.8, 1.0, 1.25), (-0.005, 0.0, 0.005)), ((0.9, 1.0, 1.1), (-0.0025, 0.0, 0.0025)))
+REFINE_ROUNDS = 5
 SWINGS = (0.10, 0.125, 0.15, 0.20, 0.25, 0.30, 0.35)     # Fig 4.10's T_sw points (ours; the thesis plots a curve)
 BETAS = (0.75, 0.70, 0.65, 0.60, 0.55, 0.50)             # Fig 4.15's beta^ range, searched from 0.75 down
 SPEED_SWINGS = (0.15, 0.25, 0.35)   # "for three of them": which three the thesis does not say
@@ -59,9 +61,10 @@ def _run(out, name, sets, workers):
     return _trials(out, name, [(k, [s[k] for s in sets]) for k in sets[0]], 20.0, workers, zipped=True)
 
 
-def _around(s) -> list[dict]:
+def _around(s, step=STEPS[0]) -> list[dict]:
+    factors, dys = step
     return [settings(s["T_sw"], s["beta"], s["FL.c"] * f, s["HL.c"] * h, s["FL.dy_aep"] + d)
-            for f in REFINE for h in REFINE for d in REFINE_DY if -0.05 <= s["FL.dy_aep"] + d <= 0.05]
+            for f in factors for h in factors for d in dys if -0.05 <= s["FL.dy_aep"] + d <= 0.05]
 
 
 def search(out, name, starts: dict, workers) -> dict:
@@ -76,8 +79,12 @@ def search(out, name, starts: dict, workers) -> dict:
         todo = {}
         for p in starts:
             s, r = min(tried[p].values(), key=lambda sr: miss(sr[1]))
-            if math.isfinite(miss(r)) and miss(r) > 0 and any(tuple(x.values()) not in tried[p] for x in _around(s)):
-                todo[p] = _around(s)
+            if not math.isfinite(miss(r)) or miss(r) == 0:
+                continue
+            for step in STEPS:
+                if any(tuple(x.values()) not in tried[p] for x in _around(s, step)):
+                    todo[p] = _around(s, step)
+                    break
         if not todo:
             break
     best = {}
@@ -157,7 +164,7 @@ def fig4_10_adjusted(out, quick, workers):
           "Thesis (Sec 4.6.1): with Delta y_AEP^F* and c_per (fore, hind) adjusted at each T_sw for stable walk with "
           "gamma ~ 0.20 and beta_bar in [0.65, 0.70], cyclic periods from 0.30 s (T_sw 0.10) to 0.88 s (T_sw 0.35), "
           "beta^ 0.75. Here the same target searched at each T_sw (experiments/adjustments.py: coarse grid, then fore c x "
-          f"hind c x dy_AEP^F refined {REFINE_ROUNDS} times; miss = |gamma - 0.20| + distance of beta_bar outside "
+          f"hind c x dy_AEP^F refined up to {REFINE_ROUNDS} times; miss = |gamma - 0.20| + distance of beta_bar outside "
           "[0.65, 0.70], in hundredths; I_r >= 1.8 required).\n", *_table(rows), "",
           f"The target reached (miss <= {REACHED:g}) at {len(ok)} of {len(rows)} T_sw"
           + (f"; T_tot {min(r[10] for r in ok):.3f}-{max(r[10] for r in ok):.3f} s (thesis 0.30-0.88 s)." if ok else "."),
@@ -199,6 +206,9 @@ def _plot_periods(path, rows):
     ok = [dict(zip(HEADER, r)) for r in rows if r[7]]                 # the points that reached the target
     fig, axs = plt.subplots(1, 4, figsize=(15, 3.3))
     axs[0].plot([r["T_sw"] for r in ok], [r["T_tot_s"] for r in ok], "o-", label="ours, target reached")
+    missed = [dict(zip(HEADER, r)) for r in rows if r[6] is not None and not r[7]]
+    axs[0].plot([r["T_sw"] for r in missed], [r["T_tot_s"] for r in missed], "o", mfc="none", color="tab:blue",
+                label="ours, a stable walk that missed the target")
     axs[0].plot([0.10, 0.35], [0.30, 0.88], "k*", ms=10, label="thesis (Sec 4.6.1)")
     axs[0].set(xlabel="T_sw^ (s)", ylabel="T_tot (s)", title="Fig 4.10(a)")
     T = np.array([r["T_tot_s"] for r in ok])

@@ -1,0 +1,158 @@
+"""Figs 5.6-5.9: what the supporting legs' load does after a lateral push (load exit, no coordination).
+
+The thesis's explanation of its weak timing (Sec 5.2.4.2): a push at HL's swing onset slows the lateral transfer of
+leg loading, "f_n^FL never becomes smaller than the threshold and the transition from stance to swing is prevented"
+(Fig 5.9, 3 N); a push at FR's swing onset (Fig 5.6-5.7, 15 N) extends the loaded legs' stance "as long as f_n is
+bigger than chi". `quadruped experiment unloading` pushes the REF walk as those figures do and measures, for the
+foreleg the thesis watches, its first stance after the push: how long it lasted against the same stance of the
+unpushed walk, and when it lifted off (its load below chi) after the push.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from quadruped_analysis.spec import build
+from quadruped_description.model import LEGS
+
+from .common import _fmt, _write
+
+SCENARIOS = (("FR", 15.0, "FL", "Figs 5.6-5.7: the stance is extended, then the posture recovers"),
+             ("HL", 2.0, "FL", "Fig 5.8: the duty ratios adjust, the walk recovers"),
+             ("HL", 3.0, "FL", "Fig 5.9: f_n^FL never falls below chi, FL cannot swing"),
+             ("HL", 8.0, "FL", "above the thesis's HL limit (~2 N, Fig 5.4)"))
+DURATION = 9.0
+
+
+def _run(push):
+    """(arrays, summary, push time) of the REF walk, pushed = (leg, force) as trial_row pushes, or not."""
+    from perturbation.push import LateralPush
+    from quadruped_trials import inprocess
+    spec = build("ref", [] if push is None else [f"push.leg={push[0]}", f"push.force={push[1]}"], duration=DURATION)
+    p = LateralPush(**spec.push) if spec.push else None
+    s = inprocess.simulate(spec, push=p, stop_on_fall=False)
+    return s.arrays(), s.summary(), (p.applied_at if p else None)
+
+
+def first_stance_after(a, leg: str, t0: float):
+    """(start, end) of the leg's stance under way at t0 or the next one (end None: it never lifted off)."""
+    i = LEGS.index(leg)
+    t, stance = a["t"], a["stance"][:, i].astype(bool)
+    k = int(np.searchsorted(t, t0))
+    if not stance[k]:
+        k += int(np.argmax(stance[k:]))
+    start = k
+    while start > 0 and stance[start - 1]:
+        start -= 1
+    ends = np.where(~stance[k:])[0]
+    return t[start], (None if not len(ends) else t[k + int(ends[0])])
+
+
+def measure(scenario) -> dict:
+    push_leg, force, watch, _ = scenario
+    a, summary, t_push = _run((push_leg, force))
+    ref, _, _ = _run(None)
+    t0, t1 = first_stance_after(a, watch, t_push)
+    r0, r1 = first_stance_after(ref, watch, t_push)
+    return {"push_leg": push_leg, "force_N": force, "watch": watch, "push_at_s": t_push, "fell": summary["fell"],
+            "stance_s": None if t1 is None else t1 - t0, "stance_unpushed_s": r1 - r0,
+            "liftoff_after_push_s": None if t1 is None else t1 - t_push, "liftoff_unpushed_s": r1 - t_push,
+            "_a": a, "_ref": ref}
+
+
+def unloading(out: Path, quick: bool, workers: int):
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        rows = list(pool.map(measure, SCENARIOS))
+    keys = ["push_leg", "force_N", "watch", "push_at_s", "fell", "stance_s", "stance_unpushed_s",
+            "liftoff_after_push_s", "liftoff_unpushed_s"]
+    md = ["# Figs 5.6-5.9: the watched foreleg's first stance after a push (REF, load exit, no coordination)\n",
+          (__doc__ or "").split("\n\n")[1].replace("\n", " ").strip() + " Its lift-off ends that stance: f_n fell "
+          "below chi (Sec 4.4.3).\n",
+          "| push | watched leg | fell | its stance (s) | unpushed (s) | lift-off after the push (s) | unpushed (s) | thesis |",
+          "|---|---|---|---|---|---|---|---|"]
+    for r, sc in zip(rows, SCENARIOS):
+        md.append(f"| {r['force_N']:g} N at {r['push_leg']} | {r['watch']} | {r['fell']} | "
+                  f"{_fmt(r['stance_s']) if r['stance_s'] is not None else 'never lifted'} | "
+                  f"{_fmt(r['stance_unpushed_s'])} | {_fmt(r['liftoff_after_push_s'])} | {_fmt(r['liftoff_unpushed_s'])} "
+                  f"| {sc[3]} |")
+    _write(out, "unloading", keys, [[r[k] for k in keys] for r in rows], "\n".join(md) + "\n")
+    _plot(out / "unloading.png", rows)
+    return rows
+
+
+def _plot(path, rows):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axs = plt.subplots(1, len(rows), figsize=(4 * len(rows), 3.3), sharey=True)
+    for ax, r in zip(axs, rows):
+        i = LEGS.index(r["watch"])
+        for a, style, lab in ((r["_ref"], ":", "unpushed"), (r["_a"], "-", "pushed")):
+            sel = (a["t"] > r["push_at_s"] - 0.3) & (a["t"] < r["push_at_s"] + 1.2)
+            ax.plot(a["t"][sel] - r["push_at_s"], a["f_n"][sel, i], style, lw=1, label=f"f_n {r['watch']} {lab}")
+        a = r["_a"]
+        sel = (a["t"] > r["push_at_s"] - 0.3) & (a["t"] < r["push_at_s"] + 1.2)
+        ax.plot(a["t"][sel] - r["push_at_s"], a["chi"][sel, i], "k--", lw=0.8, label="chi")
+        ax.axvspan(0, 0.1, color="r", alpha=0.1)
+        ax.set(title=f"{r['force_N']:g} N at {r['push_leg']}'s swing onset", xlabel="t - push (s)")
+        ax.grid(alpha=0.3)
+    axs[0].set_ylabel("foot force (N)")
+    axs[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+# ------------------------------------------------------------------ App. D: the transient from rest
+SETTLED = 0.10          # within 10 % of the steady value (ours: the thesis says "stabilize")
+
+
+def settled_from(times, values, steady_from: float) -> float | None:
+    """The first time from which every value stays within SETTLED of the mean of those after steady_from."""
+    times, values = np.asarray(times), np.asarray(values)
+    ref = float(np.mean(values[times >= steady_from]))
+    bad = np.flatnonzero(np.abs(values - ref) > SETTLED * abs(ref))
+    if not len(bad):
+        return float(times[0])
+    return None if bad[-1] + 1 >= len(times) else float(times[bad[-1] + 1])
+
+
+def transient(out: Path, quick: bool, workers: int):
+    """App. D: the REF walk from rest (D.1-D.2, the first right swing halved) until "the body rolling motion
+    amplitude as well as the cyclic periods stabilize" (thesis: after around 1.6 s): the time from which each
+    roll extremum (Eq 4.13) and each cycle of every leg stays within 10 % of its steady value (from 5 s)."""
+    from quadruped_analysis.gait_metrics import roll_extrema
+    from quadruped_trials import inprocess
+
+    a = inprocess.simulate(build("ref", duration=20.0)).arrays()
+    t, stance = a["t"], a["stance"].astype(bool)
+    t_roll, theta = roll_extrema(t, a["base"][:, 3])
+    row = {"roll_settled_s": settled_from(t_roll, theta, 5.0)}
+    for i, leg in enumerate(LEGS):
+        td = t[np.flatnonzero(~stance[:-1, i] & stance[1:, i]) + 1]
+        row[f"period_settled_{leg}_s"] = settled_from(td[1:], np.diff(td), 5.0)
+    times = [v for v in row.values() if v is not None]
+    row["settled_s"] = max(times) if len(times) == len(row) else None
+    keys = list(row)
+    md = ["# App. D: the transient from rest (REF)\n", (transient.__doc__ or "").replace("\n    ", " ").strip() + "\n",
+          "| what | settled from (s) | thesis |", "|---|---|---|"]
+    md += [f"| {k} | {_fmt(v)} | {'~1.6 (roll amplitude and cycles)' if k == 'settled_s' else '-'} |" for k, v in row.items()]
+    _write(out, "transient", keys, [[row[k] for k in keys]], "\n".join(md) + "\n")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 3))
+    ax.plot(t_roll, theta, "o-", ms=3, label="roll extremum theta_n (rad)")
+    if row["settled_s"] is not None:
+        ax.axvline(row["settled_s"], color="g", label=f"settled ({row['settled_s']:.2f} s)")
+    ax.axvline(1.6, color="grey", ls=":", label="thesis ~1.6 s")
+    ax.set(xlim=(0, 6), xlabel="t (s)", title="App. D: transient from rest")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / "transient.png", dpi=110)
+    plt.close(fig)
+    return row
