@@ -154,6 +154,14 @@ def fig4_15_adjusted(res: Path) -> list[str]:
         + _src("fig4_15_adjusted")]
 
 
+def fig4_13(res: Path) -> list[str]:
+    rows = [[f"{r['beta']:g}", str(r["fell"]), f3(r["t_end_s"], ".2f"), f3(r["gamma_3_8s"]), f3(r["gamma_last_5s"]),
+             "unstable (below 0.55): γ grows to a trot, then falls" if r["beta"] < 0.55 else "stable"]
+            for r in read(res, "fig4_13")]
+    return _table(["β̂", "fell", "walked until (s)", "γ, 3–8 s", "γ, last 5 s", "thesis"], rows) + [
+        "", _src("fig4_13") + " T̂_sw 0.25 s, Table 4.3 otherwise."]
+
+
 def fig5_4(res: Path) -> list[str]:
     from .experiments.chapter5 import FIG5_4_THESIS
     rows = [[r["controller"]] + [f"{r[leg]:g}" for leg in LEGS] + [FIG5_4_THESIS[r["controller"]]]
@@ -250,7 +258,7 @@ def ablation(res: Path) -> list[str]:
             f"c 0.75 to 1.25 in {neg} of {len(rows)} (thesis: rises, Fig 4.8). " + _src("ablation")]
 
 
-BLOCKS = {f.__name__: f for f in (patterns, fig4_7, fig4_8, fig4_10, fig4_10_adjusted, fig4_15, fig4_15_adjusted,
+BLOCKS = {f.__name__: f for f in (patterns, fig4_7, fig4_8, fig4_10, fig4_10_adjusted, fig4_15, fig4_13, fig4_15_adjusted,
                                    fig5_4, push_survival, fig5_11, sec5_2_3, unloading, table5_2, terrain_survival,
                                    ablation, transient)}
 

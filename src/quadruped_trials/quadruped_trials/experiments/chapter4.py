@@ -67,6 +67,8 @@ def _map(name, xs, ys, make_sets, labels, out, workers, thesis_note, min_regular
     def cell(m, key):
         if m["fell"]:
             return "F"
+        if m[key] is None:
+            return "-"
         v = _fmt(m[key])
         return v if (m["I_r"] or -1) >= min_regularity else f"~{v}"
 

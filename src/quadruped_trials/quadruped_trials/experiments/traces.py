@@ -156,3 +156,63 @@ def transient(out: Path, quick: bool, workers: int):
     fig.savefig(out / "transient.png", dpi=110)
     plt.close(fig)
     return row
+
+
+# ------------------------------------------------------------------ Fig 4.13: gamma over time as beta^ falls
+FIG4_13_BETAS = (0.60, 0.55, 0.50)
+
+
+def _gamma_trace(beta):
+    from quadruped_analysis.gait_metrics import events
+    from quadruped_trials import inprocess
+    run = inprocess.simulate(build("ref", [f"beta={beta}", "T_sw=0.25"], duration=20.0))
+    a, summary = run.arrays(), run.summary(t_start=0.0)
+    t, stance = a["t"], a["stance"].astype(bool)
+    td_h, _ = events(t, stance[:, 0])
+    td_f, _ = events(t, stance[:, 1])
+    times, gammas = [], []
+    for x, y in zip(td_h[:-1], td_h[1:]):
+        inside = td_f[(td_f >= x) & (td_f < y)]
+        if len(inside) == 1:
+            g = (inside[0] - x) / (y - x)
+            times.append(x)
+            gammas.append(g - 1.0 if g > 0.5 else g)
+    return beta, np.array(times), np.array(gammas), summary["fell"], float(t[-1])
+
+
+def fig4_13(out: Path, quick: bool, workers: int):
+    """Fig 4.13 (T_sw 0.25 s, Table 4.3 otherwise, no adjustment): gamma per cycle (FL's touchdown after HL's, Eq
+    4.3's phase difference) over 20 s as beta^ falls. Thesis: "gamma progressively increases ... instead of
+    stabilizing, gamma continues to grow and the gait switches briefly to a trot (gamma = 0.5) then becomes
+    unstable ... when beta^ is smaller than 0.55"."""
+    from concurrent.futures import ProcessPoolExecutor
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        traces = list(pool.map(_gamma_trace, FIG4_13_BETAS))
+    rows = []
+    for beta, times, g, fell, t_end in traces:
+        late = g[times >= max(t_end - 5.0, 3.0)]
+        early = g[(times >= 3.0) & (times < 8.0)]
+        rows.append([beta, fell, t_end, float(np.mean(early)) if len(early) else None,
+                     float(np.mean(late)) if len(late) else None, float(np.max(np.abs(g))) if len(g) else None])
+    md = ["# Fig 4.13: gamma over time as beta^ falls (T_sw 0.25 s, no adjustment)\n",
+          (fig4_13.__doc__ or "").replace("\n    ", " ").strip() + "\n",
+          "| beta^ | fell | walked until (s) | gamma, 3-8 s | gamma, last 5 s | largest abs(gamma) | thesis |",
+          "|---|---|---|---|---|---|---|"]
+    md += [f"| {r[0]:g} | {r[1]} | {r[2]:.2f} | {_fmt(r[3])} | {_fmt(r[4])} | {_fmt(r[5])} | "
+           + ("unstable (below 0.55)" if r[0] < 0.55 else "stable") + " |" for r in rows]
+    _write(out, "fig4_13", ["beta", "fell", "t_end_s", "gamma_3_8s", "gamma_last_5s", "gamma_abs_max"], rows,
+           "\n".join(md) + "\n")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(8, 3.2))
+    for beta, times, g, fell, _ in traces:
+        ax.plot(times, g, ".-", ms=3, label=f"beta^ {beta:g}" + (" (fell)" if fell else ""))
+    ax.axhline(0.5, color="grey", ls=":", lw=0.8)
+    ax.set(xlabel="t (s)", ylabel="gamma per cycle", title="Fig 4.13: T_sw 0.25 s, Table 4.3 otherwise")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out / "fig4_13.png", dpi=110)
+    plt.close(fig)
+    return rows
