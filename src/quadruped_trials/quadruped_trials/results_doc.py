@@ -191,8 +191,12 @@ def sec5_2_3(res: Path) -> list[str]:
         thesis = ("walks, quite unstable" if r["pattern"] == "REF" and r["offset_rad"] == 0 else
                   "fell" if r["pattern"] == "LNG" else "a pace")
         rows.append([r["pattern"], r["raised_for"], f"{r['offset_rad']:g}", r["gait"], f3(r["gamma"]), thesis])
+    lost = read(res, "sec5_2_3_pushed")
     return _table(["pattern", "φ_cnd raised for", "φ_cnd − φ_tr (rad)", "gait", "γ", "thesis"], rows) + [
-        "", _src("sec5_2_3")]
+        "", f"After a push with the phase exit (Fig 5.4's {int(lost[0]['of']) if lost else 0} trials), the walk was lost "
+        f"in {sum(int(r['trials']) for r in lost)}: " + ", ".join(f"{r['gait']} {int(r['trials'])}" for r in lost)
+        + " (thesis: \"the model subsequently fell or the gait switched to a bound-like gait\", Fig 5.3). "
+        + _src("sec5_2_3", "sec5_2_3_pushed")]
 
 
 def _terrain(rows, get) -> list[str]:

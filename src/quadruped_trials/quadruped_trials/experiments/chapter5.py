@@ -290,6 +290,20 @@ def sec5_2_3(out: Path, quick: bool, workers: int):
         thesis = ("walks, quite unstable" if r[0] == "REF" and r[2] == 0 else "fell" if r[0] == "LNG"
                   else "a pace")
         md.append(f"| {r[0]} | {r[1]} | {r[2]:g} | {r[3]} | {r[4]} | {_fmt(r[5])} | {_fmt(r[6])} | {thesis} |")
+    # Fig 5.3(c): after a push the phase exit's walk "fell or the gait switched to a bound-like gait": the gaits
+    # of fig5_4's phase-exit trials (the same trials, from its cache) that did not keep the walk
+    from collections import Counter
+    phi_tr = trial_row(build("ref", duration=12.0), with_phase_at_liftoff=True)["phi_tr"]     # as fig5_4
+    extra, _ = push_controllers(phi_tr)["phase exit"]
+    forces = [float(f) for f in np.arange(4.0 if quick else 2.0, 40.0 + 1e-9, 4.0 if quick else 2.0)]
+    pushed = _trials(out, "fig5_4_phase_exit", [("push.leg", list(LEGS)), ("push.force", forces)] + extra,
+                     LateralPush.after + 1.0 + SETTLE + JUDGE, workers)
+    lost = Counter(r["gait"] for r in pushed if not r["walk"])
+    md += ["", f"After a push with the phase exit (fig5_4's {len(pushed)} trials), the walk was lost in {sum(lost.values())}: "
+           + ", ".join(f"{g} {n}" for g, n in lost.most_common()) + " (thesis: the model fell or switched to a bound-like "
+           "gait, Fig 5.3)."]
     _write(out, "sec5_2_3", ["pattern", "raised_for", "offset_rad", "fell", "gait", "gamma", "I_r"], rows,
            "\n".join(md) + "\n")
+    with open(out / "sec5_2_3_pushed.csv", "w") as f:           # the gaits after a lost walk (README's sentence)
+        f.write("gait,trials,of\n" + "".join(f"{g},{n},{len(pushed)}\n" for g, n in lost.most_common()))
     return rows
