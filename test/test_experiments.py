@@ -117,3 +117,11 @@ def test_lng_and_fst_carry_the_adjustments_the_search_found(pattern, T_sw, beta)
         assert legs[leg]["c"] == found["c_fore"] and legs[leg]["dy_aep"] == found["dy_aep_fore"]
     for leg in ("HL", "HR"):
         assert legs[leg]["c"] == found["c_hind"] and legs[leg]["dy_aep"] == 0.0
+
+
+def test_settled_from_is_the_first_time_every_later_value_stays_near_the_steady_one():
+    from quadruped_trials.experiments.traces import settled_from
+    t = np.arange(10.0)
+    v = np.array([5.0, 0.5, 1.3, 1.02, 0.97, 1.0, 1.0, 1.01, 0.99, 1.0])    # steady 1.0 from t = 5 on
+    assert settled_from(t, v, 5.0) == 3.0                                   # 1.3 at t = 2 is the last miss
+    assert settled_from(t, np.r_[v[:-1], 2.0], 5.0) is None                  # still moving at the end
