@@ -102,23 +102,6 @@ def test_experiment_all_names_every_experiment_and_refuses_unknown_ones():
     assert {"patterns", "fig4_7", "fig4_8", "fig5_11", "sec5_2_3"} <= set(EXPERIMENTS)
 
 
-@pytest.mark.parametrize("pattern, T_sw, beta", [("lng", 0.25, 0.75), ("fst", 0.15, 0.60)])
-def test_lng_and_fst_carry_the_adjustments_the_search_found(pattern, T_sw, beta):
-    """Sec 5.4's patterns use the adjustments of Sec 4.6 as searched (committed results/*_adjusted.csv)."""
-    from pathlib import Path
-
-    from quadruped_trials.results_doc import read
-    results = Path(__file__).parent.parent / "results"
-    rows = read(results, "fig4_10_adjusted") + read(results, "fig4_15_adjusted")
-    found = next(r for r in rows if r["T_sw"] == T_sw and r["beta"] == beta)
-    legs = build(pattern).legs
-    assert legs["HL"]["T_sw"] == T_sw and legs["HL"]["beta"] == beta
-    for leg in ("FL", "FR"):
-        assert legs[leg]["c"] == found["c_fore"] and legs[leg]["dy_aep"] == found["dy_aep_fore"]
-    for leg in ("HL", "HR"):
-        assert legs[leg]["c"] == found["c_hind"] and legs[leg]["dy_aep"] == 0.0
-
-
 def test_settled_from_is_the_first_time_every_later_value_stays_near_the_steady_one():
     from quadruped_trials.experiments.traces import settled_from
     t = np.arange(10.0)

@@ -10,7 +10,7 @@ The search: a coarse grid over one c for all legs x Delta y_AEP^F, then up to RE
 Delta y_AEP^F around the best point, in finer steps once the coarser ones stop improving (each trial cached: a
 stopped search resumes). Fig 4.15's points start from the
 point found at the next larger beta^ at the same swing ("decreasing Delta y_AEP^F* and increasing the gains, as beta^
-is reduced"), so they are searched in order of decreasing beta^.
+is reduced"), so they are searched in order of decreasing beta^, with SPEED_ROUNDS refinements.
 """
 from __future__ import annotations
 
@@ -30,6 +30,7 @@ REACHED = 2.0                       # a point reaches the target when it misses 
 # coarser ones no longer improve on the best so far
 STEPS = (((0.8, 1.0, 1.25), (-0.005, 0.0, 0.005)), ((0.9, 1.0, 1.1), (-0.0025, 0.0, 0.0025)))
 REFINE_ROUNDS = 5
+SPEED_ROUNDS = 2                    # Fig 4.15's points start from the neighbouring point's best: fewer rounds
 SWINGS = (0.10, 0.125, 0.15, 0.20, 0.25, 0.30, 0.35)     # Fig 4.10's T_sw points (ours; the thesis plots a curve)
 BETAS = (0.75, 0.70, 0.65, 0.60, 0.55, 0.50)             # Fig 4.15's beta^ range, searched from 0.75 down
 SPEED_SWINGS = (0.15, 0.25, 0.35)   # "for three of them": which three the thesis does not say
@@ -67,12 +68,12 @@ def _around(s, step=STEPS[0]) -> list[dict]:
             for f in factors for h in factors for d in dys if -0.05 <= s["FL.dy_aep"] + d <= 0.05]
 
 
-def search(out, name, starts: dict, workers) -> dict:
+def search(out, name, starts: dict, workers, rounds: int = REFINE_ROUNDS) -> dict:
     """{point: (best settings, its row, miss, trials tried)} for points (T_sw, beta^) -> their first candidates;
     all points' trials of a round run as one parallel sweep."""
     tried = {p: {} for p in starts}                   # point -> {settings tuple: (settings, row)}
     todo = {p: list(c) for p, c in starts.items()}
-    for _ in range(REFINE_ROUNDS + 1):
+    for _ in range(rounds + 1):
         batch = [(p, s) for p, cands in todo.items() for s in cands if tuple(s.values()) not in tried[p]]
         for (p, s), r in zip(batch, _run(out, name, [s for _, s in batch], workers)):
             tried[p][tuple(s.values())] = (s, r)
@@ -112,7 +113,7 @@ def speed_search(out, workers, swings=SPEED_SWINGS, betas=BETAS) -> dict:
             x = best[(s, prev)][0]
             starts[(s, b)] = coarse(s, b) if not math.isfinite(best[(s, prev)][2]) else \
                 [settings(s, b, x["FL.c"], x["HL.c"], x["FL.dy_aep"])] + _around({**x, "beta": b})
-        best.update(search(out, "adjustments", starts, workers))
+        best.update(search(out, "adjustments", starts, workers, SPEED_ROUNDS))
     return best
 
 
@@ -184,7 +185,8 @@ def fig4_15_adjusted(out, quick, workers):
           "Thesis (Sec 4.6.2): with the adjustments (Delta y_AEP^F* decreasing and the gains increasing as beta^ is "
           "reduced), stable walking for beta^ in [0.50, 0.75] at every T_sw, speeds 0.08-0.72 m/s; without them, "
           "unstable at beta^ 0.50 (T_sw 0.25 s, Fig 4.14) and below 0.55 (Fig 4.13). Here the target of Sec 4.6.1 "
-          "searched at each point, starting from the point found at the next larger beta^.\n", *_table(rows), "",
+          "searched at each point, starting from the point found at the next larger beta^ and refined up to "
+          f"{SPEED_ROUNDS} times.\n", *_table(rows), "",
           f"The target reached (miss <= {REACHED:g}) at {len(ok)} of {len(rows)} points"
           + (f"; speed {min(r[17] for r in ok):.3f}-{max(r[17] for r in ok):.3f} m/s (thesis 0.08-0.72)." if ok else "."),
           "", "## Without adjustments (Fig 4.14's other curve; Table 4.3's gains and dy_AEP)\n",
