@@ -62,10 +62,19 @@ def _run(out, name, sets, workers):
     return _trials(out, name, [(k, [s[k] for s in sets]) for k in sets[0]], 20.0, workers, zipped=True)
 
 
+def _in_range(key, v) -> bool:
+    """Within the leg controller's declared range of that parameter (leg_controller.params)."""
+    from leg_controller.params import PARAMETERS
+    p = next(p for p in PARAMETERS if p.name == key)
+    return p.lo <= v <= p.hi
+
+
 def _around(s, step=STEPS[0]) -> list[dict]:
     factors, dys = step
     return [settings(s["T_sw"], s["beta"], s["FL.c"] * f, s["HL.c"] * h, s["FL.dy_aep"] + d)
-            for f in factors for h in factors for d in dys if -0.05 <= s["FL.dy_aep"] + d <= 0.05]
+            for f in factors for h in factors for d in dys
+            if _in_range("c", round(s["FL.c"] * f, 4)) and _in_range("c", round(s["HL.c"] * h, 4))
+            and _in_range("dy_aep", round(s["FL.dy_aep"] + d, 4))]
 
 
 def search(out, name, starts: dict, workers, rounds: int = REFINE_ROUNDS) -> dict:
