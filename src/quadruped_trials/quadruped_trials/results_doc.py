@@ -147,11 +147,14 @@ def fig4_15_adjusted(res: Path) -> list[str]:
         return v if r["reached"] else f"({v})"
     out = [[f"T̂_sw {s:g} s"] + [cell(at[(s, b)]) for b in betas] + ["stable walk"] for s in swings]
     ok = [r for r in rows if r["reached"]]
-    speeds = (f"{min(r['speed_mps'] for r in ok):.3f}–{max(r['speed_mps'] for r in ok):.3f} m/s" if ok else "none")
+    stable = [r for r in rows if r["miss"] is not None]
+
+    def speeds(sel):
+        return f"{min(r['speed_mps'] for r in sel):.3f}–{max(r['speed_mps'] for r in sel):.3f} m/s" if sel else "none"
     return _table(["speed (m/s) / γ at β̂"] + [f"{b:g}" for b in betas] + ["thesis"], out) + [
-        "", f"The target reached at {len(ok)} of {len(rows)} points, {speeds} (in parentheses: a stable walk that "
-        "missed it; thesis: every β̂ in [0.50, 0.75] at every T̂_sw, 0.08–0.72 m/s, Sec 4.6.2). "
-        + _src("fig4_15_adjusted")]
+        "", f"Stable walks at {len(stable)} of {len(rows)} points, {speeds(stable)}; the target reached at {len(ok)}, "
+        f"{speeds(ok)} (in parentheses: a stable walk that missed it; thesis: a stable walk at every β̂ in [0.50, 0.75] "
+        "and every T̂_sw, 0.08–0.72 m/s, Sec 4.6.2). " + _src("fig4_15_adjusted")]
 
 
 def fig4_13(res: Path) -> list[str]:
