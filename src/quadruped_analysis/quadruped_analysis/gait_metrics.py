@@ -46,16 +46,22 @@ def cycles(t, stance):
 
 def phase_difference(t, stance_ref, stance_other):
     """gamma per cycle of the reference leg: touchdown delay of the other leg / T_tot, in (-0.5, 0.5]."""
+    return phase_differences_at(t, stance_ref, stance_other)[1]
+
+
+def phase_differences_at(t, stance_ref, stance_other):
+    """(the reference leg's touchdown times, gamma of the cycle each starts): phase_difference with its times."""
     td_ref, _ = events(t, stance_ref)
     td_o, _ = events(t, stance_other)
-    out = []
+    times, out = [], []
     for a, b in zip(td_ref[:-1], td_ref[1:]):
         inside = td_o[(td_o >= a) & (td_o < b)]
         if len(inside) != 1:
             continue
         g = (inside[0] - a) / (b - a)
+        times.append(a)
         out.append(g - 1.0 if g > 0.5 else g)
-    return np.array(out)
+    return np.array(times), np.array(out)
 
 
 # Gaits by the touchdowns of FL, HR, FR after HL's, as fractions of HL's cycle (Hildebrand's footfall

@@ -80,7 +80,7 @@ def fig4_7(res: Path) -> list[str]:
     above = [r for r in rows if r[key_f] > r[key_h] and not r["fell"]]
     tab = _curve(cut, key_f, xs, [("γ", _col("gamma")), ("Θ (rad)", _col("Theta_rad"))],
                  ["rises while Θ is small, then falls; 0.216 at 0.01 (Table 4.3)", "grows with dy_AEP"])
-    return [f"Δy_AEP^H = 0 (a row of the map):", ""] + tab + [
+    return ["Δy_AEP^H = 0 (a row of the map):", ""] + tab + [
         "", f"Over the whole map ({len(rows)} points): γ < 0 at {sum((r['gamma'] or 0) < 0 for r in neg)} of the "
         f"{len(neg)} standing points with Δy_AEP^F < Δy_AEP^H (thesis: negative); γ > 0.125 (a walk) at {len(walk)} of "
         f"the {len(above)} with Δy_AEP^F > Δy_AEP^H (thesis: \"in some cases\"). " + _src("fig4_7")]

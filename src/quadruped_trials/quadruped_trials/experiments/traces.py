@@ -163,21 +163,12 @@ FIG4_13_BETAS = (0.60, 0.55, 0.50)
 
 
 def _gamma_trace(beta):
-    from quadruped_analysis.gait_metrics import events
+    from quadruped_analysis.gait_metrics import phase_differences_at
     from quadruped_trials import inprocess
     run = inprocess.simulate(build("ref", [f"beta={beta}", "T_sw=0.25"], duration=20.0))
     a, summary = run.arrays(), run.summary(t_start=0.0)
-    t, stance = a["t"], a["stance"].astype(bool)
-    td_h, _ = events(t, stance[:, 0])
-    td_f, _ = events(t, stance[:, 1])
-    times, gammas = [], []
-    for x, y in zip(td_h[:-1], td_h[1:]):
-        inside = td_f[(td_f >= x) & (td_f < y)]
-        if len(inside) == 1:
-            g = (inside[0] - x) / (y - x)
-            times.append(x)
-            gammas.append(g - 1.0 if g > 0.5 else g)
-    return beta, np.array(times), np.array(gammas), summary["fell"], float(t[-1])
+    times, gammas = phase_differences_at(a["t"], a["stance"][:, 0], a["stance"][:, 1])    # HL -> FL, Eq 4.3
+    return beta, times, gammas, summary["fell"], float(a["t"][-1])
 
 
 def fig4_13(out: Path, quick: bool, workers: int):
