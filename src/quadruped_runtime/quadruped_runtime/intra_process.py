@@ -68,8 +68,11 @@ class _Route:
                        s for s in self.group.subscriptions()
                        if s.topic_name == topic and s.msg_type is pub.msg_type
                        and qos_check_compatible(pub.qos_profile, s.qos_profile)[0] != QoSCompatibility.ERROR]
-        # a callback that takes a MessageInfo gets its messages through DDS (there is no sample to describe)
-        self.plain = all(s._callback_type is Subscription.CallbackType.MessageOnly for s in self.locals)
+        # a callback that takes a MessageInfo gets its messages through DDS (there is no sample to describe);
+        # one that wants the sender's GID (quadruped_runtime.senders) gets this publisher's
+        self.plain = all(getattr(s, "with_sender", False) or s._callback_type is Subscription.CallbackType.MessageOnly
+                         for s in self.locals)
+        self.gid = None
         self.version = _VERSION[0]
         self.count = -1
 
@@ -87,7 +90,13 @@ class _Route:
             return False
         data = msg if isinstance(msg, bytes) else zero_padding(msg, serialize_message(msg))   # as DDS carries it
         for sub in self.locals:
-            self.group.put(sub, data)
+            if getattr(sub, "with_sender", False):
+                if self.gid is None:
+                    from .senders import publisher_gid
+                    self.gid = publisher_gid(self.pub)
+                self.group.put(sub, data, self.gid)
+            else:
+                self.group.put(sub, data)
         return True
 
 
@@ -144,7 +153,8 @@ class IntraProcess:
             del _ROUTES[pub]           # decided again at its next publish
 
     def subscriptions(self):
-        return [s for n in self.nodes for s in n.subscriptions]
+        return [s for n in self.nodes for s in n.subscriptions] + \
+               [w for n in self.nodes for w in n.waitables if getattr(w, "with_sender", False)]
 
     def publishes(self, pub: Publisher) -> bool:
         return any(pub in n.publishers for n in self.nodes)
@@ -158,8 +168,8 @@ class IntraProcess:
                    for i in self.nodes[0].get_subscriptions_info_by_topic(topic))
 
     # ------------------------------------------------------------------ the queue
-    def put(self, sub: Subscription, data: bytes):
-        entry = [data]
+    def put(self, sub: Subscription, data: bytes, sender: bytes | None = None):
+        entry = [data, sender]
         try:
             inbox, depth = self._inbox[sub]
         except KeyError:
@@ -189,9 +199,17 @@ class IntraProcess:
             if sub not in alive:
                 continue                  # destroyed meanwhile
             self.delivered += 1
-            sub.callback(data if sub.raw else deserialize_message(data, sub.msg_type))
+            if entry[1] is not None:
+                sub.callback(data, entry[1])
+            else:
+                sub.callback(data if sub.raw else deserialize_message(data, sub.msg_type))
         if not fifo:
             self._inbox = {s: q for s, q in self._inbox.items() if s in alive}
+
+
+def changed():
+    """A subscription was created or destroyed other than through Node (quadruped_runtime.senders)."""
+    _VERSION[0] += 1
 
 
 def _route_of(pub: Publisher):

@@ -1,6 +1,8 @@
 """The simulator's parameters, declared once (see docs/interfaces.md)."""
 from __future__ import annotations
 
+import re
+
 import yaml
 
 from quadruped_description.model import LEGS
@@ -22,6 +24,11 @@ PARAMETERS = (
           "command", choices=("stand", "hold")),
     Param("republish_period", 0.5, "lock-step: while waiting, re-publish the current state every this many "
           "wall seconds, so that a controller started later gets a state to answer", 0.01, 60.0),
+    *(Param(f"owner.{leg}", "", f"the node (full name, e.g. /fl_controller) whose publisher may take {leg} over "
+            "at its next valid command: quadruped swap sets it before activating the new controller. Empty: the "
+            "first publisher to send a valid command owns the leg; a leg's owner is one publisher, and another "
+            "takes it over only this way or once the owner is lost (docs/interfaces.md, 'One owner per leg')")
+      for leg in LEGS),
     Param("start_paused", False, "start paused (resume with the ~/pause service); lets a bring-up connect "
           "its recorder before the first step", read_only=True),
     Param("stop_at", 0.0, "hold the world at this sim time (s), still answering services; 0 = run on. "
@@ -64,6 +71,11 @@ def validate(values: dict, source: str = "simulator parameters") -> dict:
         WorldConfig(physics_step=out["physics_step"]).substeps
     except ValueError as e:
         raise ValueError(f"{source}: {e}") from None
+    for leg in LEGS:            # a node's full name; 'fl_controller' means '/fl_controller'
+        name = out[f"owner.{leg}"].strip()
+        if name and not re.fullmatch(r"(/[A-Za-z_][A-Za-z0-9_]*)+|[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*", name):
+            raise ValueError(f"{source}: owner.{leg} = {name!r} is not a node name (e.g. /fl_controller)")
+        out[f"owner.{leg}"] = "/" + name.lstrip("/") if name else ""
     if out["mode"] == "free" and out["realtime_factor"] <= 0:
         raise ValueError(f"{source}: mode 'free' paces to the wall clock: realtime_factor must be > 0")
     try:

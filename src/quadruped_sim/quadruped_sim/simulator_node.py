@@ -14,9 +14,8 @@ from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock as ClockMsg
-from quadruped_msgs.msg import LegCommand, LegState
+from quadruped_msgs.msg import LegState
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Header, String
 from std_srvs.srv import SetBool, Trigger
@@ -35,6 +34,7 @@ from quadruped_runtime.lockstep import Stepper, Verdict
 from tf2_msgs.msg import TFMessage
 
 from . import transforms
+from .command_intake import CommandIntake
 from .params import PARAMETERS, validate, world_config
 from .pace import Pacer
 from .timing import DelayedCommands, PeriodStats
@@ -52,10 +52,8 @@ class Simulator(Node):
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.paused = self.values["start_paused"]
         self.stepper = Stepper(model.LEGS, self.values["wait_for_legs"])   # who has answered what
-        self.rejected = {leg: {} for leg in model.LEGS}   # reason kind -> count
         self.silent_for = {leg: 0.0 for leg in model.LEGS}  # wall seconds without an answer when last declared lost
-        self.last_reason = {leg: "" for leg in model.LEGS}
-        self._logged_reasons = {leg: set() for leg in model.LEGS}
+        self._heard = {leg: -1e9 for leg in model.LEGS}     # wall s of each owner's last valid command
         self.steps_published = 0
         self._last_state_ns = None
         self.round_trips = collections.deque(maxlen=200_000)   # wall s from a state to its last answer
@@ -78,13 +76,13 @@ class Simulator(Node):
         self.pub_tf_static = self.create_publisher(TFMessage, interface.TF_STATIC, LATCHED_QOS)
         self.pub_description.publish(String(data=model.urdf()))
         self.pub_tf_static.publish(transforms.static_message())
-        # the per-leg records go out and come in serialized (quadruped_runtime.codec)
+        # the per-leg records go out and come in serialized (quadruped_runtime.codec); commands are obeyed from
+        # each leg's owner only (command_intake, ownership)
         self._state_codecs = [Record(LegState, leg) for leg in model.LEGS]
-        self._command_codecs = [Record(LegCommand, leg) for leg in model.LEGS]
-        for i, leg in enumerate(model.LEGS):
-            self.create_subscription(LegCommand, interface.command_topic(leg),
-                                     lambda data, i=i, leg=leg: self._on_command_bytes(i, leg, data), COMMAND_QOS,
-                                     raw=True, event_callbacks=qos.LEAN_SUB)
+        self.intake = CommandIntake(self, self._accept, self._owner_lost, self._publish_diagnostics)
+        self.rejected, self.last_reason = self.intake.rejected, self.intake.last_reason
+        for leg in model.LEGS:
+            self.intake.hand_over(leg, self.values[f"owner.{leg}"])
         self.create_subscription(WrenchStamped, interface.TRUNK_WRENCH, self._on_wrench, COMMAND_QOS)
         self.create_service(Trigger, "~/reset", self._on_reset)
         self.create_service(SetBool, "~/pause", self._on_pause)
@@ -115,6 +113,9 @@ class Simulator(Node):
         raw = {p.name: self.get_parameter(p.name).value for p in PARAMETERS}   # as the ROS store holds them
         self.values = validate({**raw, **changes}, self.get_name())
         changed = {k: self.values[k] for k in changes}
+        for leg in model.LEGS:
+            if f"owner.{leg}" in changed:
+                self.intake.hand_over(leg, changed[f"owner.{leg}"])
         self.stepper.wait_for = set(self.values["wait_for_legs"])
         if "torque_limit" in changed:
             self.world.config.torque_limit = changed["torque_limit"]
@@ -158,65 +159,26 @@ class Simulator(Node):
         return self._steady.now().nanoseconds >= due
 
     # ------------------------------------------------------------------- inputs
-    MAX_LOGGED_REASONS = 50    # distinct rejection reasons logged per leg; every rejection is counted
-
-    def _reject(self, leg: str, kind: str, reason: str):
-        """Refuse a command: count it by kind (on /diagnostics), log each distinct reason once."""
-        counts = self.rejected[leg]
-        counts[kind] = counts.get(kind, 0) + 1
-        self.last_reason[leg] = reason
-        logged = self._logged_reasons[leg]
-        if reason in logged or len(logged) > self.MAX_LOGGED_REASONS:
-            return
-        logged.add(reason)
-        if len(logged) > self.MAX_LOGGED_REASONS:
-            self.get_logger().warning(f"more than {self.MAX_LOGGED_REASONS} distinct reasons to reject {leg} commands: "
-                                      "further ones are only counted on /diagnostics")
-        else:
-            self.get_logger().warning(f"rejected a {leg} joint command ({kind}): {reason}; "
-                                      "the previous command stays in force (repeats are counted on /diagnostics)")
-        self._publish_diagnostics()
-
-    def _on_command_bytes(self, i: int, leg: str, data: bytes):
-        """A command as its controller sends it is decoded here; anything else (another leg's name, another
-        serializer's bytes) is deserialized and checked in full."""
-        decoded = self._command_codecs[i].decode(data)
-        if decoded is None:
-            try:
-                msg = deserialize_message(data, LegCommand)
-            except Exception as e:      # noqa: BLE001 - nothing a publisher sends may stop the simulator
-                self._reject(leg, "undecodable", f"{type(e).__name__}: {e}")
-                return
-            self._on_command(i, leg, msg)
-            return
-        ns, values = decoded
-        try:
-            command = interface.check_command(leg, values)
-        except interface.CommandError as e:
-            self._reject(leg, "invalid", str(e))
-            return
-        self._accept(i, leg, ns, command)
-
-    def _on_command(self, i: int, leg: str, msg: LegCommand):
-        try:
-            command = interface.command_of(leg, msg)
-        except interface.CommandError as e:
-            self._reject(leg, "invalid", str(e))
-            return
-        self._accept(i, leg, stamp_ns(msg.stamp), command)
+    def _owner_lost(self, leg: str) -> bool:
+        """The leg's controller is lost (lock-step: declared by the watchdog; free-running: no valid command for
+        lockstep_timeout wall seconds): another publisher may take the leg over (quadruped_sim.ownership)."""
+        if self.values["mode"] == "lockstep":
+            return leg in self.stepper.lost
+        return self._wall() - self._heard[leg] > self.values["lockstep_timeout"]
 
     def _accept(self, i: int, leg: str, ns: int, command):
         """A well-formed command answering the state ``ns``: the lock-step protocol decides."""
         q_hat, qd_hat, kp, kd, ff = command
         now = self.world.time_ns
+        self._heard[leg] = self._wall()
         receipt = self.stepper.command(leg, ns, now, self.values["mode"] == "lockstep")
         if receipt.back:
             self.get_logger().info(f"{leg} controller is back; lock-step waits for it again")
         if receipt.verdict is Verdict.FUTURE:
-            self._reject(leg, receipt.verdict.value, f"stamp {ns * 1e-9:.4f} s is ahead of sim time {now * 1e-9:.4f} s")
+            self.intake.reject(leg, receipt.verdict.value, f"stamp {ns * 1e-9:.4f} s is ahead of sim time {now * 1e-9:.4f} s")
             return
         if receipt.verdict is Verdict.STALE:
-            self._reject(leg, receipt.verdict.value, f"answers state {ns * 1e-9:.4f} s, current is {now * 1e-9:.4f} s")
+            self.intake.reject(leg, receipt.verdict.value, f"answers state {ns * 1e-9:.4f} s, current is {now * 1e-9:.4f} s")
         elif self.values["mode"] == "lockstep":
             self.world.set_command(i, q_hat, qd_hat, kp, kd, ff)
             self.timing.answered(leg, ns, self._wall())
@@ -404,7 +366,7 @@ class Simulator(Node):
             st.values = [KeyValue(key="registered", value=str(leg in self.stepper.registered)),
                          KeyValue(key="lost", value=str(leg in self.stepper.lost)),
                          KeyValue(key="lost_after_s", value=f"{self.silent_for[leg]:.3f}")]
-            st.values += [KeyValue(key=f"rejected: {k}", value=str(v)) for k, v in self.rejected[leg].items()]
+            st.values += self.intake.diagnostics(leg)
             arr.status.append(st)
         st = DiagnosticStatus(name="simulator: lock-step", hardware_id="quadruped_sim",
                               level=DiagnosticStatus.OK, message=self.values["mode"])

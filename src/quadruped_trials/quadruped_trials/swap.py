@@ -4,7 +4,9 @@ Every old controller is deactivated, then every new one configured (if needed) a
 activated, as one step; if any new one fails to activate, the new ones already
 activated are deactivated again and the old ones re-activated, so the old stay in
 charge. In lock-step no sim time passes while the simulator waits for the newcomer,
-which takes over from the live state (LegControllerNode.on_activate).
+which takes over from the live state (LegControllerNode.on_activate). Each leg is handed over to its new
+controller (the simulator's parameter owner.<LEG>, quadruped_sim.ownership) before it is activated, and back
+to the old one on a roll-back: the simulator obeys one publisher per leg.
 """
 from __future__ import annotations
 
@@ -12,19 +14,25 @@ import time
 
 from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
+from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+from rcl_interfaces.srv import GetParameters, SetParameters
 
 
 class Switcher:
-    def __init__(self, node, spin):
-        """node: an rclpy node to make the service calls from; spin(seconds): spins its executor."""
-        self.node, self.spin = node, spin
+    SERVICES = {ChangeState: "change_state", GetState: "get_state", GetParameters: "get_parameters",
+                SetParameters: "set_parameters"}
+
+    def __init__(self, node, spin, simulator: str = "simulator"):
+        """node: an rclpy node to make the service calls from; spin(seconds): spins its executor; simulator:
+        the simulator node's name."""
+        self.node, self.spin, self.simulator = node, spin, simulator.strip("/")
         self._clients = {}
 
     def _call(self, name, srv, request, timeout):
+        name = name.strip("/")
         key = (name, srv.__name__)
         if key not in self._clients:
-            suffix = "change_state" if srv is ChangeState else "get_state"
-            self._clients[key] = self.node.create_client(srv, f"/{name}/{suffix}")
+            self._clients[key] = self.node.create_client(srv, f"/{name}/{self.SERVICES[srv]}")
         cli = self._clients[key]
         end = time.monotonic() + timeout
         while not cli.service_is_ready():
@@ -44,6 +52,20 @@ class Switcher:
     def transition(self, name, tid, timeout=5.0) -> bool:
         return bool(self._call(name, ChangeState, ChangeState.Request(transition=Transition(id=tid)), timeout).success)
 
+    def leg_of(self, name, timeout=5.0) -> str:
+        values = self._call(name, GetParameters, GetParameters.Request(names=["leg"]), timeout).values
+        if not values or values[0].type != ParameterType.PARAMETER_STRING:
+            raise RuntimeError(f"{name}: no 'leg' parameter (is it a leg controller?)")
+        return values[0].string_value
+
+    def hand_over(self, leg, name, timeout=5.0) -> None:
+        """The simulator obeys ``name``'s publisher on ``leg`` from its next command (owner.<LEG>)."""
+        value = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value="/" + name.strip("/"))
+        request = SetParameters.Request(parameters=[Parameter(name=f"owner.{leg}", value=value)])
+        result = self._call(self.simulator, SetParameters, request, timeout).results[0]
+        if not result.successful:
+            raise RuntimeError(f"{self.simulator} refused owner.{leg} = {name}: {result.reason}")
+
     def bring_to(self, name, tid, goal: str, timeout=60.0, attempt=2.0) -> bool:
         """Make the transition ``tid`` unless ``name`` is in state ``goal`` already. A call made just as the nodes
         discover each other can lose its request or its response (the server answers before it has matched the
@@ -61,11 +83,15 @@ class Switcher:
 
     def switch(self, pairs, timeout=5.0):
         """pairs: [(old node name, new node name)]. Returns (ok, message)."""
+        legs = {}
         for old, new in pairs:
             if self.state(old, timeout) != "active":
                 return False, f"{old} is not active: nothing to swap out"
             if self.state(new, timeout) not in ("unconfigured", "inactive"):
                 return False, f"{new} is {self.state(new, timeout)}, expected unconfigured or inactive"
+            legs[old] = self.leg_of(old, timeout)
+            if self.leg_of(new, timeout) != legs[old]:
+                return False, f"{old} drives {legs[old]}, {new} drives {self.leg_of(new, timeout)}: not the same leg"
         for old, _ in pairs:
             self.transition(old, Transition.TRANSITION_DEACTIVATE, timeout)
         activated = []
@@ -73,6 +99,7 @@ class Switcher:
             if self.state(new, timeout) == "unconfigured" and not self.transition(
                     new, Transition.TRANSITION_CONFIGURE, timeout):
                 return self._roll_back(pairs, activated, timeout, f"{new} failed to configure")
+            self.hand_over(legs[old], new, timeout)
             if not self.transition(new, Transition.TRANSITION_ACTIVATE, timeout):
                 return self._roll_back(pairs, activated, timeout, f"{new} failed to activate")
             activated.append(new)
@@ -82,5 +109,6 @@ class Switcher:
         for new in activated:
             self.transition(new, Transition.TRANSITION_DEACTIVATE, timeout)
         for old, _ in pairs:
+            self.hand_over(self.leg_of(old, timeout), old, timeout)
             self.transition(old, Transition.TRANSITION_ACTIVATE, timeout)
         return False, why + "; the old controllers stay in charge"
