@@ -78,10 +78,13 @@ class TrialSpec:
 
     def sim_overrides(self) -> dict:
         """What a graph's simulator node is given over sim.yaml: a lock-step trial runs as fast as its answers
-        come (realtime_factor 0) unless it asks for a real-time cap."""
+        come (realtime_factor 0) unless it asks for a real-time cap; each leg is owned by the trial's controller
+        node from its first command (owner.<LEG>, quadruped_sim.ownership): nothing else may register it."""
         p = dict(self.sim)
         if self.is_lockstep:
             p.setdefault("realtime_factor", 0.0)
+        for leg in LEGS:
+            p.setdefault(f"owner.{leg}", "/" + self.leg_node(leg))
         return p
 
     def world_config(self):

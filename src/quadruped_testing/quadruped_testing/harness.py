@@ -64,8 +64,12 @@ class LockstepSim:
         from quadruped_runtime.controllers import import_object
 
         spec = self.spec or build("ref")
-        return [self.add(import_object(spec.controller(leg).node), leg=leg, parameter_overrides=[
+        nodes = [self.add(import_object(spec.controller(leg).node), leg=leg, parameter_overrides=[
             Parameter(k, value=v) for k, v in spec.leg_overrides(leg).items()]) for leg in self.legs]
+        # each leg owned by its controller from its first command (quadruped_sim.ownership)
+        self.sim.set_parameters([Parameter(f"owner.{leg}", value=n.get_fully_qualified_name())
+                                 for leg, n in zip(self.legs, nodes)])
+        return nodes
 
     @property
     def time(self) -> float:

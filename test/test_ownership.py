@@ -1,0 +1,132 @@
+"""One owner per leg: the simulator obeys one publisher on each /<LEG>/joint_command (quadruped_sim.ownership);
+a spoofer, a second controller started by mistake and a stray publisher are refused, counted, named on
+/diagnostics and logged once, and the lock-step trajectory stays bit-identical."""
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from leg_controller.leg_controller_node import LegControllerNode
+from quadruped_description import interface, model
+from quadruped_msgs.msg import LegState
+from quadruped_runtime import qos
+from quadruped_sim.ownership import Claim, Ownership
+from quadruped_sim.simulator_node import Simulator
+from quadruped_testing.harness import LockstepSim
+from quadruped_testing.plugin import Graph
+from test_sim_node import STAND, leg_command
+
+A, B, C = b"a" * 16, b"b" * 16, b"c" * 16
+NAMES = {A: "/fl_controller", B: "/spoofer", C: "/fl_tegotae"}.get
+
+
+def test_the_first_valid_command_registers_and_only_its_publisher_is_obeyed():
+    o = Ownership(model.LEGS)
+    assert o.claim("FL", A, NAMES, lambda: False) is Claim.REGISTERED
+    assert o.claim("FL", A, NAMES, lambda: pytest.fail("not asked for the owner")) is Claim.OWNER
+    assert [o.claim("FL", B, NAMES, lambda: False) for _ in range(3)] == [Claim.REFUSED] * 3
+    assert o.refused["FL"] == {"/spoofer": 3} and o.owner["FL"] == A
+    assert o.claim("HL", B, NAMES, lambda: False) is Claim.REGISTERED       # legs are owned one by one
+
+
+def test_a_hand_over_names_a_node_once_and_a_lost_owner_is_taken_over():
+    o = Ownership(model.LEGS)
+    o.claim("FL", A, NAMES, lambda: False)
+    o.hand_over("FL", "/fl_tegotae")
+    assert o.claim("FL", B, NAMES, lambda: False) is Claim.REFUSED         # not the node named
+    assert o.claim("FL", C, NAMES, lambda: False) is Claim.HANDED_OVER
+    assert o.claim("FL", A, NAMES, lambda: False) is Claim.REFUSED         # the old owner, after the swap
+    assert o.claim("FL", A, NAMES, lambda: True) is Claim.TAKEN_OVER       # ... until the new one is lost
+    o2 = Ownership(model.LEGS)
+    o2.hand_over("HR", "/fl_tegotae")                                     # set before anyone registered
+    assert o2.claim("HR", A, NAMES, lambda: False) is Claim.REFUSED
+    assert o2.claim("HR", C, NAMES, lambda: False) is Claim.HANDED_OVER
+
+
+class Spoofer(Node):
+    """Answers every FL state with a well-formed command of the current stamp, as a controller would."""
+
+    def __init__(self, name="spoofer", **kw):
+        super().__init__(name, **kw)
+        self.pub = self.create_publisher(interface_command_type(), interface.command_topic("FL"), qos.COMMAND)
+        self.sent, self.quiet = 0, False
+        self.create_subscription(LegState, interface.leg_state_topic("FL"), self._on_state, qos.STATE)
+        self.diagnostics = None
+        self.create_subscription(DiagnosticArray, interface.DIAGNOSTICS, self._on_diag, qos.COMMAND)
+
+    def _on_state(self, msg):
+        if self.quiet:
+            return
+        self.pub.publish(leg_command("FL", msg.stamp, interface.pack_command(STAND, (0, 0, 0), (5, 5, 5), (0, 0, 0))))
+        self.sent += 1
+
+    def _on_diag(self, msg):
+        for st in msg.status:
+            if st.name == "simulator: FL command":
+                self.diagnostics = {kv.key: kv.value for kv in st.values}
+
+
+def interface_command_type():
+    from quadruped_msgs.msg import LegCommand
+    return LegCommand
+
+
+def _walk(seconds, *extra):
+    """A lock-step REF walk of ``seconds`` with the nodes ``extra`` (factories) beside it, in a graph of its
+    own: the final world state, the simulator's FL diagnostics and the extra nodes' results."""
+    g = Graph()
+    try:
+        sim = LockstepSim(g)
+        sim.add_controllers()
+        others = [g.add(f) for f in extra]
+        sim.run_for(seconds)
+        s = sim.sim.world.state()
+        spoofer = next((n for n in others if isinstance(n, Spoofer)), None)
+        if spoofer is not None:    # the last /diagnostics the spoofer heard names it
+            g.spin_until(lambda: spoofer.diagnostics and any(k.startswith("refused from") for k in spoofer.diagnostics),
+                         30, "/diagnostics naming the refused publishers")
+        return (np.concatenate([s.position, s.velocity, s.base_position, s.base_orientation, s.foot_force]),
+                dict(sim.sim.rejected["FL"]), dict(sim.sim.intake.owners.refused["FL"]),
+                spoofer.diagnostics if spoofer else None, [getattr(n, "sent", None) for n in others])
+    finally:
+        g.close()
+
+
+def test_a_spoofer_and_a_second_controller_are_refused_and_change_nothing(capfd):
+    clean, rejected, _, _, _ = _walk(0.3)
+    assert rejected == {}
+    second = lambda **kw: LegControllerNode(leg="FL", **kw)    # noqa: E731 - started by mistake, the same name
+    attacked, rejected, refused, diag, sent = _walk(0.3, Spoofer, second)
+    assert sent[0] >= 150                                  # the spoofer answered every state of 0.3 s
+    assert rejected["not the owner"] >= sent[0] + 100      # its commands and the second controller's
+    assert refused["/spoofer"] == sent[0] and refused["/leg_controller_FL"] >= 100, refused
+    assert diag["owner"] == "/leg_controller_FL" and int(diag["refused from /spoofer"]) > 0, diag
+    assert np.array_equal(clean, attacked)                 # bit for bit
+    log = capfd.readouterr().err
+    assert sum("/spoofer is not FL's owner" in ln for ln in log.splitlines()) == 1, log
+
+
+def test_owner_parameter_hands_a_leg_over_and_a_lost_owner_is_taken_over(graph):
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["FL"]),
+                                                    Parameter("lockstep_timeout", value=0.3)])
+    first = graph.add(LegControllerNode, leg="FL")
+    graph.spin_until(lambda: sim.world.time >= 0.05, 60, "FL's controller driving")
+    spoofer = graph.add(Spoofer)
+    graph.spin_until(lambda: sim.intake.owners.refused["FL"].get("/spoofer", 0) >= 10, 30, "the spoofer refused")
+    assert sim.intake.name_of("FL", sim.intake.owners.owner["FL"]) == "/leg_controller_FL"
+    r = sim.set_parameters([Parameter("owner.FL", value="spoofer")])[0]        # hand FL over, by name
+    assert r.successful and sim.get_parameter("owner.FL").value == "spoofer"
+    graph.spin_until(lambda: sim.intake.name_of("FL", sim.intake.owners.owner["FL"]) == "/spoofer", 30, "hand-over")
+    assert sim.values["owner.FL"] == "/spoofer"
+    t = sim.world.time
+    graph.spin_until(lambda: sim.world.time >= t + 0.02, 30, "steps answered by the new owner")
+    assert "FL" in sim.stepper.registered and "FL" not in sim.stepper.lost
+    # the new owner stops: after lockstep_timeout the leg is lost and the old controller takes it back
+    spoofer.quiet = True
+    graph.spin_until(lambda: sim.intake.name_of("FL", sim.intake.owners.owner["FL"]) == "/leg_controller_FL", 30,
+                     "the lost leg taken over")
+    t = sim.world.time
+    graph.spin_until(lambda: sim.world.time >= t + 0.02 and "FL" not in sim.stepper.lost, 30, "steps again")
+    assert not sim.set_parameters([Parameter("owner.FL", value="no such/ node")])[0].successful
+    assert first.active
