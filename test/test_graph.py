@@ -301,6 +301,7 @@ def test_killed_leg_controller_is_detected_held_and_replaced(processes, graph):
     """SIGKILL one leg controller mid-walk: the simulator notices within lockstep_timeout, reports it
     on /diagnostics, keeps stepping without it, and resumes lock-step when a new one starts."""
     from diagnostic_msgs.msg import DiagnosticArray
+    from quadruped_msgs.msg import LegCommand
     from rosgraph_msgs.msg import Clock
 
     from quadruped_runtime import qos
@@ -320,6 +321,16 @@ def test_killed_leg_controller_is_detected_held_and_replaced(processes, graph):
     probe.create_subscription(Clock, "/clock", lambda m: clock.__setitem__(0, m.clock.sec + m.clock.nanosec * 1e-9),
                               qos.STATE)
     graph.spin_until(lambda: clock[0] >= 2.0, 120, "2 s of walking")
+    # another process commanding FL (well-formed, the current stamp) is refused and named (one owner per leg)
+    stamp = Clock().clock
+    stamp.sec, stamp.nanosec = int(clock[0]), round((clock[0] % 1) * 1e9) // 2_000_000 * 2_000_000
+    probe.pubs = {"FL": probe.create_publisher(LegCommand, interface.command_topic("FL"), qos.COMMAND)}
+    graph.spin_until(lambda: probe.pubs["FL"].get_subscription_count() > 0, 30, "the simulator to match")
+    for _ in range(5):
+        probe.send("FL", stamp, (0.1, 0.2, 0.3), (0, 0, 0), (1, 1, 1), (0, 0, 0))
+    graph.spin_until(lambda: int(status.get("simulator: FL command", ({}, 0, ""))[0].get("refused from /commander", 0))
+                     >= 5, 30, "the outside commands refused")
+    assert status["simulator: FL command"][0]["owner"] == "/leg_controller_FL"
     legs["FL"].kill()
     graph.spin_until(lambda: status.get("simulator: FL command", ({}, 0, ""))[0].get("lost") == "True", 30,
                      "FL reported lost")

@@ -24,7 +24,7 @@ PARAMETERS = (
           "command", choices=("stand", "hold")),
     Param("republish_period", 0.5, "lock-step: while waiting, re-publish the current state every this many "
           "wall seconds, so that a controller started later gets a state to answer", 0.01, 60.0),
-    *(Param(f"owner.{leg}", "", f"the node (full name, e.g. /fl_controller) whose publisher may take {leg} over "
+    *(Param(f"owner.{leg}", "", f"the node (full name, e.g. /leg_controller_{leg}) whose publisher may take {leg} over "
             "at its next valid command: quadruped swap sets it before activating the new controller. Empty: the "
             "first publisher to send a valid command owns the leg; a leg's owner is one publisher, and another "
             "takes it over only this way or once the owner is lost (docs/interfaces.md, 'One owner per leg')")
