@@ -120,6 +120,7 @@ class SenderSubscription(Waitable):
             raise MemoryError("rcutils_uint8_array_init failed")
         self._info = _MessageInfo()
         self._index = None
+        self._destroyed = False
         node.add_waitable(self)
         from . import intra_process
         intra_process.changed()
@@ -142,6 +143,8 @@ class SenderSubscription(Waitable):
 
     def take_data(self):
         """One message and its sender, or None when there was none to take."""
+        if self._destroyed:          # an event the executor had queued before the waitable left it
+            return None
         with self.handle:
             ret = self._lib.take(self.handle.pointer, ctypes.byref(self._buffer), ctypes.byref(self._info), None)
         if ret == RCL_RET_SUBSCRIPTION_TAKE_FAILED:
@@ -156,9 +159,18 @@ class SenderSubscription(Waitable):
             self.callback(*taken_data)
 
     def destroy(self):
-        """Remove it from its node and free the rcl subscription and the take buffer."""
+        """Remove it from its node. The rcl subscription and the take buffer go with this object, once no
+        executor holds it (destroying the handle at once, as rclpy's own subscriptions do, crashed rclpy 7.1.6's
+        EventsExecutor when the node was destroyed before the executor had let go of the waitable)."""
+        if self._destroyed:
+            return
+        self._destroyed = True
         self._node.remove_waitable(self)
-        self.handle.destroy_when_not_in_use()
-        self._lib.array_fini(ctypes.byref(self._buffer))
         from . import intra_process
         intra_process.changed()
+
+    def __del__(self):
+        lib = getattr(self, "_lib", None)
+        if lib is not None and getattr(self, "_buffer", None) is not None:
+            lib.array_fini(ctypes.byref(self._buffer))
+            self._buffer = None
