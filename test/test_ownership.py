@@ -130,3 +130,57 @@ def test_owner_parameter_hands_a_leg_over_and_a_lost_owner_is_taken_over(graph):
     graph.spin_until(lambda: sim.world.time >= t + 0.02 and "FL" not in sim.stepper.lost, 30, "steps again")
     assert not sim.set_parameters([Parameter("owner.FL", value="no such/ node")])[0].successful
     assert first.active
+
+
+class Attacker(Node):
+    """Beside a trial: answers every state with a NaN command on FL and a well-formed one on HR (the current
+    stamp), and publishes std_msgs/String on /HL/joint_command."""
+
+    def __init__(self, **kw):
+        from quadruped_msgs.msg import LegCommand
+        from std_msgs.msg import String
+        super().__init__("attacker", **kw)
+        self.fl = self.create_publisher(LegCommand, interface.command_topic("FL"), qos.COMMAND)
+        self.hr = self.create_publisher(LegCommand, interface.command_topic("HR"), qos.COMMAND)
+        self.hl = self.create_publisher(String, interface.command_topic("HL"), qos.COMMAND)
+        self.String, self.sent = String, 0
+        self.create_subscription(LegState, interface.leg_state_topic("FL"), self._on_state, qos.STATE)
+
+    def _on_state(self, msg):
+        good = interface.pack_command(STAND, (0, 0, 0), (5, 5, 5), (0, 0, 0))
+        self.fl.publish(leg_command("FL", msg.stamp, [float("nan")] + good[1:]))
+        self.hr.publish(leg_command("HR", msg.stamp, good))
+        self.hl.publish(self.String(data="not a command"))
+        self.sent += 1
+
+
+@pytest.mark.graph
+def test_an_attacker_beside_a_trial_changes_neither_its_bag_nor_its_trajectory(tmp_path):
+    """Two lock-step trials of the 'nodes' layout, the second with an outside process commanding FL (NaN), HR
+    (well-formed, current stamps) and HL (another type): the same messages in both bags, byte for byte."""
+    import threading
+
+    from quadruped_analysis.spec import build
+    from quadruped_recorder.bag import read_messages
+    from quadruped_trials.bringup import run_graph
+    spec = build("ref", duration=1.0, layout="nodes")
+    wall_timed = {"/rosout", "/parameter_events", "/diagnostics"}
+
+    def bag(run):
+        return sorted((topic, t, data) for topic, _, t, data in read_messages(run.bag) if topic not in wall_timed
+                      and not topic.endswith("/transition_event"))
+
+    clean = bag(run_graph(spec, tmp_path / "clean"))
+    g = Graph()
+    attacker = g.add(Attacker)
+    stop = threading.Event()
+    spinner = threading.Thread(target=lambda: [g.executor.spin_once(timeout_sec=0.05) for _ in iter(stop.is_set, True)])
+    spinner.start()
+    try:
+        attacked = bag(run_graph(spec, tmp_path / "attacked"))
+    finally:
+        stop.set()
+        spinner.join()
+        g.close()
+    assert attacker.sent >= 400                      # it answered the walk's states (1 s = 500)
+    assert len(clean) > 5000 and attacked == clean

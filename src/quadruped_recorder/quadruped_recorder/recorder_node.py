@@ -21,6 +21,7 @@ from quadruped_runtime.parameters import Param
 from quadruped_runtime.qos import LEAN_SUB
 from quadruped_runtime.node_main import UNINTERRUPTED, default_sim_time, run
 from quadruped_runtime.ros_parameters import declare
+from quadruped_runtime.senders import SenderSubscription
 
 from .bag import BagWriter, message_class, qos_yaml, schema_text, stamp_of
 
@@ -32,6 +33,11 @@ PARAMETERS = (
           "rosbag2 does); [''] = the graph's own interface (docs/interfaces.md), so that a stray publisher of "
           "another type on one of its topics never takes the topic over; declarations given here add to it and "
           "win", read_only=True),
+    Param("publishers", [""], "record only what these nodes publish (full names, e.g. /simulator); [''] = every "
+          "publisher, as rosbag2 does. A trial names its own nodes, so that an outside process publishing on the "
+          "graph's topics (a stray ros2 topic pub, a spoofer) never enters its bag: such messages are counted by "
+          "sending node on /diagnostics ('not recorded from <node>') and logged once. A publisher the graph does "
+          "not know yet is recorded (the recorder never drops what may be the trial's own)", read_only=True),
     Param("chunk_period", 0.25, "a chunk is also finished once it spans this much log (sim) time, so that a "
           "SIGKILL loses at most this and the reorder window (0.5 s)", 0.01, 10.0, read_only=True),
     Param("compression", "zstd", "chunk compression", choices=("zstd", "lz4", "none")),
@@ -75,6 +81,9 @@ class Recorder(Node):
         self.repeats = 0
         self.newest = {}             # sim-stamped topic -> the newest stamp received (on /diagnostics)
         self.wanted = {t for t in v["topics"] if t}
+        self.only_from = {"/" + n.strip("/") for n in v["publishers"] if n.strip("/")}
+        self._senders = {}            # publisher GID -> its node (the graph's word)
+        self.foreign = {}             # node -> messages from it not recorded (publishers)
         try:
             given = dict(item.split("=", 1) for item in v["types"] if item)
         except ValueError:
@@ -147,9 +156,27 @@ class Recorder(Node):
                              reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
             self._types[name] = type_name
+            if self.only_from:        # who sent each message decides (quadruped_runtime.senders)
+                self._subs[name] = SenderSubscription(self, cls, name, qos, lambda data, gid, n=name, s=stamped:
+                                                      self._write_from(n, s, data, gid))
+                continue
             self._subs[name] = self.create_subscription(
                 cls, name, lambda data, n=name, s=stamped: self._write(n, s, data), qos, raw=True,
                 event_callbacks=LEAN_SUB)   # its QoS follows the publishers' offers: nothing to warn about
+
+    def _write_from(self, topic: str, stamped: int | None, data: bytes, gid: bytes):
+        node = self._senders.get(gid)
+        if node is None:              # a publisher not seen yet: ask the graph
+            for p in self.get_publishers_info_by_topic(topic):
+                self._senders[bytes(p.endpoint_gid[:16])] = f"{p.node_namespace.rstrip('/')}/{p.node_name}"
+            node = self._senders.get(gid)
+        if node is None or node in self.only_from:
+            self._write(topic, stamped, data)
+            return
+        if node not in self.foreign:
+            self.get_logger().warning(f"not recording what {node} publishes (on {topic} and any other topic): "
+                                      f"only {', '.join(sorted(self.only_from))} (parameter publishers)")
+        self.foreign[node] = self.foreign.get(node, 0) + 1
 
     def _write(self, topic: str, stamped: int | None, data: bytes):
         if self.bag.closed:
@@ -190,6 +217,7 @@ class Recorder(Node):
                      KeyValue(key="written out of time order", value=str(self.bag.late))]
         # how far each sim-stamped topic has come: a trial stops its publishers only once these reach its last state
         st.values += [KeyValue(key=f"newest_ns {t}", value=str(ns)) for t, ns in sorted(self.newest.items())]
+        st.values += [KeyValue(key=f"not recorded from {n}", value=str(c)) for n, c in sorted(self.foreign.items())]
         arr = DiagnosticArray(status=[st])
         arr.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(arr)

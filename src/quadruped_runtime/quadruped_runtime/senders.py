@@ -125,6 +125,9 @@ class SenderSubscription(Waitable):
         from . import intra_process
         intra_process.changed()
 
+    def get_publisher_count(self) -> int:
+        return self.handle.get_publisher_count()
+
     # ------------------------------------------------------------- Waitable
     def __enter__(self):
         self.handle.__enter__()

@@ -33,7 +33,7 @@ from quadruped_analysis.spec import TrialSpec
 from quadruped_runtime.controllers import import_object
 from quadruped_sim.params import file_values, sim_file
 
-from .monitor import Monitor, first_state_topics, topics_ready, wait_recorded, wait_registered
+from .monitor import MONITOR_NODE, Monitor, first_state_topics, topics_ready, wait_recorded, wait_registered
 from .swap import Switcher
 
 def ros_value(v) -> str:
@@ -111,6 +111,8 @@ def graph_nodes(spec: TrialSpec, bag_dir: Path) -> list:
     if spec.foxglove is not None:
         nodes.append(GraphNode("foxglove_view", "quadruped_view", "foxglove_view",
                                "quadruped_view.foxglove_node:FoxgloveView", {"port": spec.foxglove}))
+    # the bag holds what the trial's own nodes (and its monitor) publish, nothing an outside process adds
+    nodes[1].params["publishers"] = ["/" + n.name for n in nodes] + ["/" + MONITOR_NODE]
     return nodes
 
 

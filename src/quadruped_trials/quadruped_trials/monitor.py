@@ -13,6 +13,8 @@ from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_runtime.stamps import to_ns
 
 
+MONITOR_NODE = "trial_monitor"
+
 class Monitor:
     """A node in the trial process: sim time (progress), falls (from /odom), which controllers have
     registered (/diagnostics), and the simulator's pause service. The trial's data is the bag:
@@ -31,7 +33,7 @@ class Monitor:
         self.rclpy = rclpy
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
-        self.node = rclpy.create_node("trial_monitor", context=self.context)
+        self.node = rclpy.create_node(MONITOR_NODE, context=self.context)
         self.sim_time = 0.0
         self.odom_ns = -1          # stamp of the last /odom seen
         self.fallen = False
