@@ -99,3 +99,36 @@ def test_report_names_a_bag_of_the_old_labelled_layout_in_one_line(tmp_path, cap
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "recorded before quadruped_msgs" in err[0] and "/FL/phase_state" in err[0], err
     assert not (tmp_path / "report" / "summary.json").exists()
+
+
+def test_with_publishers_named_only_their_messages_enter_the_bag(graph, tmp_path):
+    """publishers: [/leg_controller_FL] (as a trial names its nodes): a second LegCommand publisher on the same
+    topic, /spoofer, is not recorded, and is counted by name; 1,500 messages of the named one, sent in bursts,
+    are all in the bag (LeanExecutor's batches and the EventsExecutor drain the sender-aware subscription)."""
+    from quadruped_description import interface
+    from quadruped_recorder.bag import read_messages
+    from builtin_interfaces.msg import Time
+
+    from conftest import leg_command
+    rec = graph.add(Recorder, parameter_overrides=[Parameter("out", value=str(tmp_path / "bag")),
+                                                   Parameter("publishers", value=["leg_controller_FL"]),
+                                                   Parameter("batch_period", value=0.05)])
+    real = _publisher_node(graph, "leg_controller_FL", LegCommand)
+    spoofer = _publisher_node(graph, "spoofer", LegCommand)
+    graph.spin_until(lambda: (rec._discover() or True) and "/FL/joint_command" in rec.recording() and rec.matched(),
+                     10, "the recorder subscribed and matched both publishers")
+    values = interface.pack_command((0.1, 0.2, 0.3), (0, 0, 0), (1, 1, 1), (0, 0, 0))
+    for k in range(1500):
+        stamp = Time()
+        stamp.sec, stamp.nanosec = divmod(2_000_000 * (k + 1), 10**9)
+        real.pub.publish(leg_command("FL", stamp, values))
+        spoofer.pub.publish(leg_command("FL", stamp, values))
+        if k % 500 == 499:
+            graph.spin_for(0.1)
+    graph.spin_until(lambda: rec.bag.received >= 1500 and rec.foreign.get("/spoofer", 0) >= 1500, 60,
+                     "every message of both")
+    graph.spin_for(0.3)
+    rec.close()
+    assert rec.foreign["/spoofer"] >= 1500        # its 1,500 commands (and its node's /parameter_events)
+    got = [t for topic, _, t, _ in read_messages(tmp_path / "bag") if topic == "/FL/joint_command"]
+    assert len(got) == 1500, (len(got), len(set(got)), got[:5])

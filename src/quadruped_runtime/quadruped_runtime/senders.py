@@ -145,21 +145,26 @@ class SenderSubscription(Waitable):
         return self._index is not None and wait_set.is_ready("subscription", self._index)
 
     def take_data(self):
-        """One message and its sender, or None when there was none to take."""
+        """Every message waiting (up to the history depth), each with its sender: a wait finds the
+        subscription ready once however many messages came, as for rclpy's own subscriptions in
+        LeanExecutor's batches; the EventsExecutor's later calls for the same messages then take none."""
+        taken = []
         if self._destroyed:          # an event the executor had queued before the waitable left it
-            return None
+            return taken
         with self.handle:
-            ret = self._lib.take(self.handle.pointer, ctypes.byref(self._buffer), ctypes.byref(self._info), None)
-        if ret == RCL_RET_SUBSCRIPTION_TAKE_FAILED:
-            return None
-        if ret != RCL_RET_OK:
-            raise RuntimeError(f"rcl_take_serialized_message on {self.topic_name} failed ({ret})")
-        return (ctypes.string_at(self._buffer.buffer, self._buffer.buffer_length),
-                bytes(self._info.publisher_gid.data))
+            for _ in range(max(1, self.qos_profile.depth)):
+                ret = self._lib.take(self.handle.pointer, ctypes.byref(self._buffer), ctypes.byref(self._info), None)
+                if ret == RCL_RET_SUBSCRIPTION_TAKE_FAILED:
+                    break
+                if ret != RCL_RET_OK:
+                    raise RuntimeError(f"rcl_take_serialized_message on {self.topic_name} failed ({ret})")
+                taken.append((ctypes.string_at(self._buffer.buffer, self._buffer.buffer_length),
+                              bytes(self._info.publisher_gid.data)))
+        return taken
 
     async def execute(self, taken_data):
-        if taken_data is not None:
-            self.callback(*taken_data)
+        for data, gid in taken_data:
+            self.callback(data, gid)
 
     def destroy(self):
         """Remove it from its node. The rcl subscription and the take buffer go with this object, once no

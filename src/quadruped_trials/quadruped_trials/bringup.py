@@ -145,6 +145,9 @@ class ProcessGraph:
     def start(self, bag_dir: Path):
         s = self.spec
         nodes = graph_nodes(s, bag_dir)
+        for name, _, _, args in self.extra_nodes:   # the bag takes what the trial's extra nodes publish too
+            renamed = [a.split(":=", 1)[1] for a in args if a.startswith("__node:=")]
+            nodes[1].params["publishers"].append("/" + (renamed[-1] if renamed else name))
         legs = [n for n in nodes if n.leg is not None]
         for n in nodes:
             if n.leg is None or s.layout == "nodes":
