@@ -1,5 +1,6 @@
 """One trial specification for every runner: the --set grammar, validation once by the declaring table, and
 what each runner refuses by name (quadruped_analysis.spec)."""
+import numpy as np
 import pytest
 
 from quadruped_analysis.spec import build, parse_sets
@@ -76,3 +77,24 @@ def test_the_inprocess_runner_refuses_before_it_steps():
     from quadruped_trials import inprocess
     with pytest.raises(ValueError, match="sim.realtime_factor"):
         inprocess.simulate(build("ref", ["sim.realtime_factor=0.5"]))
+
+
+def test_a_coordination_parameter_turns_it_on_and_reaches_every_runner(tmp_path):
+    """--set coordination.lambda=0 (Fig 5.10's "mod. chi only"): validated by the coordination's table, given to the
+    graph's coordination node, and the in-process core's ω modulation is off (the trajectory differs from λ = 1)."""
+    from coordination.params import core_arguments
+    from quadruped_trials import inprocess
+    from quadruped_trials.bringup import graph_nodes
+    chi_only = build("ref", ["coordination.lambda=0"], duration=1.5)
+    assert chi_only.coordination and core_arguments(chi_only.coordination_values())["lam"] == 0.0
+    assert chi_only.record()["coordination_params"] == {"lambda": 0}
+    node = next(n for n in graph_nodes(chi_only, tmp_path) if n.name == "ascending_coordination")
+    assert node.params == {"lambda": 0}
+    with pytest.raises(ValueError, match="lambda = 11 is outside"):
+        build("ref", ["coordination.lambda=11"])
+    with pytest.raises(ValueError, match="coordination is off"):
+        build("ref", ["coordination.lambda=0"], coordination=False)
+    both = build("ref", duration=1.5, coordination=True)
+    a, b = (inprocess.simulate(s, stop_on_fall=False).arrays() for s in (chi_only, both))
+    assert (a["chi"] > 10.0).any() and (b["chi"] > 10.0).any()       # χ modulated in both (Eq 5.2-5.3)
+    assert not np.array_equal(a["base"], b["base"])                 # ω (Eq 5.4) only with λ = 1

@@ -15,18 +15,13 @@ from quadruped_description import interface
 from quadruped_runtime import qos
 from quadruped_description.model import LEGS
 from quadruped_runtime.node_main import default_sim_time, run
-from quadruped_runtime.parameters import Param
 from quadruped_runtime.codec import Record
 from quadruped_runtime.ros_parameters import declare
 from quadruped_runtime.stamps import to_ns
 
 from .ascending import PAIRS, AscendingCoordination
+from .params import PARAMETERS, core_arguments
 
-PARAMETERS = (
-    Param("chi_ampl", 15.0, "maximum chi modulation chi_ampl (N), Table 5.1", 0.0, 100.0),
-    Param("lambda", 1.0, "gain lambda of the omega modulation, Eq 5.4, Table 5.1", 0.0, 10.0),
-    Param("phi_s_fraction", 0.55, "Phi_s / phi^_AEP, Table 5.1", 0.0, 1.0),
-)
 
 
 class _State:
@@ -59,7 +54,7 @@ class CoordinationNode(Node):
 
     def _rebuild(self, v=None):
         v = v or {p.name: self.get_parameter(p.name).value for p in PARAMETERS}
-        self.core = AscendingCoordination(v["chi_ampl"], v["lambda"], v["phi_s_fraction"])
+        self.core = AscendingCoordination(**core_arguments(v))
 
     def _on_phase(self, leg: str, data: bytes):
         codec = self._phase_codecs[leg]

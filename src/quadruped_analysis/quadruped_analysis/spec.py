@@ -19,6 +19,8 @@ key                    sets                                                     
 ``controller``         ``NAME`` on every leg or ``LEG=NAME`` on one (also             quadruped.controllers
                        ``--controller``)
 ``coordination``       run the ascending coordination (true / false)                  bool
+``coordination.KEY``   a parameter of it, Table 5.1 (``coordination.lambda=0``:       coordination.params
+                       Fig 5.10's "mod. chi only"); turns it on
 ``sim.KEY``            a simulator parameter (``sim.friction``, ``sim.mode``)         quadruped_sim.params
 ``terrain.KEY``        a key of the simulator's terrain mapping (``terrain.type``,   quadruped_sim.terrain
                        ``terrain.height``)
@@ -53,6 +55,7 @@ class TrialSpec:
     model: dict = field(default_factory=dict)     # model.CHOICES overrides (in-process only)
     push: dict | None = None                      # lateral push parameters (complete), or None
     coordination: bool = False
+    coordination_params: dict = field(default_factory=dict)   # its parameters set (Table 5.1's otherwise)
     duration: float = 10.0                        # sim seconds
     layout: str = DEFAULT_LAYOUT
     foxglove: int | None = None                   # serve the live graph to the Foxglove app on this port
@@ -93,6 +96,12 @@ class TrialSpec:
 
         from quadruped_sim.params import world_config
         return replace(world_config(self.sim_values()), model=dict(self.model))
+
+    def coordination_values(self) -> dict:
+        """Every coordination parameter: Table 5.1's, then ``coordination_params``; validated."""
+        from coordination.params import PARAMETERS, validate
+        return validate({**{p.name: p.default for p in PARAMETERS}, **self.coordination_params},
+                        "--set coordination.*")
 
     # ------------------------------------------------------------------ the legs
     def controller(self, leg: str) -> ctl.Controller:
@@ -142,6 +151,8 @@ class TrialSpec:
         out = {"pattern": self.pattern, "files": self.files, "set": list(self.sets), "legs": self.legs,
                "sim": self.sim, "model": self.model, "push": self.push, "coordination": self.coordination,
                "duration": self.duration, "layout": self.layout}
+        if self.coordination_params:
+            out["coordination_params"] = self.coordination_params
         if set(controller_names(self.legs).values()) != {ctl.DEFAULT}:
             out["controllers"] = controller_names(self.legs)
         return out
@@ -193,7 +204,7 @@ def build(pattern: str = "ref", sets=None, controllers=(), configs=(), **fields)
     items = [f"{k}={v}" for k, v in sets.items()] if isinstance(sets, dict) else list(sets or [])
     values = dict(sets) if isinstance(sets, dict) else parse_sets(items)
     wanted = list(controllers)
-    leg_sets, sim, terrain, model, push = {}, {}, {}, {}, {}
+    leg_sets, sim, terrain, model, push, coordination = {}, {}, {}, {}, {}, {}
     for key, value in values.items():
         head, _, tail = key.partition(".")
         if key == "controller":
@@ -202,6 +213,8 @@ def build(pattern: str = "ref", sets=None, controllers=(), configs=(), **fields)
             if not isinstance(value, bool):
                 raise ValueError(f"--set coordination={value!r}: expected true or false")
             fields["coordination"] = value
+        elif head == "coordination" and tail:
+            coordination[tail] = value
         elif head in ("sim", "terrain", "model", "push") and not tail:
             raise ValueError(f"--set {key}: expected {head}.KEY")
         elif head == "sim":
@@ -224,10 +237,15 @@ def build(pattern: str = "ref", sets=None, controllers=(), configs=(), **fields)
         if "terrain" in sim:
             raise ValueError("--set sim.terrain and terrain.*: give the terrain one way")
         sim["terrain"] = yaml.safe_dump(terrain_mod.validate(terrain), default_flow_style=True).strip()
+    if coordination:
+        if fields.get("coordination") is False:
+            raise ValueError("--set coordination.*: the coordination is off (coordination=false)")
+        fields["coordination"] = True
     legs, files = _legs(pattern, configs, leg_sets, parse_controllers(wanted))
     spec = TrialSpec(legs=legs, sim=sim, model=model, push=validate_push(push, "--set push.*") if push else None,
-                     pattern=pattern, files=files, sets=items, **fields)
+                     pattern=pattern, files=files, sets=items, coordination_params=coordination, **fields)
     spec.sim_values()                  # validated here, once: a bad sim.* is refused before anything runs
+    spec.coordination_values()         # and a bad coordination.*
     return spec
 
 

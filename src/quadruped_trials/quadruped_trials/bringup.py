@@ -104,7 +104,7 @@ def graph_nodes(spec: TrialSpec, bag_dir: Path) -> list:
                                {**spec.leg_overrides(leg), "configure_at_start": False}, leg=leg))
     if spec.coordination:
         nodes.append(GraphNode("ascending_coordination", "coordination", "ascending_coordination",
-                               "coordination.coordination_node:CoordinationNode", {}))
+                               "coordination.coordination_node:CoordinationNode", dict(spec.coordination_params)))
     if spec.push:
         nodes.append(GraphNode("lateral_push", "perturbation", "lateral_push",
                                "perturbation.lateral_push_node:LateralPushNode", dict(spec.push)))

@@ -41,13 +41,14 @@ def simulate(spec: TrialSpec, stop_on_fall=True, actuation_delay: int = 0, freez
     push: the perturbation core to use instead of spec.push's (to read when it was applied afterwards).
     """
     from coordination.ascending import AscendingCoordination
+    from coordination.params import core_arguments
     from perturbation.push import LateralPush
 
     spec.refuse_for("inprocess")
     leg_params, duration = spec.legs, spec.duration
     if push is None and spec.push:
         push = LateralPush(**spec.push)
-    coordination = AscendingCoordination() if spec.coordination else None
+    coordination = AscendingCoordination(**core_arguments(spec.coordination_values())) if spec.coordination else None
     world = World(spec.world_config())
     try:
         ctrls = [make_core(leg_params[leg]) for leg in LEGS]

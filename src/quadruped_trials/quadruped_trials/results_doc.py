@@ -242,6 +242,15 @@ def unloading(res: Path) -> list[str]:
                    "its lift-off after the push (s)", "unpushed (s)", "thesis"], rows) + ["", _src("unloading")]
 
 
+def fig5_10(res: Path) -> list[str]:
+    rows = [[f"{r['force_N']:g} N", r["variant"], str(r["fell"]), f3(r["fl_liftoff_after_push_s"]),
+             f3(r["fl_next_swing_s"]), f3(r["chi_fl_max_N"], ".1f"), f3(r["roll_peak_rad"])] for r in read(res, "fig5_10")]
+    return _table(["push at HL's swing onset", "variant", "fell", "FL lift-off after the push (s)", "FL's next swing (s)",
+                   "χ^FL max (N)", "peak abs(roll) in 1.5 s (rad)"], rows) + [
+        "", _src("fig5_10") + " Thesis (7 N, no numbers): \"mod. χ only\" restarts the rolling that \"no acm\" "
+        "lost (FL cannot swing), \"mod. χ and ω\" then keeps the roll smaller than \"mod. χ only\"."]
+
+
 def transient(res: Path) -> list[str]:
     r = read(res, "transient")[0]
     return [f"Roll amplitude settled from {f3(r['roll_settled_s'], '.2f')} s, every leg's cycle from "
@@ -266,7 +275,7 @@ def ablation(res: Path) -> list[str]:
 
 
 BLOCKS = {f.__name__: f for f in (patterns, fig4_7, fig4_8, fig4_10, fig4_10_adjusted, fig4_15, fig4_13, fig4_15_adjusted,
-                                   fig5_4, push_survival, fig5_11, sec5_2_3, unloading, table5_2, terrain_survival,
+                                   fig5_4, push_survival, fig5_11, sec5_2_3, unloading, fig5_10, table5_2, terrain_survival,
                                    ablation, transient)}
 
 

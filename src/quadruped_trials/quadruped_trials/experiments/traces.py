@@ -207,3 +207,81 @@ def fig4_13(out: Path, quick: bool, workers: int):
     fig.savefig(out / "fig4_13.png", dpi=110)
     plt.close(fig)
     return rows
+
+
+# ------------------------------------------------------------------ Fig 5.10: the coordination in action
+FIG5_10_VARIANTS = (("no acm", []), ("mod. chi only", ["coordination.lambda=0"]),   # Eq 5.4 with lambda = 0
+                    ("mod. chi and omega", ["coordination=true"]))                  # Table 5.1
+FIG5_10_FORCES = (7.0, 10.0)   # the thesis's 7 N, and one above our HL limit without coordination (8 N)
+
+
+def _fig5_10_run(job):
+    """One variant pushed at HL's swing onset: the foreleg FL's first stance after the push, its χ, the roll."""
+    from perturbation.push import LateralPush
+    from quadruped_trials import inprocess
+    (name, sets), force = job
+    spec = build("ref", sets + ["push.leg=HL", f"push.force={force}"], duration=DURATION)
+    p = LateralPush(**spec.push)
+    s = inprocess.simulate(spec, push=p, stop_on_fall=False)
+    a, t0 = s.arrays(), p.applied_at
+    start, lift = first_stance_after(a, "FL", t0)
+    i, t = LEGS.index("FL"), a["t"]
+    after = (t >= t0) & (t <= t0 + 1.5)
+    swing = None
+    if lift is not None:          # the swing that follows: until FL's next touchdown
+        k = int(np.searchsorted(t, lift))
+        down = np.where(a["stance"][k:, i] > 0.5)[0]
+        swing = None if not len(down) else float(t[k + int(down[0])] - lift)
+    return {"variant": name, "force_N": force, "fell": s.summary()["fell"], "push_at_s": t0,
+            "fl_liftoff_after_push_s": None if lift is None else lift - t0, "fl_next_swing_s": swing,
+            "chi_fl_max_N": float(a["chi"][after, i].max()), "roll_peak_rad": float(np.abs(a["base"][after, 3]).max()),
+            "_a": a}
+
+
+def fig5_10(out: Path, quick: bool, workers: int):
+    """Fig 5.10: the REF walk pushed at HL's swing onset without the ascending coordination ("no acm"), with χ
+    modulated only (Eq 5.2-5.3, λ = 0 in Eq 5.4) and with χ and ω (Table 5.1)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    jobs = [(v, f) for f in FIG5_10_FORCES for v in FIG5_10_VARIANTS]
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        rows = list(pool.map(_fig5_10_run, jobs))
+    keys = ["variant", "force_N", "fell", "push_at_s", "fl_liftoff_after_push_s", "fl_next_swing_s",
+            "chi_fl_max_N", "roll_peak_rad"]
+    md = ["# Fig 5.10: the ascending coordination in action (REF, pushed at HL's swing onset)\n",
+          "Thesis (7 N): χ^FL rises once φ^HL passes Φ_s and triggers FL's swing when it reaches FL's load; that "
+          "restarts the rolling motion (\"mod. χ only\" against \"no acm\"); the shortened swing (Eq 5.4) then "
+          "keeps the roll from growing too much (\"mod. χ and ω\" against \"mod. χ only\"). It gives no numbers.\n",
+          "| push | variant | fell | FL lift-off after the push (s) | FL's next swing (s) | χ^FL max (N) | "
+          "peak abs(roll), 1.5 s after (rad) |", "|---|---|---|---|---|---|---|"]
+    md += [f"| {r['force_N']:g} N | {r['variant']} | {r['fell']} | {_fmt(r['fl_liftoff_after_push_s'])} | "
+           f"{_fmt(r['fl_next_swing_s'])} | {_fmt(r['chi_fl_max_N'])} | {_fmt(r['roll_peak_rad'])} |" for r in rows]
+    _write(out, "fig5_10", keys, [[r[k] for k in keys] for r in rows], "\n".join(md) + "\n")
+    _plot_fig5_10(out / "fig5_10.png", rows)
+    return rows
+
+
+def _plot_fig5_10(path, rows):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axs = plt.subplots(2, len(FIG5_10_FORCES), figsize=(5.5 * len(FIG5_10_FORCES), 6), sharex=True)
+    i = LEGS.index("FL")
+    for col, force in enumerate(FIG5_10_FORCES):
+        for r in (r for r in rows if r["force_N"] == force):
+            a, t0 = r["_a"], r["push_at_s"]
+            sel = (a["t"] > t0 - 0.3) & (a["t"] < t0 + 1.5)
+            x = a["t"][sel] - t0
+            axs[0, col].plot(x, a["base"][sel, 3], lw=1, label=r["variant"])
+            if r["variant"] != "no acm":
+                axs[1, col].plot(x, a["chi"][sel, i], "--", lw=1, label=f"χ^FL, {r['variant']}")
+            axs[1, col].plot(x, a["f_n"][sel, i], lw=0.8, alpha=0.7, label=f"f_n^FL, {r['variant']}")
+        axs[0, col].set(title=f"{force:g} N at HL's swing onset", ylabel="roll (rad)")
+        axs[1, col].set(xlabel="t - push (s)", ylabel="FL: force, threshold (N)")
+        for ax in axs[:, col]:
+            ax.axvspan(0, 0.1, color="r", alpha=0.1)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
