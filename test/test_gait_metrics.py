@@ -53,3 +53,16 @@ def test_fall_detector():
     assert gm.fell(z, np.zeros(110), np.zeros(110)) == (True, 100)
     assert gm.fell(np.full(10, 0.19), np.r_[np.zeros(5), np.full(5, 1.0)], np.zeros(10)) == (True, 5)
     assert gm.fell(np.full(10, 0.19), np.zeros(10), np.zeros(10)) == (False, -1)
+
+
+def test_fall_direction_is_the_larger_tilt_at_the_fall():
+    from quadruped_analysis.gait_metrics import fall_direction, summarize
+    assert fall_direction(0.1, 0.9) == "forward" and fall_direction(0.1, -0.9) == "backward"   # pitch > 0: nose down
+    assert fall_direction(0.9, 0.2) == "right" and fall_direction(-0.9, 0.2) == "left"       # roll > 0: left side up
+    assert fall_direction(0.02, 0.05) == "down"
+    t = np.arange(0.0, 4.0, 0.01)
+    pitch = np.where(t > 3.0, 1.0, 0.0)                    # nose down past MAX_TILT at 3 s
+    s = summarize(t, np.ones((len(t), 4)), np.zeros_like(t), t, np.full_like(t, 0.18), pitch=pitch, t_start=0.5)
+    assert s["fell"] and s["fall_direction"] == "forward" and abs(s["fall_time_s"] - 3.01) < 1e-9
+    ok = summarize(t, np.ones((len(t), 4)), np.zeros_like(t), t, np.full_like(t, 0.18), t_start=0.5)
+    assert not ok["fell"] and ok["fall_direction"] is None

@@ -9,7 +9,7 @@ from rclpy.parameter import Parameter
 
 from leg_controller.leg_controller_node import LegControllerNode
 from quadruped_description import interface, model
-from quadruped_msgs.msg import LegState
+from quadruped_msgs.msg import LegCommand, LegState
 from quadruped_runtime import qos
 from quadruped_sim.ownership import Claim, Ownership
 from quadruped_sim.simulator_node import Simulator
@@ -49,7 +49,7 @@ class Spoofer(Node):
 
     def __init__(self, name="spoofer", **kw):
         super().__init__(name, **kw)
-        self.pub = self.create_publisher(interface_command_type(), interface.command_topic("FL"), qos.COMMAND)
+        self.pub = self.create_publisher(LegCommand, interface.command_topic("FL"), qos.COMMAND)
         self.sent, self.quiet = 0, False
         self.create_subscription(LegState, interface.leg_state_topic("FL"), self._on_state, qos.STATE)
         self.diagnostics = None
@@ -65,11 +65,6 @@ class Spoofer(Node):
         for st in msg.status:
             if st.name == "simulator: FL command":
                 self.diagnostics = {kv.key: kv.value for kv in st.values}
-
-
-def interface_command_type():
-    from quadruped_msgs.msg import LegCommand
-    return LegCommand
 
 
 def _walk(seconds, *extra):
@@ -137,7 +132,6 @@ class Attacker(Node):
     stamp), and publishes std_msgs/String on /HL/joint_command."""
 
     def __init__(self, **kw):
-        from quadruped_msgs.msg import LegCommand
         from std_msgs.msg import String
         super().__init__("attacker", **kw)
         self.fl = self.create_publisher(LegCommand, interface.command_topic("FL"), qos.COMMAND)

@@ -163,6 +163,17 @@ def fell(z, roll, pitch):
     return (True, int(idx[0])) if len(idx) else (False, -1)
 
 
+def fall_direction(roll: float, pitch: float) -> str:
+    """Where a fallen trunk went, from its tilt at the fall (REP-103: x forward, y left): the larger of |pitch|
+    (positive: nose down, 'forward') and |roll| (positive: the left side up, 'right'); 'down' when it sank with
+    both under 0.1 rad."""
+    if max(abs(roll), abs(pitch)) < 0.1:
+        return "down"
+    if abs(pitch) >= abs(roll):
+        return "forward" if pitch > 0 else "backward"
+    return "right" if roll > 0 else "left"
+
+
 def summarize(t, stance, roll, x, z, pitch=None, t_start=STEADY_FROM, ground_z=None):
     """The gait summary used everywhere (trials, reports, experiments). NaN where undefined."""
     t = np.asarray(t)
@@ -174,6 +185,7 @@ def summarize(t, stance, roll, x, z, pitch=None, t_start=STEADY_FROM, ground_z=N
     m = (t >= t_start) & (np.arange(len(t)) < end)
     ts = t[m]
     out = {"fell": bool(down), "fall_time_s": float(t[k_fall]) if down else None,
+           "fall_direction": fall_direction(float(roll[k_fall]), float(pitch[k_fall])) if down else None,
            "steady_start_s": t_start, "sim_duration_s": float(t[-1] - t[0]) if len(t) else 0.0}
     per_leg = {}
     for i, leg in enumerate(LEGS):

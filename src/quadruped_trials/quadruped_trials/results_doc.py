@@ -97,7 +97,8 @@ def fig4_8(res: Path) -> list[str]:
     fell = [r for r in rows if r["fell"]]
     soft_fore = [r for r in rows if r["c fore"] <= 0.8]
     return tab + ["", f"Over the map ({len(rows)} points of c fore × c hind): fell at {len(fell)}"
-                  + (" (" + ", ".join(f"{r['c fore']:g}/{r['c hind']:g}" for r in fell) + ", fore/hind)" if fell else "")
+                  + (" (" + ", ".join(f"{r['c fore']:g}/{r['c hind']:g} {r.get('fall_direction') or ''}".rstrip()
+                                      for r in fell) + ", fore/hind)" if fell else "")
                   + f"; of the {len(soft_fore)} with c fore ≤ 0.8, {sum(r['fell'] for r in soft_fore)} fell (thesis: with "
                   "c fore ≤ 0.8 the model falls forward once c hind is high enough). " + _src("fig4_8")]
 

@@ -24,6 +24,7 @@ def trial_row(spec: TrialSpec, judge_from: float = STEADY_FROM, with_phase_at_li
     s = series.summary(t_start=t0)
     out.update({k: s[k] for k in ROW_KEYS})
     out["fell"] = out["fell"] or s["fell"]
+    out["fall_direction"] = s["fall_direction"]
     out["pushed_at"] = push.applied_at if push else None
     out["walk"] = walk_persists(series, t0) and not out["fell"]
     if with_phase_at_liftoff:

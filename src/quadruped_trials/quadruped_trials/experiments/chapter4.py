@@ -50,7 +50,7 @@ def _sweep(name, values, make_sets, xlabel, out, workers, thesis_note, duration=
     return rows
 
 
-MAP_HEADER = ["fell", "T_tot_s", "gamma", "beta_HL", "beta_FL", "Theta_rad", "I_r", "speed_mps"]
+MAP_HEADER = ["fell", "T_tot_s", "gamma", "beta_HL", "beta_FL", "Theta_rad", "I_r", "speed_mps", "fall_direction"]
 MAP_METRICS = (("gamma", "gamma"), ("Theta_rad", "Theta (rad)"), ("beta_HL", "beta HL"), ("beta_FL", "beta FL"))
 
 
@@ -61,18 +61,19 @@ def _map(name, xs, ys, make_sets, labels, out, workers, thesis_note, min_regular
     points = [(x, y) for y in ys for x in xs]
     table = curve(out, name, points, lambda p: make_sets(*p), workers)
     rows = [[x, y, r["fell"], r["T_tot_s"], r["gamma"], r["beta_HL"], r["beta_FL"], r["roll_amplitude_rad"],
-             r["regularity_index"], r["speed_mps"]] for (x, y), r in zip(points, table)]
+             r["regularity_index"], r["speed_mps"], r["fall_direction"]] for (x, y), r in zip(points, table)]
     at = {(r[0], r[1]): dict(zip(MAP_HEADER, r[2:])) for r in rows}
 
     def cell(m, key):
         if m["fell"]:
-            return "F"
+            return f"F ({m['fall_direction']})" if m["fall_direction"] else "F"
         if m[key] is None:
             return "-"
         v = _fmt(m[key])
         return v if (m["I_r"] or -1) >= min_regularity else f"~{v}"
 
-    md = [f"# {name}\n", thesis_note + "\n", f"Rows: {labels[1]}; columns: {labels[0]}. F: fell; ~: I_r < "
+    md = [f"# {name}\n", thesis_note + "\n", f"Rows: {labels[1]}; columns: {labels[0]}. F: fell (where the trunk "
+          "went: the larger tilt at the fall, gait_metrics.fall_direction); ~: I_r < "
           f"{min_regularity} (the thesis leaves those out).\n"]
     for key, lab in MAP_METRICS:
         md += [f"## {lab}\n", f"| {labels[1]} \\ {labels[0]} | " + " | ".join(f"{x:g}" for x in xs) + " |",
