@@ -102,8 +102,13 @@ def test_the_node_has_the_leg_controllers_interfaces(graph):
               interface.phase_state_topic("FL"): ["quadruped_msgs/msg/PhaseState"]}
     topics = lambda: dict(node.get_publisher_names_and_types_by_node(node.get_name(), "/"))  # noqa: E731
     # the ROS graph is eventually consistent (a node's own entities reach it through discovery): wait for them
-    graph.spin_until(lambda: all(topics().get(t) == v for t, v in wanted.items()), 60,
-                     "the node's command and phase-state publishers in the ROS graph, with their types")
+    seen = []
+    try:
+        graph.spin_until(lambda: seen.append(topics()) or all(seen[-1].get(t) == v for t, v in wanted.items()), 120,
+                         "the node's command and phase-state publishers in the ROS graph, with their types")
+    except TimeoutError as e:       # say what the graph held instead
+        raise AssertionError(f"{e}; last seen: {seen[-1] if seen else None}; nodes: "
+                             f"{node.get_node_names_and_namespaces()}") from None
     refused = node.set_parameters([Parameter("sigma", value=-1.0)])[0]
     assert not refused.successful and "sigma" in refused.reason
     assert node.set_parameters([Parameter("omega", value=20.0)])[0].successful and node.controller.p["omega"] == 20.0

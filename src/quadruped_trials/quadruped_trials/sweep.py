@@ -34,7 +34,8 @@ import yaml
 from quadruped_description.model import LEGS
 
 METRICS = ("fell", "walk", "T_tot_s", "gamma", "beta_hind", "beta_fore", "roll_amplitude_rad", "regularity_index",
-           "speed_mps") + tuple(f"beta_{leg}" for leg in LEGS) + ("pushed_at", "gait", "cost_of_transport") + tuple(
+           "speed_mps") + tuple(f"beta_{leg}" for leg in LEGS) + ("pushed_at", "gait", "cost_of_transport",
+                                                                "fall_direction") + tuple(
     f"phase_{leg}" for leg in LEGS[1:])
 
 
@@ -128,7 +129,7 @@ def run_one(spec) -> dict:
     r = trial_row(spec)
     beta = r.get("beta") or {}
     out = {k: r.get(k) for k in ("fell", "walk", "T_tot_s", "gamma", "roll_amplitude_rad", "regularity_index",
-                                  "speed_mps", "pushed_at", "gait", "cost_of_transport")}
+                                  "speed_mps", "pushed_at", "gait", "cost_of_transport", "fall_direction")}
     out.update({f"beta_{leg}": beta.get(leg) for leg in LEGS})
     out.update({f"phase_{leg}": (r.get("relative_phases") or {}).get(leg) for leg in LEGS[1:]})
     out["beta_hind"] = _mean([beta.get(leg) for leg in LEGS if leg[0] == "H"])
