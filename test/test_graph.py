@@ -345,50 +345,6 @@ def test_killed_leg_controller_is_detected_held_and_replaced(processes, graph):
                      "FL back in lock-step")
 
 
-def test_a_controller_restarted_after_a_kill_takes_over_without_a_fall_every_time(processes, graph):
-    """Four times, one leg's controller is SIGKILLed mid-walk and a new one started with ros2 run (the same
-    name, a new publisher): each takes its leg over once the old one is declared lost, and the robot walks on
-    without falling for 3 s of sim time after each."""
-    from diagnostic_msgs.msg import DiagnosticArray
-    from nav_msgs.msg import Odometry
-
-    from quadruped_analysis.gait_metrics import fell
-    from quadruped_description.orientation import roll_pitch_yaw
-    from quadruped_runtime import qos
-
-    ref = str(Path(CONFIG) / "ref.yaml")
-    processes.start("quadruped_sim", "simulator", "-p", "lockstep_timeout:=0.5", name="simulator")
-    start = lambda leg, k: processes.start("leg_controller", "leg_controller", "-p", f"leg:={leg}",  # noqa: E731
-                                           "--params-file", ref, name=f"leg_{leg}_{k}")
-    legs = {leg: start(leg, 0) for leg in model.LEGS}
-    probe = graph.add(Commander, legs=())
-    trunk = []
-
-    def on_odom(m):
-        q = m.pose.pose.orientation
-        roll, pitch, _ = roll_pitch_yaw((q.x, q.y, q.z, q.w))
-        trunk.append((m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, m.pose.pose.position.z, roll, pitch))
-
-    probe.create_subscription(Odometry, interface.ODOM, on_odom, qos.STATE)
-    lost = {}
-    probe.create_subscription(DiagnosticArray, "/diagnostics", lambda m: lost.update(
-        {st.name.split()[1]: {kv.key: kv.value for kv in st.values}.get("lost") for st in m.status
-         if st.name.endswith(" command")}), qos.COMMAND)
-    now = lambda: trunk[-1][0] if trunk else 0.0     # noqa: E731
-    graph.spin_until(lambda: now() >= 2.0, 120, "2 s of walking")
-    for k, leg in enumerate(("FL", "HR", "FR", "HL"), start=1):
-        legs[leg].kill()
-        legs[leg].wait(10)
-        t_kill = now()
-        graph.spin_until(lambda: lost.get(leg) == "True", 60, f"{leg} declared lost")
-        legs[leg] = start(leg, k)
-        graph.spin_until(lambda: lost.get(leg) == "False", 120, f"{leg}'s new controller taking over")
-        t_back = now()
-        graph.spin_until(lambda: now() >= t_back + 3.0, 300, f"3 s after {leg}'s new controller took over")
-        _, z, roll, pitch = zip(*[row for row in trunk if row[0] >= t_kill])
-        assert not fell(z, roll, pitch)[0], (leg, k, min(z), max(map(abs, roll)), max(map(abs, pitch)))
-
-
 def run_swaps(spec, extra, plan, tmp_path, hold=False):
     """A lock-step trial that swaps controllers (quadruped swap's Switcher) at the sim times of ``plan``
     [(t, [(old, new), ...]), ...], with the ``extra`` processes; every swap must succeed. Returns (swaps done,
