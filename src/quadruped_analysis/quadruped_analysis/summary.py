@@ -15,6 +15,8 @@ SCHEMA = {
     # ---- the gait (gait_metrics.summarize), over the steady state t >= steady_start_s, up to a fall
     "fell": ("bool", "the trunk fell (too low or tilted: gait_metrics.fallen)"),
     "fall_time_s": ("s", "sim time of the fall, null without one"),
+    "fall_direction": ("", "where the trunk went at the fall (forward, backward, left, right, or down: the larger tilt, "
+                           "gait_metrics.fall_direction), null without one"),
     "steady_start_s": ("s", "start of the steady state the metrics are computed over"),
     "sim_duration_s": ("s", "sim time from the first to the last sample"),
     "cycles": ("per leg, count", "complete step cycles (touchdown to touchdown) measured"),
