@@ -326,10 +326,11 @@ def test_killed_leg_controller_is_detected_held_and_replaced(processes, graph):
     stamp.sec, stamp.nanosec = int(clock[0]), round((clock[0] % 1) * 1e9) // 2_000_000 * 2_000_000
     probe.pubs = {"FL": probe.create_publisher(LegCommand, interface.command_topic("FL"), qos.COMMAND)}
     graph.spin_until(lambda: probe.pubs["FL"].get_subscription_count() > 0, 30, "the simulator to match")
-    for _ in range(5):
-        probe.send("FL", stamp, (0.1, 0.2, 0.3), (0, 0, 0), (1, 1, 1), (0, 0, 0))
-    graph.spin_until(lambda: int(status.get("simulator: FL command", ({}, 0, ""))[0].get("refused from /commander", 0))
-                     >= 5, 30, "the outside commands refused")
+    refused = lambda: int(status.get("simulator: FL command", ({}, 0, ""))[0].get("refused from /commander", 0))  # noqa: E731
+    # one command per look until five are counted under its node's name (the simulator names a publisher once the
+    # graph has it, which on a slow machine can come after its first messages)
+    graph.spin_until(lambda: probe.send("FL", stamp, (0.1, 0.2, 0.3), (0, 0, 0), (1, 1, 1), (0, 0, 0)) or
+                     refused() >= 5, 60, "the outside commands refused")
     assert status["simulator: FL command"][0]["owner"] == "/leg_controller_FL"
     legs["FL"].kill()
     graph.spin_until(lambda: status.get("simulator: FL command", ({}, 0, ""))[0].get("lost") == "True", 30,

@@ -29,7 +29,7 @@ def test_the_first_valid_command_registers_and_only_its_publisher_is_obeyed():
     assert o.claim("FL", A, NAMES, lambda: False) is Claim.REGISTERED
     assert o.claim("FL", A, NAMES, lambda: pytest.fail("not asked for the owner")) is Claim.OWNER
     assert [o.claim("FL", B, NAMES, lambda: False) for _ in range(3)] == [Claim.REFUSED] * 3
-    assert o.refused["FL"] == {"/spoofer": 3} and o.owner["FL"] == A
+    assert o.refused["FL"] == {B: 3} and o.owner["FL"] == A
     assert o.claim("HL", B, NAMES, lambda: False) is Claim.REGISTERED       # legs are owned one by one
 
 
@@ -85,7 +85,7 @@ def _walk(seconds, *extra):
             g.spin_until(lambda: spoofer.diagnostics and any(k.startswith("refused from") for k in spoofer.diagnostics),
                          30, "/diagnostics naming the refused publishers")
         return (np.concatenate([s.position, s.velocity, s.base_position, s.base_orientation, s.foot_force]),
-                dict(sim.sim.rejected["FL"]), dict(sim.sim.intake.owners.refused["FL"]),
+                dict(sim.sim.rejected["FL"]), sim.sim.intake.refused_by_node("FL"),
                 spoofer.diagnostics if spoofer else None, [getattr(n, "sent", None) for n in others])
     finally:
         g.close()
@@ -111,7 +111,7 @@ def test_owner_parameter_hands_a_leg_over_and_a_lost_owner_is_taken_over(graph):
     first = graph.add(LegControllerNode, leg="FL")
     graph.spin_until(lambda: sim.world.time >= 0.05, 60, "FL's controller driving")
     spoofer = graph.add(Spoofer)
-    graph.spin_until(lambda: sim.intake.owners.refused["FL"].get("/spoofer", 0) >= 10, 30, "the spoofer refused")
+    graph.spin_until(lambda: sim.intake.refused_by_node("FL").get("/spoofer", 0) >= 10, 30, "the spoofer refused")
     assert sim.intake.name_of("FL", sim.intake.owners.owner["FL"]) == "/leg_controller_FL"
     r = sim.set_parameters([Parameter("owner.FL", value="spoofer")])[0]        # hand FL over, by name
     assert r.successful and sim.get_parameter("owner.FL").value == "spoofer"

@@ -125,10 +125,19 @@ class CommandIntake:
         self._accept(i, leg, ns, command)
 
     # ------------------------------------------------------------------ output
+    def refused_by_node(self, leg: str) -> dict:
+        """The refusals on ``leg`` per sending node, as the graph names the publishers now (a publisher refused
+        before discovery had named it is counted under its node once it has)."""
+        out = {}
+        for gid, n in self.owners.refused[leg].items():
+            name = self.name_of(leg, gid)
+            out[name] = out.get(name, 0) + n
+        return out
+
     def diagnostics(self, leg: str) -> list:
         values = [KeyValue(key="owner", value=self.name_of(leg, self.owners.owner[leg]))]
         if self.owners.successor[leg]:
             values.append(KeyValue(key="handed over to", value=self.owners.successor[leg]))
         values += [KeyValue(key=f"rejected: {k}", value=str(v)) for k, v in self.rejected[leg].items()]
-        values += [KeyValue(key=f"refused from {n}", value=str(v)) for n, v in self.owners.refused[leg].items()]
+        values += [KeyValue(key=f"refused from {n}", value=str(v)) for n, v in self.refused_by_node(leg).items()]
         return values

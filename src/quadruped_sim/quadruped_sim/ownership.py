@@ -12,7 +12,7 @@ controller started by mistake under the same name is a different publisher. A pu
   ``lockstep_timeout``; free-running: no command for as long) or its publisher left the graph; the first valid
   command from another publisher takes the leg (a controller restarted with ``ros2 run`` after a kill).
 
-Anything else is refused and counted per sending node. This is protection against mistakes and outside
+Anything else is refused and counted per sending publisher (named by its node when reported). This is protection against mistakes and outside
 processes on an open DDS domain, not cryptography; DDS Security's access control (SROS2) is where a stock
 Jazzy install can add that.
 """
@@ -35,7 +35,7 @@ class Ownership:
         self.owner: dict[str, bytes | None] = {leg: None for leg in legs}   # the owner's publisher GID
         self.owner_name = {leg: "" for leg in legs}
         self.successor = {leg: "" for leg in legs}       # a node named by owner.<LEG>, not yet bound
-        self.refused: dict[str, dict[str, int]] = {leg: {} for leg in legs}   # sending node -> count
+        self.refused: dict[str, dict[bytes, int]] = {leg: {} for leg in legs}   # sending publisher -> count
 
     def hand_over(self, leg: str, node: str) -> None:
         """owner.<LEG> was set: ``node``'s publisher becomes the owner at its next valid command ('' = none)."""
@@ -58,7 +58,7 @@ class Ownership:
             verdict = Claim.TAKEN_OVER
         else:
             counts = self.refused[leg]
-            counts[name] = counts.get(name, 0) + 1
+            counts[sender] = counts.get(sender, 0) + 1
             return Claim.REFUSED
         self.owner[leg], self.owner_name[leg] = sender, name
         return verdict
