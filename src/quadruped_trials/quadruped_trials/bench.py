@@ -379,11 +379,13 @@ def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = N
           f"targets: on time {TARGETS['free_on_time_pct']} %, |d gamma| {TARGETS['free_gamma_diff']}, "
           f"I_r {TARGETS['free_I_r']}, no fall")
     for layout in FREE_LAYOUTS:
-        f = res[f"free_{layout}"]
-        print(f"  layout {layout:<8}: RTF {f['rtf']:.3f} (pace {f['pace']:.3f}), latency p50 "
-              f"{f['answer_latency_p50_ms']:.2f} ms p99 {f['answer_latency_p99_ms']:.2f} ms, on time "
-              f"{f['on_time_pct']:.2f} %, late {f['late_pct']:.2f} %, missing {f['missing_pct']:.2f} %, gamma "
-              f"{f['gamma']:.3f} (|d| {f['gamma_diff']:.3f}), I_r {f['I_r']:.2f}, fell {f['fell']}")
+        f = {k: ("–" if v is None else v) for k, v in res[f"free_{layout}"].items()}   # a short walk may lack one
+        num = lambda v, spec: v if isinstance(v, str) else format(v, spec)         # noqa: E731
+        print(f"  layout {layout:<8}: RTF {num(f['rtf'], '.3f')} (pace {num(f['pace'], '.3f')}), latency p50 "
+              f"{num(f['answer_latency_p50_ms'], '.2f')} ms p99 {num(f['answer_latency_p99_ms'], '.2f')} ms, on time "
+              f"{num(f['on_time_pct'], '.2f')} %, late {num(f['late_pct'], '.2f')} %, missing "
+              f"{num(f['missing_pct'], '.2f')} %, gamma {num(f['gamma'], '.3f')} (|d| {num(f['gamma_diff'], '.3f')}), "
+              f"I_r {num(f['I_r'], '.2f')}, fell {f['fell']}")
     res["machine"] = {"cpus": os.cpu_count()}
     path = Path(out_file) if out_file else Path("bench.json")
     path.write_text(json.dumps(res, indent=2, default=float) + "\n")
