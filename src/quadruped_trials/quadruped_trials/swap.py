@@ -52,13 +52,13 @@ class Switcher:
     def transition(self, name, tid, timeout=5.0) -> bool:
         return bool(self._call(name, ChangeState, ChangeState.Request(transition=Transition(id=tid)), timeout).success)
 
-    def leg_of(self, name, timeout=5.0) -> str:
+    def leg_of(self, name, timeout=30.0) -> str:
         values = self._call(name, GetParameters, GetParameters.Request(names=["leg"]), timeout).values
         if not values or values[0].type != ParameterType.PARAMETER_STRING:
             raise RuntimeError(f"{name}: no 'leg' parameter (is it a leg controller?)")
         return values[0].string_value
 
-    def hand_over(self, leg, name, timeout=5.0) -> None:
+    def hand_over(self, leg, name, timeout=30.0) -> None:
         """The simulator obeys ``name``'s publisher on ``leg`` from its next command (owner.<LEG>)."""
         value = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value="/" + name.strip("/"))
         request = SetParameters.Request(parameters=[Parameter(name=f"owner.{leg}", value=value)])
@@ -89,9 +89,10 @@ class Switcher:
                 return False, f"{old} is not active: nothing to swap out"
             if self.state(new, timeout) not in ("unconfigured", "inactive"):
                 return False, f"{new} is {self.state(new, timeout)}, expected unconfigured or inactive"
-            legs[old] = self.leg_of(old, timeout)
-            if self.leg_of(new, timeout) != legs[old]:
-                return False, f"{old} drives {legs[old]}, {new} drives {self.leg_of(new, timeout)}: not the same leg"
+            # a parameter service seen for the first time: on a slow machine discovery takes a while (30 s)
+            legs[old], new_leg = self.leg_of(old, max(timeout, 30.0)), self.leg_of(new, max(timeout, 30.0))
+            if new_leg != legs[old]:
+                return False, f"{old} drives {legs[old]}, {new} drives {new_leg}: not the same leg"
         for old, _ in pairs:
             self.transition(old, Transition.TRANSITION_DEACTIVATE, timeout)
         activated = []
@@ -99,7 +100,7 @@ class Switcher:
             if self.state(new, timeout) == "unconfigured" and not self.transition(
                     new, Transition.TRANSITION_CONFIGURE, timeout):
                 return self._roll_back(pairs, activated, timeout, f"{new} failed to configure")
-            self.hand_over(legs[old], new, timeout)
+            self.hand_over(legs[old], new, max(timeout, 30.0))
             if not self.transition(new, Transition.TRANSITION_ACTIVATE, timeout):
                 return self._roll_back(pairs, activated, timeout, f"{new} failed to activate")
             activated.append(new)
@@ -109,6 +110,6 @@ class Switcher:
         for new in activated:
             self.transition(new, Transition.TRANSITION_DEACTIVATE, timeout)
         for old, _ in pairs:
-            self.hand_over(self.leg_of(old, timeout), old, timeout)
+            self.hand_over(self.leg_of(old, max(timeout, 30.0)), old, max(timeout, 30.0))
             self.transition(old, Transition.TRANSITION_ACTIVATE, timeout)
         return False, why + "; the old controllers stay in charge"
