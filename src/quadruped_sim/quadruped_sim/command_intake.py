@@ -112,6 +112,9 @@ class CommandIntake:
         except Exception as e:      # noqa: BLE001 - nothing a publisher sends may stop the simulator
             self.reject(leg, "undecodable", f"{type(e).__name__}: {e}")
             return
+        if gid == self.owners.owner[leg]:      # the owner's command, every control period: nothing else to ask
+            self._accept(i, leg, ns, command)
+            return
         claim = self.owners.claim(leg, gid, lambda g: self.name_of(leg, g),
                                   lambda: self._owner_lost(leg) or self._gone(leg))
         if claim is Claim.REFUSED:
