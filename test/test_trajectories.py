@@ -49,8 +49,8 @@ def test_swing_lifts_the_foot_by_the_toe_clearance():
     assert min(ys) == pytest.approx(0.18 - 0.02, abs=1e-9)   # h_tc = 2 cm at mid-swing (y points down)
 
 
-def run_stance(r_td, extra=0.0):
-    tr = StanceTrajectory(r_td, PHI_AEP, L, H)
+def run_stance(r_td, extra=0.0, after_pep="continue"):
+    tr = StanceTrajectory(r_td, PHI_AEP, L, H, after_pep=after_pep)
     phi, out = PHI_AEP, []
     end = 2 * math.pi
     while phi < end + extra:
@@ -87,3 +87,16 @@ def test_stance_keeps_moving_back_while_phase_is_held():
     _, r_a, v_a = out[-2]
     _, r_b, _ = out[-1]
     assert v_a[0] < 0 and r_b[0] < r_a[0] and v_a[1] == 0.0           # docs/thesis.md errata for C.30
+
+
+def test_stance_holds_at_the_pep_while_phase_is_held_when_asked():
+    """after_pep 'hold' (Eq 4.8's r_st(2 pi) = r^_PEP): the foot stops where the phase ran out; the way there
+    is the same as 'continue'."""
+    _, held = run_stance((0.05, 0.17), extra=0.5, after_pep="hold")
+    _, moving = run_stance((0.05, 0.17), extra=0.5)
+    end = next(i for i, o in enumerate(held) if o[0] >= 2 * math.pi)
+    assert [o[1] for o in held[:end]] == [o[1] for o in moving[:end]]
+    assert held[-1][1] == pytest.approx(held[end][1], abs=1e-12) and held[-1][2] == (0.0, 0.0)
+    assert moving[-1][1][0] < held[-1][1][0] - 0.01
+    with pytest.raises(ValueError, match="after_pep 'stop'"):
+        StanceTrajectory((0.05, 0.17), PHI_AEP, L, H, after_pep="stop")

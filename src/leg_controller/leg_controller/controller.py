@@ -84,7 +84,8 @@ class LegController:
 
     def _stance(self, r_td):
         p = self.p
-        return StanceTrajectory(r_td, self.osc.phi_aep, p["L_str"], p["H"], p["a_td"], p["a_m"], p["a_d"], p["kappa"])
+        return StanceTrajectory(r_td, self.osc.phi_aep, p["L_str"], p["H"], p["a_td"], p["a_m"], p["a_d"], p["kappa"],
+                                after_pep=p["after_pep"])
 
     def take_over(self, stance: bool, phi: float, q_cmd, qd_cmd, f_n_lo: float = 0.0, phi_aep: float = math.nan):
         """Continue a leg another controller was driving (bumpless swap).
@@ -109,7 +110,7 @@ class LegController:
         if osc.stance:
             osc.phi = min(max(phi, osc.phi_aep), 2 * math.pi)
             self.traj = StanceTrajectory(r, osc.phi_aep, p["L_str"], p["H"], p["a_td"], p["a_m"], p["a_d"],
-                                         p["kappa"], phi_t0=osc.phi - osc.phi_aep)
+                                         p["kappa"], phi_t0=osc.phi - osc.phi_aep, after_pep=p["after_pep"])
         else:
             osc.phi = min(max(phi, 0.0), osc.phi_aep * (1 - 1e-6))
             # from the commanded point and velocity to the AEP over the rest of the swing; the toe

@@ -8,12 +8,21 @@ from __future__ import annotations
 
 import math
 
+AFTER_PEP = ("continue", "hold")
+
 
 class StanceTrajectory:
     def __init__(self, r_td, phi_aep: float, L_str: float, H: float,
-                 a_td: float = 0.1, a_m: float = 0.2, a_d: float = 0.7, kappa: float = 0.01, phi_t0: float = 0.0):
+                 a_td: float = 0.1, a_m: float = 0.2, a_d: float = 0.7, kappa: float = 0.01, phi_t0: float = 0.0,
+                 after_pep: str = "continue"):
         """phi_t0 > 0 starts the profile part-way (a controller taking over mid-stance): r_td is
-        then the position at phi~ = phi_t0 and the rest of the nu_y profile recovers H^ from it."""
+        then the position at phi~ = phi_t0 and the rest of the nu_y profile recovers H^ from it.
+        after_pep: what the foot does once phi is held at 2 pi (Eq 4.7) and the leg still bears its load:
+        'continue' integrates nu * omega as C.30/C.34 are written (it keeps v^_PEP backward), 'hold' reads
+        Eq 4.8's r_st(phi) literally (r_st(2 pi) = r^_PEP: it stops there). The thesis has both."""
+        if after_pep not in AFTER_PEP:
+            raise ValueError(f"after_pep {after_pep!r} is not one of {', '.join(AFTER_PEP)}")
+        self.hold = after_pep == "hold"
         self.r = [float(r_td[0]), float(r_td[1])]
         self.phi_aep = phi_aep
         st = 2.0 * math.pi - phi_aep                                      # C.20
@@ -60,8 +69,10 @@ class StanceTrajectory:
         """Position and velocity at phase phi; then integrates nu * omega over dt (C.30, C.34).
 
         omega, not phi_dot: once phi is held at 2 pi the foot keeps its backward speed
-        (Eq 4.11) while the leg waits to unload (docs/thesis.md, errata).
+        (Eq 4.11) while the leg waits to unload (docs/thesis.md, errata), unless after_pep is 'hold'.
         """
+        if self.hold and phi - self.phi_aep >= self.phi_st:
+            omega = 0.0                                                   # Eq 4.8: r_st(2 pi) = r^_PEP
         nx, ny = self.nu(phi - self.phi_aep)
         r = (self.r[0], self.r[1])
         v = (nx * omega, ny * omega)
