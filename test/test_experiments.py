@@ -108,3 +108,19 @@ def test_settled_from_is_the_first_time_every_later_value_stays_near_the_steady_
     v = np.array([5.0, 0.5, 1.3, 1.02, 0.97, 1.0, 1.0, 1.01, 0.99, 1.0])    # steady 1.0 from t = 5 on
     assert settled_from(t, v, 5.0) == 3.0                                   # 1.3 at t = 2 is the last miss
     assert settled_from(t, np.r_[v[:-1], 2.0], 5.0) is None                  # still moving at the end
+
+
+def test_four_legs_loaded_counts_only_the_time_between_the_push_and_the_lift_off():
+    from quadruped_trials.experiments.traces import _four_legs_loaded
+    t = np.arange(0.0, 1.0, 0.002)
+    stance = np.ones((len(t), 4), dtype=bool)
+    stance[t < 0.3, 0] = False                      # HL swings until 0.3 s: four feet down from 0.3 s on
+    r = {"_a": {"t": t, "stance": stance}, "push_at_s": 0.2, "liftoff_after_push_s": 0.3}
+    assert _four_legs_loaded(r) == pytest.approx(0.2, abs=0.003)      # 0.3 .. 0.5 s
+    assert _four_legs_loaded({**r, "liftoff_after_push_s": None}) == pytest.approx(0.7, abs=0.003)
+
+
+def test_the_stance_foot_after_the_pep_is_a_leg_parameter_and_refuses_other_readings():
+    assert {leg["after_pep"] for leg in build("ref", ["after_pep=hold"]).legs.values()} == {"hold"}
+    with pytest.raises(ValueError, match="after_pep = 'stop' is not one of continue, hold"):
+        build("ref", ["after_pep=stop"])

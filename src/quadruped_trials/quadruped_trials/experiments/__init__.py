@@ -15,7 +15,7 @@ from .chapter4 import fig4_7, fig4_8, fig4_10, fig4_15, patterns
 from .chapter5 import fig5_4, fig5_11, push_survival, sec5_2_3, table5_2, terrain_survival
 from .model_choices import ablation, freeze
 from .stiffness import leg_stiffness
-from .traces import fig4_13, fig5_10, transient, unloading
+from .traces import fig4_13, fig5_10, transient, unloading, unloading_candidates
 from .tegotae import tegotae_gaits, tegotae_push
 
 EXPERIMENTS = {"patterns": patterns, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10, "fig4_10_adjusted": fig4_10_adjusted,
@@ -24,7 +24,7 @@ EXPERIMENTS = {"patterns": patterns, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_1
                "table5_2": table5_2, "terrain_survival": terrain_survival, "ablation": ablation, "freeze": freeze,
                "tegotae_gaits": tegotae_gaits, "tegotae_push": tegotae_push, "leg_stiffness": leg_stiffness,
                "unloading": unloading, "transient": transient, "fig4_13": fig4_13,
-               "fig5_10": fig5_10}
+               "fig5_10": fig5_10, "unloading_candidates": unloading_candidates}
 
 
 def run_experiment(name: str, out: Path, quick: bool = False, workers: int | None = None) -> list[str]:

@@ -13,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from quadruped_analysis.spec import build
+from quadruped_analysis.spec import build, parse_sets
 from quadruped_description.model import LEGS
 
-from .common import _fmt, _write
+from .common import _fmt, _trials, _write, largest_below_first_failure
 
 SCENARIOS = (("FR", 15.0, "FL", "Figs 5.6-5.7: the stance is extended, then the posture recovers"),
              ("HL", 2.0, "FL", "Fig 5.8: the duty ratios adjust, the walk recovers"),
@@ -25,11 +25,13 @@ SCENARIOS = (("FR", 15.0, "FL", "Figs 5.6-5.7: the stance is extended, then the 
 DURATION = 9.0
 
 
-def _run(push):
-    """(arrays, summary, push time) of the REF walk, pushed = (leg, force) as trial_row pushes, or not."""
+def _run(push, sets=()):
+    """(arrays, summary, push time) of the REF walk (with --set items ``sets``), pushed = (leg, force) as
+    trial_row pushes, or not."""
     from perturbation.push import LateralPush
     from quadruped_trials import inprocess
-    spec = build("ref", [] if push is None else [f"push.leg={push[0]}", f"push.force={push[1]}"], duration=DURATION)
+    pushed = [] if push is None else [f"push.leg={push[0]}", f"push.force={push[1]}"]
+    spec = build("ref", [*sets, *pushed], duration=DURATION)
     p = LateralPush(**spec.push) if spec.push else None
     s = inprocess.simulate(spec, push=p, stop_on_fall=False)
     return s.arrays(), s.summary(), (p.applied_at if p else None)
@@ -49,10 +51,10 @@ def first_stance_after(a, leg: str, t0: float):
     return t[start], (None if not len(ends) else t[k + int(ends[0])])
 
 
-def measure(scenario) -> dict:
+def measure(scenario, sets=()) -> dict:
     push_leg, force, watch, _ = scenario
-    a, summary, t_push = _run((push_leg, force))
-    ref, _, _ = _run(None)
+    a, summary, t_push = _run((push_leg, force), sets)
+    ref, _, _ = _run(None, sets)
     t0, t1 = first_stance_after(a, watch, t_push)
     r0, r1 = first_stance_after(ref, watch, t_push)
     return {"push_leg": push_leg, "force_N": force, "watch": watch, "push_at_s": t_push, "fell": summary["fell"],
@@ -80,6 +82,60 @@ def unloading(out: Path, quick: bool, workers: int):
                   f"| {sc[3]} |")
     _write(out, "unloading", keys, [[r[k] for k in keys] for r in rows], "\n".join(md) + "\n")
     _plot(out / "unloading.png", rows)
+    return rows
+
+
+# ------------------------------------------------------------------ why our FL unloads: candidates
+CANDIDATES = (("as implemented (Table 4.3, c = 1)", ()),
+              ("legs half as stiff (c = 0.5: the thesis's duty ratios)", ("c=0.5",)),
+              ("the stance foot held at r^_PEP once phi = 2 pi (Eq 4.8)", ("after_pep=hold",)))
+HL_FORCES = [float(f) for f in np.arange(2.0, 40.0 + 1e-9, 2.0)]
+
+
+def _candidate(item):
+    return measure(SCENARIOS[2], item[1])                                   # 3 N at HL's swing onset, FL watched
+
+
+def _four_legs_loaded(r) -> float:
+    """Time (s) between the push and the watched leg's lift-off with all four feet in stance."""
+    a = r["_a"]
+    end = r["push_at_s"] + (r["liftoff_after_push_s"] if r["liftoff_after_push_s"] is not None else 1e9)
+    sel = (a["t"] >= r["push_at_s"]) & (a["t"] < end)
+    return float(np.sum(np.all(a["stance"][sel].astype(bool), axis=1)) * np.median(np.diff(a["t"])))
+
+
+def unloading_candidates(out: Path, quick: bool, workers: int):
+    """Why our FL unloads after a push at HL's swing onset where the thesis's does not (Fig 5.9: 3 N, "f_n^FL never
+    becomes smaller than the threshold"; HL's limit ~2 N in Fig 5.4, ours 8 N): each candidate's unpushed duty
+    ratios (20 s), FL's first stance after 3 N at HL, how long all four feet stood loaded before FL lifted off,
+    and HL's limit (the load exit's push grid of fig5_4, 2 N steps to 40 N: the largest force below the first
+    that ends the walk)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    from perturbation.push import LateralPush
+    from quadruped_analysis.survival import JUDGE, SETTLE
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        pushed = list(pool.map(_candidate, CANDIDATES))
+    rows = []
+    for (name, sets), r in zip(CANDIDATES, pushed):
+        fixed = [(k, [v]) for k, v in parse_sets(list(sets) or ["c=1.0"]).items()]
+        slug = "_".join(f"{k}_{v[0]}" for k, v in fixed)
+        walk = _trials(out, f"unloading_candidates_walk_{slug}", fixed, 20.0, workers)[0]
+        grid = _trials(out, f"unloading_candidates_hl_{slug}", fixed + [("push.leg", ["HL"]), ("push.force", HL_FORCES)],
+                       LateralPush.after + 1.0 + SETTLE + JUDGE, workers)
+        limit = largest_below_first_failure([(g["push.force"], bool(g["walk"])) for g in grid])
+        rows.append([name, " ".join(sets) or "-", walk["beta_hind"], walk["beta_fore"], walk["gamma"], r["stance_s"],
+                     r["liftoff_after_push_s"], _four_legs_loaded(r), limit])
+    md = ["# Why our FL unloads after a push at HL: candidates (REF, load exit, no coordination)\n",
+          (unloading_candidates.__doc__ or "").replace("\n    ", " ").strip() + "\n",
+          "| candidate | --set | beta hind / fore | gamma | FL stance after 3 N at HL (s) | its lift-off after the push (s) "
+          "| four feet loaded before it (s) | HL limit (N) |", "|---|---|---|---|---|---|---|---|",
+          *[f"| {r[0]} | {r[1]} | {r[2]:.3f} / {r[3]:.3f} | {r[4]:.3f} | {_fmt(r[5])} | {_fmt(r[6])} | {r[7]:.3f} | "
+            f"{r[8]:g} |" for r in rows],
+          "| thesis | - | 0.686 | 0.216 | never lifts off (Fig 5.9) | never | - | ~2 (Fig 5.4) |"]
+    _write(out, "unloading_candidates", ["candidate", "sets", "beta_hind", "beta_fore", "gamma", "fl_stance_s",
+                                         "fl_liftoff_after_push_s", "four_legs_loaded_s", "hl_limit_N"], rows,
+           "\n".join(md) + "\n")
     return rows
 
 
