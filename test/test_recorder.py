@@ -132,3 +132,48 @@ def test_with_publishers_named_only_their_messages_enter_the_bag(graph, tmp_path
     assert rec.foreign["/spoofer"] >= 1500        # its 1,500 commands (and its node's /parameter_events)
     got = [t for topic, _, t, _ in read_messages(tmp_path / "bag") if topic == "/FL/joint_command"]
     assert len(got) == 1500, (len(got), len(set(got)), got[:5])
+
+
+def test_a_publisher_listed_before_its_node_is_named_is_recorded_and_named_later(graph, tmp_path):
+    """Discovery can list a publisher before the name of its node (rmw_dds_common then says _NODE_NAME_UNKNOWN_):
+    with publishers named, such a publisher's messages are recorded (it may be the trial's own) and the graph
+    is asked again until it names the node; the placeholder is never taken for an outside node."""
+    from types import SimpleNamespace
+
+    from quadruped_description import interface
+    from quadruped_recorder.bag import read_messages
+    from quadruped_runtime.senders import sender_node
+    from builtin_interfaces.msg import Time
+
+    from conftest import leg_command
+    rec = graph.add(Recorder, parameter_overrides=[Parameter("out", value=str(tmp_path / "bag")),
+                                                   Parameter("publishers", value=["leg_controller_FL"]),
+                                                   Parameter("batch_period", value=0.05)])
+    real = _publisher_node(graph, "leg_controller_FL", LegCommand)
+    graph.spin_until(lambda: (rec._discover() or True) and "/FL/joint_command" in rec.recording() and rec.matched(),
+                     10, "the recorder subscribed and matched the publisher")
+    graph_says, asked = rec.get_publishers_info_by_topic, []
+
+    def early(topic):               # the first three answers list the endpoint without its node's name
+        asked.append(topic)
+        infos = graph_says(topic)
+        if len(asked) > 3:
+            return infos
+        return [SimpleNamespace(node_name="_NODE_NAME_UNKNOWN_", node_namespace="_NODE_NAMESPACE_UNKNOWN_",
+                                endpoint_gid=i.endpoint_gid, topic_type=i.topic_type) for i in infos]
+    rec.get_publishers_info_by_topic = early
+    values = interface.pack_command((0.1, 0.2, 0.3), (0, 0, 0), (1, 1, 1), (0, 0, 0))
+    for k in range(300):
+        stamp = Time()
+        stamp.sec, stamp.nanosec = divmod(2_000_000 * (k + 1), 10**9)
+        real.pub.publish(leg_command("FL", stamp, values))
+        if k % 50 == 49:
+            graph.spin_for(0.15)    # longer than ASK_GRAPH_EVERY: the graph is asked again
+    graph.spin_until(lambda: rec.bag.received >= 300, 60, "every message")
+    rec.close()
+    assert len(asked) > 3 and not rec.foreign, (asked, rec.foreign)
+    assert rec._senders and set(rec._senders.values()) == {"/leg_controller_FL"}
+    assert len([t for topic, _, t, _ in read_messages(tmp_path / "bag") if topic == "/FL/joint_command"]) == 300
+    assert sender_node(SimpleNamespace(node_name="_NODE_NAME_UNKNOWN_", node_namespace="/")) is None
+    assert sender_node(SimpleNamespace(node_name="n", node_namespace="/")) == "/n"
+    assert sender_node(SimpleNamespace(node_name="n", node_namespace="/ns")) == "/ns/n"

@@ -10,6 +10,7 @@ metadata.yaml counts what the file holds.
 from __future__ import annotations
 
 import sys
+import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
@@ -21,9 +22,11 @@ from quadruped_runtime.parameters import Param
 from quadruped_runtime.qos import LEAN_SUB
 from quadruped_runtime.node_main import UNINTERRUPTED, default_sim_time, run
 from quadruped_runtime.ros_parameters import declare
-from quadruped_runtime.senders import SenderSubscription
+from quadruped_runtime.senders import SenderSubscription, sender_node
 
 from .bag import BagWriter, message_class, qos_yaml, schema_text, stamp_of
+
+ASK_GRAPH_EVERY = 0.1       # s: how often the graph is asked to name a publisher it has not named yet
 
 PARAMETERS = (
     Param("out", "", "bag directory to create (must not exist or be empty)", read_only=True),
@@ -83,6 +86,7 @@ class Recorder(Node):
         self.wanted = {t for t in v["topics"] if t}
         self.only_from = {"/" + n.strip("/") for n in v["publishers"] if n.strip("/")}
         self._senders = {}            # publisher GID -> its node (the graph's word)
+        self._asked = {}              # topic -> monotonic time the graph was last asked about its publishers
         self.foreign = {}             # node -> messages from it not recorded (publishers)
         try:
             given = dict(item.split("=", 1) for item in v["types"] if item)
@@ -166,11 +170,14 @@ class Recorder(Node):
 
     def _write_from(self, topic: str, stamped: int | None, data: bytes, gid: bytes):
         node = self._senders.get(gid)
-        if node is None:              # a publisher not seen yet: ask the graph
+        if node is None and time.monotonic() - self._asked.get(topic, -1e9) >= ASK_GRAPH_EVERY:
+            self._asked[topic] = time.monotonic()           # a publisher not named yet: ask the graph
             for p in self.get_publishers_info_by_topic(topic):
-                self._senders[bytes(p.endpoint_gid[:16])] = f"{p.node_namespace.rstrip('/')}/{p.node_name}"
+                name = sender_node(p)
+                if name is not None:  # one the graph lists before it knows its node is asked for again
+                    self._senders[bytes(p.endpoint_gid[:16])] = name
             node = self._senders.get(gid)
-        if node is None or node in self.only_from:
+        if node is None or node in self.only_from:          # unnamed yet: recorded (it may be the trial's own)
             self._write(topic, stamped, data)
             return
         if node not in self.foreign:

@@ -94,6 +94,19 @@ class _Rcl:
         return bytes(gid.data)
 
 
+# what rmw_dds_common's graph says of an endpoint whose node it has not learnt yet (discovery sends a
+# participant's endpoints and its node names separately): a name to ask again for, never to keep
+_UNKNOWN_NODE = ("_NODE_NAME_UNKNOWN_", "_NODE_NAMESPACE_UNKNOWN_")
+
+
+def sender_node(info) -> str | None:
+    """The full name (/namespace/name) of the node of a graph endpoint (``TopicEndpointInfo``), or None while
+    the graph does not know it yet."""
+    if info.node_name in _UNKNOWN_NODE or info.node_namespace in _UNKNOWN_NODE:
+        return None
+    return f"{info.node_namespace.rstrip('/')}/{info.node_name}"
+
+
 def publisher_gid(publisher) -> bytes:
     """The GID of an rclpy Publisher, as a subscription's message info and the graph give it."""
     lib = _Rcl.get()

@@ -14,17 +14,12 @@ from quadruped_msgs.msg import LegCommand
 from quadruped_description import interface, model
 from quadruped_runtime import qos
 from quadruped_runtime.codec import Record
-from quadruped_runtime.senders import SenderSubscription
+from quadruped_runtime.senders import SenderSubscription, sender_node
 from quadruped_runtime.stamps import to_ns as stamp_ns
 
 from .ownership import Claim, Ownership
 
 GRAPH_REFRESH = 0.1      # wall s: the graph (who publishes on a command topic) is asked at most this often
-
-
-def _full_name(info) -> str:
-    ns = info.node_namespace.rstrip("/")
-    return f"{ns}/{info.node_name}"
 
 
 class CommandIntake:
@@ -55,7 +50,9 @@ class CommandIntake:
         present = set()
         for info in self.node.get_publishers_info_by_topic(topic):
             gid = bytes(info.endpoint_gid[:16])
-            self._names[gid] = _full_name(info)
+            name = sender_node(info)
+            if name is not None:                # a node the graph has not named yet is asked for again
+                self._names[gid] = name
             present.add(gid)
         self._present[topic] = present
 
