@@ -40,7 +40,8 @@ PARAMETERS = (
           "publisher, as rosbag2 does. A trial names its own nodes, so that an outside process publishing on the "
           "graph's topics (a stray ros2 topic pub, a spoofer) never enters its bag: such messages are counted by "
           "sending node on /diagnostics ('not recorded from <node>') and logged once. A publisher the graph does "
-          "not know yet is recorded (the recorder never drops what may be the trial's own)", read_only=True),
+          "not know yet, or has not named the node of yet, is recorded (the recorder never drops what may be the "
+          "trial's own)", read_only=True),
     Param("chunk_period", 0.25, "a chunk is also finished once it spans this much log (sim) time, so that a "
           "SIGKILL loses at most this and the reorder window (0.5 s)", 0.01, 10.0, read_only=True),
     Param("compression", "zstd", "chunk compression", choices=("zstd", "lz4", "none")),
