@@ -233,7 +233,8 @@ def _plot_periods(path, rows):
     axs[2].set(xlabel="T_tot (s)", ylabel="c_per", title="Fig 4.11(b)")
     axs[3].plot(T, [r["I_r"] for r in ok], "o-")
     axs[3].set(xlabel="T_tot (s)", ylabel="I_r", title="regularity")
-    for ax in axs[:3]:
+    axs[0].legend(fontsize=7, loc="lower right")      # the long swings' points are top left
+    for ax in axs[1:3]:
         ax.legend(fontsize=7)
     for ax in axs:
         ax.grid(alpha=0.3)
