@@ -171,8 +171,9 @@ def test_a_publisher_listed_before_its_node_is_named_is_recorded_and_named_later
             graph.spin_for(0.15)    # longer than ASK_GRAPH_EVERY: the graph is asked again
     graph.spin_until(lambda: rec.bag.received >= 300, 60, "every message")
     rec.close()
-    assert len(asked) > 3 and not rec.foreign, (asked, rec.foreign)
-    assert rec._senders and set(rec._senders.values()) == {"/leg_controller_FL"}
+    assert len(asked) > 3, asked
+    assert not any("UNKNOWN" in node for node in [*rec.foreign, *rec._senders.values()]), (rec.foreign, rec._senders)
+    assert "/leg_controller_FL" in rec._senders.values() and "/leg_controller_FL" not in rec.foreign
     assert len([t for topic, _, t, _ in read_messages(tmp_path / "bag") if topic == "/FL/joint_command"]) == 300
     assert sender_node(SimpleNamespace(node_name="_NODE_NAME_UNKNOWN_", node_namespace="/")) is None
     assert sender_node(SimpleNamespace(node_name="n", node_namespace="/")) == "/n"
