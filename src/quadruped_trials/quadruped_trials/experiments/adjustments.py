@@ -219,7 +219,7 @@ def _plot_periods(path, rows):
     axs[0].plot([r["T_sw"] for r in ok], [r["T_tot_s"] for r in ok], "o-", label="ours, target reached")
     missed = [dict(zip(HEADER, r)) for r in rows if r[6] is not None and not r[7]]
     axs[0].plot([r["T_sw"] for r in missed], [r["T_tot_s"] for r in missed], "o", mfc="none", color="tab:blue",
-                label="ours, a stable walk that missed the target")
+                label="ours, stable, target missed")
     axs[0].plot([0.10, 0.35], [0.30, 0.88], "k*", ms=10, label="thesis (Sec 4.6.1)")
     axs[0].set(xlabel="T_sw^ (s)", ylabel="T_tot (s)", title="Fig 4.10(a)")
     T = np.array([r["T_tot_s"] for r in ok])
@@ -233,7 +233,7 @@ def _plot_periods(path, rows):
     axs[2].set(xlabel="T_tot (s)", ylabel="c_per", title="Fig 4.11(b)")
     axs[3].plot(T, [r["I_r"] for r in ok], "o-")
     axs[3].set(xlabel="T_tot (s)", ylabel="I_r", title="regularity")
-    axs[0].legend(fontsize=7, loc="lower right")      # the long swings' points are top left
+    axs[0].legend(fontsize=7, loc="lower right")      # the corner no point is in
     for ax in axs[1:3]:
         ax.legend(fontsize=7)
     for ax in axs:
