@@ -4,14 +4,15 @@
      127.0.0.1, participants discover each other only through unicast peers on 127.0.0.1 (no multicast),
      shared memory between processes as Fast DDS's builtin transports do. Nothing reaches or leaves the
      machine. maxInitialPeersRange: how many participants of one domain find each other this way (each
-     process is one participant; a trial has about ten). docs/interfaces.md, "DDS on this machine". -->
+     process is one participant; a trial has about ten, and a test session's own contexts add to those of its
+     one domain: 32 was seen to leave a late node undiscovered). docs/interfaces.md, "DDS on this machine". -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
     <profiles>
         <transport_descriptors>
             <transport_descriptor>
                 <transport_id>quadruped_loopback_udp</transport_id>
                 <type>UDPv4</type>
-                <maxInitialPeersRange>32</maxInitialPeersRange>
+                <maxInitialPeersRange>100</maxInitialPeersRange>
                 <interfaceWhiteList>
                     <address>127.0.0.1</address>
                 </interfaceWhiteList>
