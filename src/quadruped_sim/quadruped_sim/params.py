@@ -9,6 +9,7 @@ from quadruped_description.model import LEGS
 from quadruped_runtime.parameters import Param, validate_values
 
 from . import terrain
+from .joints import JOINT_MODELS
 from .world import WorldConfig
 
 PARAMETERS = (
@@ -54,6 +55,14 @@ PARAMETERS = (
     Param("torque_limit", WorldConfig.torque_limit, "|joint torque| limit of the PD law (N m)", 0.0, 200.0, open_lo=True),
     Param("contact_stiffness", WorldConfig.contact_stiffness, "foot sensor contact stiffness (N/m), App. E.2", 1.0, 1e8, read_only=True),
     Param("contact_damping", WorldConfig.contact_damping, "foot sensor contact damping (N s/m), App. E.2", 0.0, 1e6, read_only=True),
+    Param("joints", WorldConfig.joints, "the joints: " + "; ".join(f"'{k}', {v}" for k, v in JOINT_MODELS.items())
+          + " (App. E.2; quadruped_sim/joints.py)", choices=tuple(JOINT_MODELS), read_only=True),
+    Param("joint_stiffness", WorldConfig.joint_stiffness, "joints 'erp_cfm': a joint row's stiffness (N/m), the k_p "
+          "Webots' world ERP/CFM gave (App. E.2)", 1.0, 1e8, read_only=True),
+    Param("joint_damping", WorldConfig.joint_damping, "joints 'erp_cfm': a joint row's damping (N s/m), the k_d "
+          "of App. E.2", 0.0, 1e6, open_lo=True, read_only=True),
+    Param("joints_in_series", WorldConfig.joints_in_series, "joints 'erp_cfm': joints in a foot's load path, 3 "
+          "(hip, knee, ankle) or 4 (and the sensor sphere's fixed mount)", choices=(3, 4), read_only=True),
     Param("friction", WorldConfig.friction, "Coulomb friction coefficient of feet and ground (not in the thesis)", 0.0, 10.0,
           read_only=True),
     Param("body_height", WorldConfig.body_height, "initial hip height above the foot sensor centres (m), App. D", 0.10, 0.24),
@@ -98,12 +107,10 @@ def file_values() -> dict:
 
 
 # The simulator parameters the in-process runner honours (the world's; the rest are the node's pacing)
-WORLD_KEYS = ("physics_step", "torque_limit", "contact_stiffness", "contact_damping", "friction",
-              "body_height", "terrain")
+WORLD_KEYS = ("physics_step", "torque_limit", "contact_stiffness", "contact_damping", "joints", "joint_stiffness",
+              "joint_damping", "joints_in_series", "friction", "body_height", "terrain")
 
 
 def world_config(v: dict) -> WorldConfig:
     """WorldConfig from validated values (see validate)."""
-    return WorldConfig(physics_step=v["physics_step"], torque_limit=v["torque_limit"],
-                       contact_stiffness=v["contact_stiffness"], contact_damping=v["contact_damping"],
-                       friction=v["friction"], body_height=v["body_height"], terrain=v["terrain"], gui=v["gui"])
+    return WorldConfig(gui=v["gui"], **{k: v[k] for k in WORLD_KEYS})

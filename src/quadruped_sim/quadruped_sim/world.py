@@ -3,7 +3,9 @@
 Timing of App. E.1: the controller level runs every h_c = 2 ms, the PD torque law of
 Eq 4.12 is evaluated at every physics step h_p = 0.5 ms from the latest command
 (setpoint and gains), see docs/thesis.md (timing) for why. Ground contact of App. E.2: the foot
-sensor spheres have stiffness 3.0e4 N/m and damping 2.0e3 N s/m.
+sensor spheres have stiffness 3.0e4 N/m and damping 2.0e3 N s/m; with ``joints="erp_cfm"`` the
+joints' translational rows, which Webots' world ERP/CFM softened as well (App. E.2), act in series
+with it along the contact normal (joints.py, docs/deviations.md "Soft joints").
 """
 from __future__ import annotations
 
@@ -18,6 +20,7 @@ from quadruped_description import model
 from quadruped_description.kinematics import inverse  # the one IK (App. C.3)
 
 
+from .joints import JOINT_MODELS, foot_contact
 from .terrain import STEP_LEG, build_terrain, right_block
 
 
@@ -28,6 +31,10 @@ class WorldConfig:
     torque_limit: float = 20.0            # N m, |Gamma| clip per joint
     contact_stiffness: float = 3.0e4      # N/m (App. E.2)
     contact_damping: float = 2.0e3        # N s/m (App. E.2)
+    joints: str = "rigid"                 # 'rigid' | 'erp_cfm' (App. E.2's ERP/CFM on the joints too: joints.py)
+    joint_stiffness: float = 3.0e4        # N/m, a joint row's k_p under Webots' world ERP/CFM (App. E.2)
+    joint_damping: float = 2.0e3          # N s/m, its k_d
+    joints_in_series: int = 3             # joints in a foot's load path: hip, knee, ankle (+1: the sensor mount)
     friction: float = 1.0                 # Coulomb, not given in the thesis (docs/thesis.md, choices)
     body_height: float = 0.18             # H^ of App. D: foot sensor centre 0.18 m below the hips
     terrain: dict = field(default_factory=lambda: {"type": "flat"})
@@ -87,9 +94,12 @@ class World:
         for link in [-1] + list(range(pb.getNumJoints(self.robot, physicsClientId=self.client))):
             pb.changeDynamics(self.robot, link, linearDamping=0.0, angularDamping=0.0,
                               physicsClientId=self.client)
+        if cfg.joints not in JOINT_MODELS:
+            raise ValueError(f"joints {cfg.joints!r}: expected one of {', '.join(JOINT_MODELS)}")
+        self.contact = foot_contact(cfg)        # (k, d) of each foot's contact, joints in series if soft
         for link in self.sensor_index:
-            pb.changeDynamics(self.robot, link, contactStiffness=cfg.contact_stiffness,
-                              contactDamping=cfg.contact_damping, lateralFriction=cfg.friction,
+            pb.changeDynamics(self.robot, link, contactStiffness=self.contact[0],
+                              contactDamping=self.contact[1], lateralFriction=cfg.friction,
                               physicsClientId=self.client)
         # free the joints from PyBullet's default velocity motors before torque control
         pb.setJointMotorControlArray(self.robot, self.joint_index, pb.VELOCITY_CONTROL,
