@@ -63,6 +63,11 @@ PARAMETERS = (
           "of App. E.2", 0.0, 1e6, open_lo=True, read_only=True),
     Param("joints_in_series", WorldConfig.joints_in_series, "joints 'erp_cfm': joints in a foot's load path, 3 "
           "(hip, knee, ankle) or 4 (and the sensor sphere's fixed mount)", choices=(3, 4), read_only=True),
+    Param("contact_restitution", WorldConfig.contact_restitution, "bounce of the foot contact (0: none, as the thesis "
+          "does not say; Webots' ContactProperties default 0.5, above 0.01 m/s)", 0.0, 1.0, read_only=True),
+    Param("foot_force", WorldConfig.foot_force, "what f_n is: 'normal', the sum of the sensor sphere's contact normal "
+          "forces (Table 4.1: the normal reaction force), or 'total', the magnitude of its total contact force",
+          choices=("normal", "total"), read_only=True),
     Param("friction", WorldConfig.friction, "Coulomb friction coefficient of feet and ground (not in the thesis)", 0.0, 10.0,
           read_only=True),
     Param("body_height", WorldConfig.body_height, "initial hip height above the foot sensor centres (m), App. D", 0.10, 0.24),
@@ -108,7 +113,7 @@ def file_values() -> dict:
 
 # The simulator parameters the in-process runner honours (the world's; the rest are the node's pacing)
 WORLD_KEYS = ("physics_step", "torque_limit", "contact_stiffness", "contact_damping", "joints", "joint_stiffness",
-              "joint_damping", "joints_in_series", "friction", "body_height", "terrain")
+              "joint_damping", "joints_in_series", "contact_restitution", "foot_force", "friction", "body_height", "terrain")
 
 
 def world_config(v: dict) -> WorldConfig:

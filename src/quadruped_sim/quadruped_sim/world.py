@@ -21,6 +21,8 @@ from quadruped_description.kinematics import inverse  # the one IK (App. C.3)
 
 
 from .joints import JOINT_MODELS, foot_contact
+
+FOOT_FORCES = ("normal", "total")
 from .terrain import STEP_LEG, build_terrain, right_block
 
 
@@ -36,6 +38,8 @@ class WorldConfig:
     joint_damping: float = 2.0e3          # N s/m, its k_d
     joints_in_series: int = 3             # joints in a foot's load path: hip, knee, ankle (+1: the sensor mount)
     friction: float = 1.0                 # Coulomb, not given in the thesis (docs/thesis.md, choices)
+    contact_restitution: float = 0.0      # bounce of the foot contact (Webots' ContactProperties default: 0.5)
+    foot_force: str = "normal"            # f_n: 'normal' (Table 4.1: "normal reaction force") or 'total' |F|
     body_height: float = 0.18             # H^ of App. D: foot sensor centre 0.18 m below the hips
     terrain: dict = field(default_factory=lambda: {"type": "flat"})
     model: dict = field(default_factory=dict)   # model.CHOICES overrides (ablations; not a simulator parameter)
@@ -97,10 +101,15 @@ class World:
         if cfg.joints not in JOINT_MODELS:
             raise ValueError(f"joints {cfg.joints!r}: expected one of {', '.join(JOINT_MODELS)}")
         self.contact = foot_contact(cfg)        # (k, d) of each foot's contact, joints in series if soft
+        if cfg.foot_force not in FOOT_FORCES:
+            raise ValueError(f"foot_force {cfg.foot_force!r}: expected one of {', '.join(FOOT_FORCES)}")
         for link in self.sensor_index:
             pb.changeDynamics(self.robot, link, contactStiffness=self.contact[0],
                               contactDamping=self.contact[1], lateralFriction=cfg.friction,
-                              physicsClientId=self.client)
+                              restitution=cfg.contact_restitution, physicsClientId=self.client)
+        if cfg.contact_restitution > 0:          # Webots' bounceVelocity 0.01 m/s
+            pb.setPhysicsEngineParameter(restitutionVelocityThreshold=0.01, physicsClientId=self.client)
+            self._ground_restitution()
         # free the joints from PyBullet's default velocity motors before torque control
         pb.setJointMotorControlArray(self.robot, self.joint_index, pb.VELOCITY_CONTROL,
                                      forces=[0.0] * 12, physicsClientId=self.client)
@@ -161,6 +170,14 @@ class World:
         self._acceleration = (0.0, 0.0, 0.0)
         self._push_until = -1.0
 
+    def _ground_restitution(self):
+        """PyBullet multiplies the two bodies' restitutions: every body but the robot gets 1, so that a foot
+        bounces with contact_restitution."""
+        for i in range(pb.getNumBodies(physicsClientId=self.client)):
+            body = pb.getBodyUniqueId(i, physicsClientId=self.client)
+            if body != self.robot:
+                pb.changeDynamics(body, -1, restitution=1.0, physicsClientId=self.client)
+
     def set_command(self, leg_index: int, q_hat, qd_hat, kp, kd, ff=(0.0, 0.0, 0.0)):
         """Latest PD setpoint and gains for one leg (3 joints, order hip, knee, ankle)."""
         s = slice(3 * leg_index, 3 * leg_index + 3)
@@ -190,6 +207,8 @@ class World:
         foot = pb.getLinkState(self.robot, self.sensor_index[leg], physicsClientId=self.client)[0]
         self.block_x = foot[0] + spec["gap"]
         right_block(self.client, self.block_x, spec["length"], float(spec["height"]), self.config.friction)
+        if self.config.contact_restitution > 0:
+            self._ground_restitution()
 
     def step(self):
         """Advance one control period: Eq 4.12 at every physics step from the held command."""
@@ -217,10 +236,16 @@ class World:
         self._velocity = v
 
     def foot_forces(self) -> np.ndarray:
-        """f_n per leg: sum of the normal forces of the sensor sphere's contacts (App. E.2)."""
-        return np.array([
-            sum(cp[9] for cp in pb.getContactPoints(bodyA=self.robot, linkIndexA=s, physicsClientId=self.client))
-            for s in self.sensor_index])
+        """f_n per leg: the sum of the normal forces of the sensor sphere's contacts (App. E.2; Table 4.1's "normal
+        reaction force measured by the foot force sensor"), or with foot_force 'total' the magnitude of the total
+        contact force, friction included (a candidate of docs/deviations.md, not the thesis's definition)."""
+        contacts = [pb.getContactPoints(bodyA=self.robot, linkIndexA=s, physicsClientId=self.client)
+                    for s in self.sensor_index]
+        if self.config.foot_force == "normal":
+            return np.array([sum(cp[9] for cp in cps) for cps in contacts])
+        return np.array([np.linalg.norm(sum((cp[9] * np.array(cp[7]) + cp[10] * np.array(cp[11])
+                                             + cp[12] * np.array(cp[13]) for cp in cps), np.zeros(3)))
+                         for cps in contacts])
 
     def state(self) -> State:
         c = self.client
