@@ -43,3 +43,4 @@ def foot_contact(cfg) -> tuple[float, float]:
     if cfg.joints == "rigid":
         return contact
     return series(contact, *[(cfg.joint_stiffness, cfg.joint_damping)] * cfg.joints_in_series)
+

@@ -12,6 +12,7 @@ import re
 import sys
 from pathlib import Path
 
+from quadruped_analysis.gait_metrics import WALK_BAND, is_walk
 from quadruped_description.model import LEGS
 
 BEGIN = "<!-- results:{} (generated from results/ by python -m quadruped_trials.results_doc README.md) -->"
@@ -145,24 +146,30 @@ def fig4_15_adjusted(res: Path) -> list[str]:
         if r["miss"] is None:
             return "no stable walk"
         v = f"{r['speed_mps']:.3f} / {r['gamma']:.3f}"
+        if not r["walk"]:
+            return f"not a walk: {v}"
         return v if r["reached"] else f"({v})"
     out = [[f"T̂_sw {s:g} s"] + [cell(at[(s, b)]) for b in betas] + ["stable walk"] for s in swings]
     ok = [r for r in rows if r["reached"]]
-    stable = [r for r in rows if r["miss"] is not None]
+    stable = [r for r in rows if r["miss"] is not None and r["walk"]]
+    regular = [r for r in rows if r["miss"] is not None and not r["walk"]]
 
     def speeds(sel):
         return f"{min(r['speed_mps'] for r in sel):.3f}–{max(r['speed_mps'] for r in sel):.3f} m/s" if sel else "none"
     return _table(["speed (m/s) / γ at β̂"] + [f"{b:g}" for b in betas] + ["thesis"], out) + [
         "", f"Stable walks at {len(stable)} of {len(rows)} points, {speeds(stable)}; the target reached at {len(ok)}, "
-        f"{speeds(ok)} (in parentheses: a stable walk that missed it; thesis: a stable walk at every β̂ in [0.50, 0.75] "
-        "and every T̂_sw, 0.08–0.72 m/s, Sec 4.6.2). " + _src("fig4_15_adjusted")]
+        f"{speeds(ok)} (in parentheses: a stable walk that missed it; \"not a walk\": {len(regular)} regular, unfallen "
+        f"patterns whose γ is outside the walk band {WALK_BAND[0]}–{WALK_BAND[1]}; thesis: a stable walk at every β̂ in "
+        "[0.50, 0.75] and every T̂_sw, 0.08–0.72 m/s, Sec 4.6.2). " + _src("fig4_15_adjusted")]
 
 
 def fig4_13(res: Path) -> list[str]:
     rows = [[f"{r['beta']:g}", str(r["fell"]), f3(r["t_end_s"], ".2f"), f3(r["gamma_3_8s"]), f3(r["gamma_last_5s"]),
+             "fell" if r["fell"] else ("a walk" if is_walk(r["gamma_last_5s"]) else "not a walk (γ outside "
+                                       f"{WALK_BAND[0]}–{WALK_BAND[1]})"),
              "unstable (below 0.55): γ grows to a trot, then falls" if r["beta"] < 0.55 else "stable"]
             for r in read(res, "fig4_13")]
-    return _table(["β̂", "fell", "walked until (s)", "γ, 3–8 s", "γ, last 5 s", "thesis"], rows) + [
+    return _table(["β̂", "fell", "walked until (s)", "γ, 3–8 s", "γ, last 5 s", "ours", "thesis"], rows) + [
         "", _src("fig4_13") + " T̂_sw 0.25 s, Table 4.3 otherwise."]
 
 

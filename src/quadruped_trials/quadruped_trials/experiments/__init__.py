@@ -12,6 +12,7 @@ from pathlib import Path
 
 from .adjustments import fig4_10_adjusted, fig4_15_adjusted
 from .chapter4 import fig4_7, fig4_8, fig4_10, fig4_15, patterns
+from .joint_models import joint_models
 from .chapter5 import fig5_4, fig5_11, push_survival, sec5_2_3, table5_2, terrain_survival
 from .model_choices import ablation, freeze
 from .stiffness import leg_stiffness
@@ -24,7 +25,7 @@ EXPERIMENTS = {"patterns": patterns, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_1
                "table5_2": table5_2, "terrain_survival": terrain_survival, "ablation": ablation, "freeze": freeze,
                "tegotae_gaits": tegotae_gaits, "tegotae_push": tegotae_push, "leg_stiffness": leg_stiffness,
                "unloading": unloading, "transient": transient, "fig4_13": fig4_13,
-               "fig5_10": fig5_10, "unloading_candidates": unloading_candidates}
+               "fig5_10": fig5_10, "unloading_candidates": unloading_candidates, "joint_models": joint_models}
 
 
 def run_experiment(name: str, out: Path, quick: bool = False, workers: int | None = None) -> list[str]:

@@ -50,10 +50,18 @@ def miss(r) -> float:
     return (abs(r["gamma"] - GAMMA_TARGET) + sum(max(BETA_BAND[0] - b, 0.0, b - BETA_BAND[1]) for b in betas)) / 0.01
 
 
-def settings(T_sw, beta, c_fore, c_hind, dy_fore) -> dict:
+SEARCHED = ("T_sw", "beta", "FL.c", "FR.c", "HL.c", "HR.c", "FL.dy_aep", "FR.dy_aep")
+
+
+def settings(T_sw, beta, c_fore, c_hind, dy_fore, fixed=None) -> dict:
+    """A point of the search; ``fixed``: --set items every trial of it keeps (a model choice: joint_models)."""
     c_fore, c_hind, dy_fore = round(c_fore, 4), round(c_hind, 4), round(dy_fore, 4)
     return {"T_sw": T_sw, "beta": beta, "FL.c": c_fore, "FR.c": c_fore, "HL.c": c_hind, "HR.c": c_hind,
-            "FL.dy_aep": dy_fore, "FR.dy_aep": dy_fore}
+            "FL.dy_aep": dy_fore, "FR.dy_aep": dy_fore, **(fixed or {})}
+
+
+def _fixed(s) -> dict:
+    return {k: v for k, v in s.items() if k not in SEARCHED}
 
 
 def _run(out, name, sets, workers):
@@ -71,7 +79,7 @@ def _in_range(key, v) -> bool:
 
 def _around(s, step=STEPS[0]) -> list[dict]:
     factors, dys = step
-    return [settings(s["T_sw"], s["beta"], s["FL.c"] * f, s["HL.c"] * h, s["FL.dy_aep"] + d)
+    return [settings(s["T_sw"], s["beta"], s["FL.c"] * f, s["HL.c"] * h, s["FL.dy_aep"] + d, _fixed(s))
             for f in factors for h in factors for d in dys
             if _in_range("c", round(s["FL.c"] * f, 4)) and _in_range("c", round(s["HL.c"] * h, 4))
             and _in_range("dy_aep", round(s["FL.dy_aep"] + d, 4))]
@@ -104,8 +112,8 @@ def search(out, name, starts: dict, workers, rounds: int = REFINE_ROUNDS) -> dic
     return best
 
 
-def coarse(T_sw, beta) -> list[dict]:
-    return [settings(T_sw, beta, c, c, dy) for c in C_GRID for dy in DY_GRID]
+def coarse(T_sw, beta, fixed=None) -> list[dict]:
+    return [settings(T_sw, beta, c, c, dy, fixed) for c in C_GRID for dy in DY_GRID]
 
 
 def period_search(out, workers, swings=SWINGS) -> dict:

@@ -19,7 +19,7 @@ from .common import _bar_plot, _fmt, _push_panels, _slug, _trials, _write, large
 # ------------------------------------------------------------------ Fig 5.4
 PUSH_CONTROLLERS = ("phase exit", "load exit", "load exit + coordination")
 FIG5_4_THESIS = {"phase exit": "3-6 N at every timing (Sec 5.2.3)",
-                 "load exit": "HL ~2 N (Figs 5.8-5.9); FL, HR, FR > 3x the phase exit (15 N at FR rejected, Fig 5.6)",
+                 "load exit": "HL ~2 N (derived: Fig 5.8 recovers from 2 N, Fig 5.9 not from 3 N); FL, HR, FR > 3x the phase exit (15 N at FR rejected, Fig 5.6)",
                  "load exit + coordination": "HL up to 25 N; others unchanged (Sec 5.3)"}
 
 

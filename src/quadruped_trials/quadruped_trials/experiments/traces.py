@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from quadruped_analysis.gait_metrics import WALK_BAND, is_walk
 from quadruped_analysis.spec import build, parse_sets
 from quadruped_description.model import LEGS
 
@@ -21,7 +22,7 @@ from .common import _fmt, _trials, _write, largest_below_first_failure
 SCENARIOS = (("FR", 15.0, "FL", "Figs 5.6-5.7: the stance is extended, then the posture recovers"),
              ("HL", 2.0, "FL", "Fig 5.8: the duty ratios adjust, the walk recovers"),
              ("HL", 3.0, "FL", "Fig 5.9: f_n^FL never falls below chi, FL cannot swing"),
-             ("HL", 8.0, "FL", "above the thesis's HL limit (~2 N, Fig 5.4)"))
+             ("HL", 8.0, "FL", "above the thesis's HL limit (~2 N, derived from Figs 5.8-5.9)"))
 DURATION = 9.0
 
 
@@ -106,7 +107,7 @@ def _four_legs_loaded(r) -> float:
 
 def unloading_candidates(out: Path, quick: bool, workers: int):
     """Why our FL unloads after a push at HL's swing onset where the thesis's does not (Fig 5.9: 3 N, "f_n^FL never
-    becomes smaller than the threshold"; HL's limit ~2 N in Fig 5.4, ours 8 N): each candidate's unpushed duty
+    becomes smaller than the threshold"; HL's limit ~2 N derived from Figs 5.8-5.9, ours 8 N): each candidate's unpushed duty
     ratios (20 s), FL's first stance after 3 N at HL, how long all four feet stood loaded before FL lifted off,
     and HL's limit (the load exit's push grid of fig5_4, 2 N steps to 40 N: the largest force below the first
     that ends the walk)."""
@@ -132,7 +133,7 @@ def unloading_candidates(out: Path, quick: bool, workers: int):
           "| four feet loaded before it (s) | HL limit (N) |", "|---|---|---|---|---|---|---|---|",
           *[f"| {r[0]} | {r[1]} | {r[2]:.3f} / {r[3]:.3f} | {r[4]:.3f} | {_fmt(r[5])} | {_fmt(r[6])} | {r[7]:.3f} | "
             f"{r[8]:g} |" for r in rows],
-          "| thesis | - | 0.686 | 0.216 | never lifts off (Fig 5.9) | never | - | ~2 (Fig 5.4) |"]
+          "| thesis | - | 0.686 | 0.216 | never lifts off (Fig 5.9) | never | - | ~2 (derived from Figs 5.8-5.9) |"]
     _write(out, "unloading_candidates", ["candidate", "sets", "beta_hind", "beta_fore", "gamma", "fl_stance_s",
                                          "fl_liftoff_after_push_s", "four_legs_loaded_s", "hl_limit_N"], rows,
            "\n".join(md) + "\n")
@@ -243,9 +244,11 @@ def fig4_13(out: Path, quick: bool, workers: int):
                      float(np.mean(late)) if len(late) else None, float(np.max(np.abs(g))) if len(g) else None])
     md = ["# Fig 4.13: gamma over time as beta^ falls (T_sw 0.25 s, no adjustment)\n",
           (fig4_13.__doc__ or "").replace("\n    ", " ").strip() + "\n",
-          "| beta^ | fell | walked until (s) | gamma, 3-8 s | gamma, last 5 s | largest abs(gamma) | thesis |",
-          "|---|---|---|---|---|---|---|"]
+          "| beta^ | fell | walked until (s) | gamma, 3-8 s | gamma, last 5 s | largest abs(gamma) | ours | thesis |",
+          "|---|---|---|---|---|---|---|---|"]
     md += [f"| {r[0]:g} | {r[1]} | {r[2]:.2f} | {_fmt(r[3])} | {_fmt(r[4])} | {_fmt(r[5])} | "
+           + ("fell" if r[1] else "a walk" if r[4] is not None and is_walk(r[4]) else "not a walk (γ outside "
+              f"{WALK_BAND[0]}-{WALK_BAND[1]})") + " | "
            + ("unstable (below 0.55)" if r[0] < 0.55 else "stable") + " |" for r in rows]
     _write(out, "fig4_13", ["beta", "fell", "t_end_s", "gamma_3_8s", "gamma_last_5s", "gamma_abs_max"], rows,
            "\n".join(md) + "\n")
