@@ -31,20 +31,45 @@ def test_the_adaptive_pace_falls_while_commands_are_late_and_rises_back_when_the
     p = Pacer(H, 1.0, adaptive=True, window=50, hold=10, start=1.0)
     for _ in range(50):
         p.counted(4, 2)                  # half the commands late for one window
-    assert p.r == pytest.approx(0.5) and "late" in p.reason
-    for _ in range(50 * 10):             # ten windows all on time: one raise
+    assert p.r == pytest.approx(0.5) and "late" in p.reason and p.late_at == 1.0
+    for _ in range(50 * 10):             # ten windows all on time: raised by 25 %, toward where it came late
         p.counted(4, 4)
-    assert p.r == pytest.approx(0.525)
-    for _ in range(50):                  # the raise fails: back down, and the next raise waits twice as long
+    assert p.r == pytest.approx(0.625)
+    for _ in range(50 * 20):             # ... never past 0.95 of it
+        p.counted(4, 4)
+    assert p.r == pytest.approx(0.95)
+    for _ in range(50 * 10):             # from there a probe of 5 %
+        p.counted(4, 4)
+    assert p.r == pytest.approx(0.9975) and "trying" in p.reason
+    for _ in range(50):                  # the probe fails: down, and the next probe waits twice as long
         p.counted(4, 3)
-    assert p.r == pytest.approx(0.525 * 0.75)
+    assert p.r == pytest.approx(0.9975 * 0.75) and p.late_at == pytest.approx(0.9975)
     assert p.lowerings == 2              # counted for summary.json: the late share was answered
+    for _ in range(50 * 40):             # back to 0.95 of the new limit
+        p.counted(4, 4)
+    assert p.r == pytest.approx(0.95 * 0.9975)
     r = p.r
     for _ in range(50 * 19):
         p.counted(4, 4)
     assert p.r == r
     p_r = [p.counted(4, 4) for _ in range(50)]
-    assert p.r == pytest.approx(r * 1.05) and sum(x is not None for x in p_r) == 1
+    assert p.r == pytest.approx(min(1.0, r * 1.05)) and sum(x is not None for x in p_r) == 1
+
+
+def test_a_passing_slowdown_lowers_the_pace_for_a_while_never_for_good():
+    """Two windows with late commands at R = 1, then every command on time: R is back at 1 within 40 windows
+    (the defaults: raises of 25 % after 5 good windows)."""
+    p = Pacer(H, 1.0, adaptive=True, window=50, start=1.0)
+    for _ in range(2 * 50):
+        p.counted(4, 3)
+    low = p.r
+    assert low < 0.6
+    windows = 0
+    while p.r < 1.0 and windows < 100:
+        for _ in range(50):
+            p.counted(4, 4)
+        windows += 1
+    assert p.r == 1.0 and windows <= 40, (low, windows)
 
 
 def test_the_adaptive_pace_never_exceeds_its_ceiling():
@@ -64,15 +89,30 @@ def test_the_adaptive_pace_starts_low_doubles_and_steps_back_at_the_first_late_w
         p.counted(4, 3)                  # late at 0.5: back to 0.25, which kept up
     assert p.r == pytest.approx(0.25) and "back to" in p.reason
     for _ in range(10):
-        p.counted(4, 4)                  # from now on, raises are by 5 % after `hold` windows
+        p.counted(4, 4)                  # from now on, raises are by 25 % after `hold` windows
     assert p.r == pytest.approx(0.25)
 
 
-def test_a_world_that_steps_slower_than_asked_sets_the_pace_it_achieves():
+def test_a_world_that_steps_slower_than_asked_keeps_the_pace_asked_and_reports_what_it_achieves():
+    """Every command on time, but a period takes 4 ms of wall time (the process cannot step faster): R stays 1
+    (lowering it to what a window achieved ratcheted it down, a window at a time), the reason says so."""
     p = Pacer(H, 1.0, adaptive=True, window=10, start=1.0)
     t = 0.0
-    for _ in range(25):                  # every command on time, but a period takes 4 ms of wall time
+    for _ in range(250):
         p.counted(4, 4)
         p.ticked(t)
         t += 2 * H
-    assert p.r == pytest.approx(0.5) and "cannot step faster" in p.reason
+    assert p.r == 1.0 and p.achieved == pytest.approx(0.5)
+    assert "cannot step faster" in p.reason and "0.5" in p.reason
+
+
+def test_a_world_a_little_slower_than_asked_does_not_ratchet_the_pace_down():
+    """Each window achieves 0.86 of what it asks (a tick's wake-up latency), every command on time: R stays at
+    its ceiling for 200 windows."""
+    p = Pacer(H, 1.0, adaptive=True, window=50)
+    t = 0.0
+    for _ in range(200 * 50):
+        p.counted(4, 4)
+        p.ticked(t)
+        t += H / (0.86 * p.r)
+    assert p.r == 1.0 and p.achieved == pytest.approx(0.86, rel=0.01)

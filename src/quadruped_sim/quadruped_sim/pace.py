@@ -15,27 +15,33 @@ robot fell. Two rules keep that from happening silently:
   eighth of its ceiling (``realtime_factor``) and doubles after each window whose commands were all
   on time, until the ceiling or the first window with fewer than ``target`` on time, which takes it
   back to the last R that kept up (TCP's slow start: the App. D transient is never run late to find
-  out). From then on R is lowered as soon as a window falls short of ``target`` (to R x the share on
-  time, by at least ``shrink``), and raised by ``grow`` after ``hold`` windows on time; a raise that
-  fails doubles the wait before the next one (up to 8x), so the pace settles just below the highest R
-  at which the graph answers on time. A window in which the world itself stepped slower than 0.9 R
-  (every command on time, the process simply cannot step faster: one process holding the whole graph)
-  sets R to what it achieved. ``reason`` says why R is what it is. With a fixed pace R is held
-  as asked, and the late and missing shares say how well the graph kept it.
+  out). From then on R is lowered only when a window falls short of ``target`` (to R x the share on
+  time, by at least ``shrink``), and the R of that window is remembered as where commands came late.
+  After ``hold`` windows on time R is raised: by ``grow`` while it is below 0.95 of that R (never
+  past it), so that a passing slowdown lowers R for a while, never for good (back within about 20
+  windows); from there by ``probe`` (5 %), a probe that fails doubling the wait before the next one
+  (up to 8x) and one that holds forgetting the old limit. So the pace settles just below the highest
+  R at which the graph answers on time, and the probes above it cost few late commands. A world that steps slower than
+  asked while every command is on time (one process holding the whole graph that cannot step faster,
+  or a tick's own wake-up latency) does not lower R: nothing came late, and lowering R to what a
+  window achieved ratcheted the pace down (each window achieves a little less than it asks); the pace
+  it achieved is reported (``achieved``, ``reason``). With a fixed pace R is held as asked, and the
+  late and missing shares say how well the graph kept it.
 """
 from __future__ import annotations
 
 
 class Pacer:
     def __init__(self, control_period: float, realtime_factor: float, adaptive: bool, window: int = 50,
-                 target: float = 0.99, grow: float = 1.05, shrink: float = 0.85, hold: int = 20,
+                 target: float = 0.99, grow: float = 1.25, shrink: float = 0.85, hold: int = 5, probe: float = 1.05,
                  r_min: float = 0.01, start: float | None = None):
         self.h = control_period
         self.r_max = realtime_factor
         self.adaptive = adaptive
         self.r = realtime_factor if not adaptive else (start if start is not None else realtime_factor / 8)
         self._slow_start = adaptive and self.r < self.r_max
-        self.window, self.target, self.grow, self.shrink = window, target, grow, shrink
+        self.window, self.target, self.grow, self.shrink, self.probe = window, target, grow, shrink, probe
+        self.late_at = None          # the R of the last window whose commands came late (None: none yet)
         self.hold_base = self.hold = hold
         self.r_min = min(r_min, realtime_factor)
         self.due = None              # wall s at which the next period starts
@@ -46,6 +52,7 @@ class Pacer:
         self._good = 0               # windows all on time since the last change
         self._probing = False        # the last change was a raise
         self.changes = 0
+        self.achieved = None         # the R the last window achieved (wall clock), None before one
         self.lowerings = 0           # times R was lowered because a window came short of target
         self.reason = (f"adaptive: starting at R = {self.r:g} (ceiling {self.r_max:g})" if adaptive
                        else f"fixed: R = {self.r:g} as asked")
@@ -82,20 +89,14 @@ class Pacer:
         self._n = self._ok = 0
         old = self.r
         # the world itself may not keep R (the process cannot step that fast, every command on time
-        # nonetheless): then R is what it achieved, so that the pace reported is the pace run
-        achieved = None
+        # nonetheless): R stays asked, and what the window achieved is reported
         if self._window_wall is not None and self._periods > 1 and self._now > self._window_wall:
-            achieved = (self._periods - 1) * self.h / (self._now - self._window_wall)
+            self.achieved = (self._periods - 1) * self.h / (self._now - self._window_wall)
         self._window_wall, self._periods = None, 0
-        if achieved is not None and share >= self.target and achieved < 0.9 * self.r:
-            self.r = max(self.r_min, achieved)
-            self._slow_start, self._probing, self._good = False, False, 0
-            self.reason = (f"adaptive: every command on time, but the world stepped at R = {achieved:.3g} here "
-                           f"(asked {old:.3g}): the process cannot step faster")
-            self.changes += 1
-            return self.reason
+        slow_world = self.achieved is not None and self.achieved < 0.9 * self.r
         if share < self.target:
             self.lowerings += 1
+            self.late_at = old
         if share < self.target and self._slow_start:
             self.r, self._slow_start = max(self.r_min, self.r / 2), False
             self.reason = (f"adaptive: {100 * (1 - share):.1f} % of the commands of a window came late at "
@@ -113,16 +114,24 @@ class Pacer:
             self.reason = f"adaptive: every command of a window on time at R = {old:.3g}, doubled to {self.r:.3g}"
         else:
             self._good += 1
-            if self._probing and self._good >= self.hold_base:      # the raise held
-                self._probing, self.hold = False, self.hold_base
-            if self.r >= self.r_max:
+            if self._probing and self._good >= self.hold_base:      # the probe held: the old limit is gone
+                self._probing, self.hold, self.late_at = False, self.hold_base, None
+            if slow_world:
+                self.reason = (f"adaptive: every command on time, but the world stepped at R = {self.achieved:.3g} "
+                               f"here (asked {self.r:.3g}): the process cannot step faster")
+            elif self.r >= self.r_max:
                 self.reason = f"adaptive: every command on time at the ceiling R = {self.r_max:g}"
+            if self.r >= self.r_max or self._good < self.hold:
                 return None
-            if self._good < self.hold:
-                return None
-            self.r = min(self.r_max, self.r * self.grow)
-            self._probing, self._good = True, 0
-            self.reason = f"adaptive: {self.hold} windows on time at R = {old:.3g}, trying {self.r:.3g}"
+            if self.late_at is not None and self.r < 0.95 * self.late_at:      # back toward where it came late
+                self.r = min(self.r_max, self.r * self.grow, 0.95 * self.late_at)
+                self._good = 0
+                self.reason = (f"adaptive: {self.hold} windows on time at R = {old:.3g}, raised to {self.r:.3g} "
+                               f"(commands came late at {self.late_at:.3g})")
+            else:
+                self.r = min(self.r_max, self.r * (self.grow if self.late_at is None else self.probe))
+                self._probing, self._good = True, 0
+                self.reason = f"adaptive: {self.hold} windows on time at R = {old:.3g}, trying {self.r:.3g}"
         if self.r == old:
             return None
         self.changes += 1
