@@ -23,6 +23,14 @@ if [ -f "$_qw_root/ros2_ws/install/local_setup.sh" ]; then
   COLCON_CURRENT_PREFIX="$_qw_root/ros2_ws/install" . "$_qw_root/ros2_ws/install/local_setup.sh"
   unset COLCON_CURRENT_PREFIX
 fi
+# the PyPI wheels' own ament index (std_msgs, rclpy, ... as /opt/ros/jazzy is on a stock install): after the
+# workspace, so that ament_index_python and `ros2 pkg prefix` find the standard packages too
+if [ -n "${VIRTUAL_ENV:-}" ] && [ -d "$VIRTUAL_ENV/share/ament_index" ]; then
+  case ":${AMENT_PREFIX_PATH:-}:" in
+    *":$VIRTUAL_ENV:"*) ;;
+    *) export AMENT_PREFIX_PATH="${AMENT_PREFIX_PATH:+$AMENT_PREFIX_PATH:}$VIRTUAL_ENV" ;;
+  esac
+fi
 # tools/: `quadruped` always; our minimal `ros2` only where no real ros2cli is installed
 export PATH="$_qw_root/tools/bin:$PATH"
 if ! command -v ros2 >/dev/null 2>&1; then

@@ -1,6 +1,6 @@
 # One leg as the simulator measured it, every control period (Sec 4.3; its sensors: App. E.2): what its controller reads.
 # Published on /<LEG>/leg_state. Joints in the order hip, knee, ankle; angles as App. C defines them
-# (the URDF's joint axes: docs/model.md).
+# (the URDF's joint axes: quadruped_description/model.py).
 
 builtin_interfaces/Time stamp   # simulation time of the measurement; the command that answers it carries it back
 string<=2 leg                   # FL, FR, HL or HR

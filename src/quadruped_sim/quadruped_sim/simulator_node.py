@@ -98,7 +98,7 @@ class Simulator(Node):
         self._tf = transforms.LiveTF(n)
 
         self.create_timer(0.05, self._watchdog, clock=self._steady)
-        self.create_timer(1.0, self._publish_diagnostics, clock=self._steady)
+        self.create_timer(1.0, self._idle_diagnostics, clock=self._steady)
         self._pace_timer = None
         self._configure_mode()
         self._publish_state()
@@ -271,6 +271,13 @@ class Simulator(Node):
         self.timing.stepped(self._h_ns)
         self._publish_state()
         self._stepped_at = self._published_at
+        if self.world.time_ns % 1_000_000_000 == 0:      # 1 Hz of sim time, as every other rate here
+            self._publish_diagnostics()
+
+    def _idle_diagnostics(self):
+        """While the world does not step (waiting for controllers, paused, held at stop_at): 1 Hz of wall time."""
+        if (self._steady.now().nanoseconds - self._stepped_at) * 1e-9 >= 1.0:
+            self._publish_diagnostics()
 
     def _watchdog(self):
         now_ns = self._steady.now().nanoseconds
