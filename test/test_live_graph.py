@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from mcap.reader import make_reader
 
 from quadruped_description import interface, model
@@ -76,6 +77,11 @@ def test_sigkill_leaves_a_bag_readable_up_to_the_last_chunk(processes, graph, tm
         except Exception:
             pass  # the torn tail
     assert n >= on_disk >= 100
+    from quadruped_recorder.bag import rewrite          # `quadruped bag reindex`: every reader opens it then
+    assert rewrite(out) == n
+    with open(next(out.glob("*.mcap")), "rb") as f:
+        assert make_reader(f).get_summary().statistics.message_count == n
+    assert yaml.safe_load((out / "metadata.yaml").read_text())["rosbag2_bagfile_information"]["message_count"] == n
     series = None
     try:
         series = series_from_bag(out)

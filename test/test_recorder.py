@@ -1,5 +1,6 @@
 """The recorder in-process: a topic published with two types, and matching before a trial starts."""
 import pytest
+import yaml
 from rclpy.parameter import Parameter
 from quadruped_msgs.msg import LegCommand
 from sensor_msgs.msg import JointState
@@ -80,6 +81,40 @@ def test_the_bag_file_is_in_log_time_order_even_when_messages_come_late(tmp_path
     w.close()
     times = [t for _, _, t, _ in read_messages(tmp_path / "bag")]
     assert times == sorted(times) and len(times) == 8
+
+
+def test_reindex_gives_a_killed_bag_its_summary_back(tmp_path, capsys):
+    """A bag cut off as a SIGKILL leaves it (no summary, a torn last chunk): `quadruped bag reindex` rewrites it
+    with every message of its complete chunks, and the seeking reader (make_reader) opens it."""
+    import shutil
+
+    from mcap.reader import make_reader
+
+    from quadruped_recorder.bag import BagWriter
+    from quadruped_trials.cli import main as cli
+    w = BagWriter(tmp_path / "live", reorder_window_ns=0, chunk_size=64)
+    w.add_topic("/a", "std_msgs/msg/String", [{"history": "keep_last", "depth": 10}])
+    data = bytes([0, 1, 0, 0, 2, 0, 0, 0, 120, 0, 0, 0])
+    for t in range(100):
+        w.write("/a", data, t)
+    on_disk = w.on_disk
+    killed = tmp_path / "killed"
+    shutil.copytree(tmp_path / "live", killed)          # what the disk holds before close: no summary
+    mcap = next(killed.glob("*.mcap"))
+    mcap.write_bytes(mcap.read_bytes() + b"\x06\x00\x00")      # and a torn record after the last chunk
+    w.close()
+    with open(mcap, "rb") as f, pytest.raises(Exception):
+        make_reader(f).get_summary().statistics
+    assert cli(["bag", "reindex", str(killed)]) == 0
+    assert f"{on_disk} messages" in capsys.readouterr().out
+    mcaps = list(killed.glob("*.mcap"))                 # one file, named for the bag it now is
+    assert [m.name for m in mcaps] == ["killed_0.mcap"]
+    with open(mcaps[0], "rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary.statistics.message_count == on_disk > 0
+    assert yaml.safe_load(next(iter(summary.channels.values())).metadata["offered_qos_profiles"]) == \
+        [{"history": "keep_last", "depth": 10}]
+    assert cli(["bag", "reindex", str(tmp_path / "nothing")]) == 2
 
 
 def test_report_names_a_bag_of_the_old_labelled_layout_in_one_line(tmp_path, capsys):

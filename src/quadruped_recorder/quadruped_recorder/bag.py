@@ -316,40 +316,32 @@ def decoded(bag, topics=None):
         yield topic, t, dec(data)
 
 
-def add_messages(bag, topic: str, type_name: str, messages, qos: list | None = None):
-    """Rewrite a finalised bag with one more topic: ``messages`` are (log_ns, cdr bytes), merged with
-    the bag's own by log time; metadata.yaml and the MCAP's metadata follow."""
-    rewrite(bag, (topic, type_name, qos or qos_yaml(True, False, 1000), messages))
-
-
-def rewrite(bag, extra=None):
-    """Rewrite a finalised bag with every message in log-time order (equal times keep their order),
-    and ``extra`` = (topic, type, qos, [(log_ns, cdr bytes)]) merged in."""
+def rewrite(bag) -> int:
+    """Write a bag anew from its records, every message in log-time order (equal times keep their order), with
+    its summary, the MCAP's metadata record and metadata.yaml: ``quadruped bag reindex`` (rosbag2's ``ros2 bag
+    reindex``). Reads the file sequentially, so a bag whose recorder was killed (no summary, a torn last chunk)
+    keeps every message of its complete chunks; the messages kept."""
     import shutil
     import tempfile
 
     bag = Path(bag)
     src = mcap_path(bag)
-    with open(src, "rb") as f:
-        from mcap.reader import make_reader
-        summary = make_reader(f).get_summary()
+    channels: dict[str, tuple] = {}
+    records = [(t, topic, data) for topic, _, t, data in read_messages(bag, channels_out=channels)]
     tmp = Path(tempfile.mkdtemp(prefix="bag-", dir=bag.parent)) / bag.name
     w = BagWriter(tmp, reorder_window_ns=0)
-    for ch in sorted(summary.channels.values(), key=lambda c: c.id):      # every topic, in its order
-        w.add_topic(ch.topic, summary.schemas[ch.schema_id].name,
-                    yaml.safe_load(ch.metadata.get("offered_qos_profiles", "[]")) or [])
-    records = [(t, topic, data) for topic, _, t, data in read_messages(bag)]
-    if extra is not None:
-        topic, type_name, qos, messages = extra
+    for topic, (type_name, qos) in channels.items():                   # every topic, in its order
         w.add_topic(topic, type_name, qos)
-        records += [(t, topic, data) for t, data in messages]
     records.sort(key=lambda r: r[0])                         # stable: equal times keep their order
     for t, name, data in records:
         w.write(name, data, t)
     w.close()
-    for f in tmp.iterdir():                                  # the same file names: <bag>_0.mcap, metadata.yaml
+    for f in tmp.iterdir():                                  # rosbag2's file names: <bag>_0.mcap, metadata.yaml
         os.replace(f, bag / f.name)
+    if src.name != w.file_name:                              # a bag directory renamed since it was recorded
+        src.unlink()
     shutil.rmtree(tmp.parent)
+    return len(records)
 
 
 def mcap_path(bag) -> Path:
@@ -370,7 +362,7 @@ def read_messages(bag, topics=None, channels_out: dict | None = None):
 
     Reads the records sequentially, so a bag whose recorder was killed (no summary, a
     torn last chunk) is read up to its last complete chunk. ``channels_out`` (a dict) receives
-    every channel's topic -> type, those without messages too.
+    every channel's topic -> (type, offered QoS profiles), those without messages too.
     """
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
@@ -383,7 +375,8 @@ def read_messages(bag, topics=None, channels_out: dict | None = None):
                 elif isinstance(rec, Channel):
                     channels[rec.id] = rec
                     if channels_out is not None:
-                        channels_out[rec.topic] = schemas[rec.schema_id].name if rec.schema_id in schemas else ""
+                        channels_out[rec.topic] = (schemas[rec.schema_id].name if rec.schema_id in schemas else "",
+                                                   yaml.safe_load(rec.metadata.get("offered_qos_profiles", "[]")) or [])
                 elif isinstance(rec, Message):
                     ch = channels[rec.channel_id]
                     if topics is None or ch.topic in topics:
@@ -395,14 +388,14 @@ def read_messages(bag, topics=None, channels_out: dict | None = None):
 def info(bag) -> dict:
     """Topics with type and count, message count, start and duration (s), from the MCAP records."""
     topics: dict[str, dict] = {}
-    channels: dict[str, str] = {}
+    channels: dict[str, tuple] = {}
     first = last = None
     for topic, schema, t, _ in read_messages(bag, channels_out=channels):
         d = topics.setdefault(topic, {"type": schema.name, "count": 0})
         d["count"] += 1
         first = t if first is None else min(first, t)
         last = t if last is None else max(last, t)
-    for topic, type_name in channels.items():       # topics recorded but never published on
+    for topic, (type_name, _) in channels.items():      # topics recorded but never published on
         topics.setdefault(topic, {"type": type_name, "count": 0})
     return {"path": str(mcap_path(bag)), "topics": topics, "message_count": sum(d["count"] for d in topics.values()),
             "start_s": (first or 0) * 1e-9, "duration_s": ((last - first) if first is not None else 0) * 1e-9}

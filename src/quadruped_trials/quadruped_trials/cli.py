@@ -188,6 +188,19 @@ def cmd_report(a):
     return 0
 
 
+def cmd_bag_reindex(a):
+    """rosbag2's `ros2 bag reindex`: a bag whose recorder was killed gets its summary and metadata back."""
+    from quadruped_recorder.bag import rewrite
+
+    try:
+        n = rewrite(a.bag)
+    except (FileNotFoundError, FileExistsError) as e:
+        print(f"quadruped bag reindex: {e}", file=sys.stderr)
+        return 2
+    print(f"{a.bag}: rewritten with its summary and metadata.yaml, {n} messages (those of its complete chunks)")
+    return 0
+
+
 def cmd_bag_info(a):
     from quadruped_recorder.bag import info
 
@@ -319,6 +332,10 @@ def main(argv=None):
     bi = bsub.add_parser("info", help="topics, types, counts, duration")
     bi.add_argument("bag")
     bi.set_defaults(fn=cmd_bag_info)
+    bx = bsub.add_parser("reindex", help="give a bag whose recorder was killed its summary and metadata back "
+                                         "(as ros2 bag reindex): every reader opens it then")
+    bx.add_argument("bag")
+    bx.set_defaults(fn=cmd_bag_reindex)
     e = sub.add_parser("experiment", help="reproduce a thesis figure or table (in-process runner, parallel)")
     from .experiments import EXPERIMENTS
     e.add_argument("name", choices=[*EXPERIMENTS, "all"], metavar="NAME",
