@@ -274,6 +274,29 @@ def terrain_survival(res: Path) -> list[str]:
         "", _src("terrain_survival") + " Thesis: Table 5.2 (one place in the cycle)."]
 
 
+def joint_models(res: Path) -> list[str]:
+    from .experiments.joint_models import THESIS
+    rows = []
+    for r in read(res, "joint_models"):
+        fl = "stays loaded" if r["fl_3n_liftoff_after_push_s"] is None else \
+            f"lifts off {r['fl_3n_liftoff_after_push_s']:.3f} s after"
+        rows.append([r["choice"], f"{f3(r['beta_hind'])} / {f3(r['beta_fore'])}",
+                     f"{f3(r['stance_s_hind'])} / {f3(r['stance_s_fore'])}", f"{f3(r['swing_s_hind'])} / {f3(r['swing_s_fore'])}",
+                     f3(r["gamma"]), f3(r["T_tot_s"]),
+                     " / ".join(f3(r[f"Theta_c{c}"]) for c in ("0.75", "1", "1.25")),
+                     f"{r['corner_falls']:g} ({r['corner_forward']:g})", fl,
+                     f"{r['hl_limit_N']:g} / {r['hl_limit_acm_N']:g}",
+                     f"{f3(r['roll_7n_chi_only_rad'])} / {f3(r['roll_7n_chi_omega_rad'])}",
+                     "–" if r["c_fore_fig4_11"] is None else f"{r['c_fore_fig4_11']:g} / {r['c_hind_fig4_11']:g}"])
+    t = THESIS
+    rows.append(["thesis", t["beta"], t["stance_s"], t["swing_s"], t["gamma"], t["T_tot_s"], t["theta"], t["corner"],
+                 t["fl_3n"], f"{t['hl_limit_N']} / {t['hl_limit_acm_N']}", t["fig5_10"], t["c_fig4_11"]])
+    return _table(["choice", "β hind / fore", "stance hind / fore (s)", "swing hind / fore (s)", "γ", "T_tot (s)",
+                   "Θ at c 0.75 / 1 / 1.25 (rad)", "Fig 4.8 corner: falls (forward) of 4", "FL after 3 N at HL",
+                   "HL limit / with coordination (N)", "roll at 7 N: χ only / χ and ω (rad)",
+                   "Fig 4.11 c fore / hind at T̂_sw 0.15"], rows) + ["", _src("joint_models")]
+
+
 def ablation(res: Path) -> list[str]:
     rows = [r for r in read(res, "ablation") if not r["fell"]]
     b = [r["beta_hind"] for r in rows]
@@ -284,7 +307,7 @@ def ablation(res: Path) -> list[str]:
 
 BLOCKS = {f.__name__: f for f in (patterns, fig4_7, fig4_8, fig4_10, fig4_10_adjusted, fig4_15, fig4_13, fig4_15_adjusted,
                                    fig5_4, push_survival, fig5_11, sec5_2_3, unloading, fig5_10, table5_2, terrain_survival,
-                                   ablation, transient)}
+                                   ablation, transient, joint_models)}
 
 
 def block(name: str, results: Path) -> str:

@@ -283,6 +283,10 @@ def _fig5_10_run(job):
     p = LateralPush(**spec.push)
     s = inprocess.simulate(spec, push=p, stop_on_fall=False)
     a, t0 = s.arrays(), p.applied_at
+    if t0 is None:                # it fell (or HL never swung) before the push was due
+        return {"variant": name, "force_N": force, "fell": s.summary()["fell"], "push_at_s": None,
+                "fl_liftoff_after_push_s": None, "fl_next_swing_s": None, "chi_fl_max_N": None, "roll_peak_rad": None,
+                "_a": a}
     start, lift = first_stance_after(a, "FL", t0)
     i, t = LEGS.index("FL"), a["t"]
     after = (t >= t0) & (t <= t0 + 1.5)
@@ -329,6 +333,8 @@ def _plot_fig5_10(path, rows):
     for col, force in enumerate(FIG5_10_FORCES):
         for r in (r for r in rows if r["force_N"] == force):
             a, t0 = r["_a"], r["push_at_s"]
+            if t0 is None:
+                continue
             sel = (a["t"] > t0 - 0.3) & (a["t"] < t0 + 1.5)
             x = a["t"][sel] - t0
             axs[0, col].plot(x, a["base"][sel, 3], lw=1, label=r["variant"])
