@@ -116,3 +116,45 @@ def test_a_subscriber_elsewhere_makes_it_go_through_dds_for_everyone(graph, monk
         outside.destroy_node()
         ex.shutdown()
         rclpy.try_shutdown(context=ctx)
+
+
+def test_nothing_of_rclpy_is_patched_and_a_closed_group_leaves_its_nodes_as_they_were(graph):
+    """In-process delivery goes through the group's own nodes and publishers (attributes on those instances):
+    rclpy's classes are untouched, a node in no group publishes as rclpy does, and close() takes it all back."""
+    from rclpy.publisher import Publisher
+    plain = (Publisher.publish, Node.create_publisher, Node.create_subscription, Node.destroy_subscription)
+    pub, got, group = _pair(graph)
+    outsider = graph.add(Node, "intra_outsider")
+    other = outsider.create_publisher(JointState, "/intra_other", RELIABLE)
+    a = group.nodes[0]
+    late = a.create_publisher(JointState, "/intra_late", RELIABLE)   # created after the node joined
+    try:
+        assert (Publisher.publish, Node.create_publisher, Node.create_subscription, Node.destroy_subscription) == plain
+        assert "publish" in vars(pub) and "publish" in vars(late) and "publish" not in vars(other)
+        pub.publish(JointState(position=[1.0]))
+        graph.spin_until(lambda: len(got) == 1, 10, "a message")
+    finally:
+        group.close()
+    assert "publish" not in vars(pub) and "publish" not in vars(late) and "create_publisher" not in vars(a)
+
+
+def test_an_inactive_lifecycle_publisher_delivers_nothing_in_process(graph):
+    from rclpy.lifecycle import LifecycleNode
+    a, b = graph.add(LifecycleNode, "intra_life_a"), graph.add(Node, "intra_life_b")
+    got = []
+    b.create_subscription(JointState, "/intra_life", got.append, RELIABLE)
+    group = IntraProcess(graph.executor)
+    group.add(a)
+    group.add(b)
+    try:
+        pub = a.create_lifecycle_publisher(JointState, "/intra_life", RELIABLE)
+        pub.publish(JointState(position=[1.0]))           # unconfigured, inactive: dropped, as rclpy drops it
+        for _ in range(20):
+            graph.executor.spin_once(timeout_sec=0.01)
+        assert got == [] and group.delivered == 0
+        pub.on_activate(None)
+        pub.publish(JointState(position=[2.0]))
+        graph.spin_until(lambda: len(got) == 1, 10, "a message once active")
+        assert got[0].position[0] == 2.0 and group.delivered == 1
+    finally:
+        group.close()

@@ -27,10 +27,10 @@ import time
 
 from rclpy.exceptions import InvalidHandle
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor, TimeoutObject
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
-from rclpy.subscription import Subscription
 from rclpy.utilities import timeout_sec_to_nsec
 from rclpy.waitable import NumberOfEntities
+
+from .rclpy_compat import bind, events_executor, executor_tasks, futures_of, message_only, own_guards, wait_set
 
 
 async def _await(coroutine):
@@ -58,8 +58,8 @@ class LeanExecutor(Executor):
             self.create_task(_await, result)
 
     def _run_tasks(self):
-        with self._tasks_lock:
-            tasks = list(self._tasks)
+        with executor_tasks(self) as pending:
+            tasks = list(pending)
         if not tasks:
             return
         for task, _, _ in tasks:
@@ -67,8 +67,8 @@ class LeanExecutor(Executor):
                 task()
                 if task.exception() is not None:
                     raise task.exception()
-        with self._tasks_lock:
-            self._tasks = [t for t in self._tasks if not t[0].done() and not t[0].cancelled()]
+        with executor_tasks(self) as pending:
+            pending[:] = [t for t in pending if not t[0].done() and not t[0].cancelled()]
 
     def _entities(self):
         """The entities of every node, and a wait set sized for them; rebuilt only when they change."""
@@ -80,7 +80,7 @@ class LeanExecutor(Executor):
             services.extend(node.services)
             guards.extend(node.guards)
             waitables.extend(node.waitables)
-        own = [self._guard, self._sigint_gc]
+        own = own_guards(self)
         lists = (subs, timers, clients, services, guards, waitables)
         # the cache holds the entities, so an id in the key cannot be reused by a new one
         key = tuple(tuple(map(id, lst)) for lst in lists)
@@ -89,11 +89,9 @@ class LeanExecutor(Executor):
         count = NumberOfEntities(len(subs), len(guards) + len(own), len(timers), len(clients), len(services))
         for w in waitables:
             count += w.get_num_entities()
-        ctx = self._context.handle
-        ws = _rclpy.WaitSet(count.num_subscriptions, count.num_guard_conditions, count.num_timers,
-                            count.num_clients, count.num_services, count.num_events, ctx)
+        ws = wait_set(count, self._context)
         self._wait_set, self._waitables = ws, waitables
-        handles = [e.handle for e in subs + timers + clients + services + guards + own] + waitables + [ctx]
+        handles = [e.handle for e in subs + timers + clients + services + guards + own] + waitables + [self._context.handle]
         self._enters = [h.__enter__ for h in handles]
         self._exits = [h.__exit__ for h in reversed(handles)]
         self._adds = ([(ws.add_subscription, e.handle) for e in subs] + [(ws.add_client, e.handle) for e in clients]
@@ -144,8 +142,8 @@ class LeanExecutor(Executor):
         for fn, entity in ready:
             fn(entity)
         for w, data in ready_waitables:
-            for future in w._futures:
-                future._set_executor(self)
+            for future in futures_of(w):
+                bind(future, self)
             self._later(w.execute(data))
         self._run_tasks()
         if self._batch > 0:
@@ -179,7 +177,7 @@ class LeanExecutor(Executor):
             info = self._take(s, s.handle.take_message, s.msg_type, s.raw)
             if info is None:
                 return
-            if s._callback_type is Subscription.CallbackType.MessageOnly:
+            if message_only(s):
                 self._later(s.callback(info[0]))
             else:
                 self._later(s.callback(*info))
@@ -206,7 +204,7 @@ class LeanExecutor(Executor):
             future = c.get_pending_request(header.request_id.sequence_number)
         except KeyError:
             return   # the request was cancelled
-        future._set_executor(self)
+        bind(future, self)
         future.set_result(response)
 
 
@@ -229,21 +227,8 @@ def make_executor(context=None, batch: float = 0.0) -> Executor:
 
 
 def _events_executor(context):
-    """rclpy.experimental.EventsExecutor, made as it makes it, except that Python's faulthandler is enabled
-    only where stderr is a real file (under pytest's capture, ``faulthandler.enable()`` raises)."""
-    import faulthandler
-
     import rclpy
-    from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
-
-    context = context if context is not None else rclpy.get_default_context()
-    try:
-        faulthandler.enable()
-    except (AttributeError, ValueError, OSError):    # io.UnsupportedOperation is an OSError and a ValueError
-        pass
-    ex = _rclpy.EventsExecutor(context)
-    context.on_shutdown(ex.wake)
-    return ex
+    return events_executor(context if context is not None else rclpy.get_default_context())
 
 
 def spin_forever(executor) -> None:

@@ -33,7 +33,7 @@ The lock-step trajectory is unchanged bit for bit: the subscriber gets the very 
 from __future__ import annotations
 
 import collections
-import weakref
+import os
 
 from rclpy.node import Node
 from rclpy.publisher import Publisher
@@ -42,13 +42,12 @@ from rclpy.serialization import deserialize_message, serialize_message
 from rclpy.subscription import Subscription
 
 from .cdr import zero_padding
+from .rclpy_compat import message_only, publisher_gid
 
-import os
-
-_GROUPS: list["IntraProcess"] = []
-_ROUTES: "weakref.WeakKeyDictionary[Publisher, _Route | None]" = weakref.WeakKeyDictionary()
-_VERSION = [0]          # bumped whenever a subscription is created or destroyed anywhere in the process
+_VERSION = [0]          # bumped whenever a node of a group creates or destroys a subscription
 _DROPPED = object()
+_MAKERS = ("create_publisher", "create_lifecycle_publisher")       # (LifecycleNode's calls Node.create_publisher)
+_HOOKS = ("create_subscription", "destroy_subscription", "add_waitable", "remove_waitable")
 
 
 class _Route:
@@ -70,8 +69,7 @@ class _Route:
                        and qos_check_compatible(pub.qos_profile, s.qos_profile)[0] != QoSCompatibility.ERROR]
         # a callback that takes a MessageInfo gets its messages through DDS (there is no sample to describe);
         # one that wants the sender's GID (quadruped_runtime.senders) gets this publisher's
-        self.plain = all(getattr(s, "with_sender", False) or s._callback_type is Subscription.CallbackType.MessageOnly
-                         for s in self.locals)
+        self.plain = all(getattr(s, "with_sender", False) or message_only(s) for s in self.locals)
         self.gid = None
         self.version = _VERSION[0]
         self.count = -1
@@ -92,7 +90,6 @@ class _Route:
         for sub in self.locals:
             if getattr(sub, "with_sender", False):
                 if self.gid is None:
-                    from .senders import publisher_gid
                     self.gid = publisher_gid(self.pub)
                 self.group.put(sub, data, self.gid)
             else:
@@ -119,7 +116,13 @@ def for_nodes(executor, nodes):
 
 
 class IntraProcess:
-    """In-process delivery among the nodes added to it, run by ``executor``."""
+    """In-process delivery among the nodes added to it, run by ``executor``.
+
+    Nothing of rclpy is patched: adding a node routes its publishers (their ``publish``, on the instance), those
+    it makes later too (its ``create_publisher`` and ``create_lifecycle_publisher``, on the node instance), and
+    follows its subscriptions and waitables being created and destroyed (``create_subscription``,
+    ``destroy_subscription``, ``add_waitable``, ``remove_waitable``); removing it, or closing the group, takes
+    that back. A node in no group publishes as rclpy does."""
 
     def __init__(self, executor):
         self.executor = executor
@@ -128,29 +131,64 @@ class IntraProcess:
         self._inbox: dict[Subscription, tuple] = {}   # per subscription: (its waiting entries, keep-last depth)
         self._scheduled = False
         self._alive = (-1, set())                  # (_VERSION, the subscriptions of the nodes then)
+        self._routes: dict[Publisher, _Route] = {}
         self.delivered = 0                         # messages handed over in-process
-        _install()
-        _GROUPS.append(self)
 
     def add(self, node: Node):
         self.nodes.append(node)
+        for pub in node.publishers:
+            self._route(pub)
+        cls = type(node)
+
+        def making(name):
+            def call(*args, **kwargs):
+                return self._route(getattr(cls, name)(node, *args, **kwargs))
+            return call
+
+        def changing(name):
+            def call(*args, **kwargs):
+                out = getattr(cls, name)(node, *args, **kwargs)
+                self._changed()
+                return out
+            return call
+        for name in _MAKERS:
+            if hasattr(cls, name):
+                setattr(node, name, making(name))
+        for name in _HOOKS:
+            setattr(node, name, changing(name))
         self._changed()
 
     def remove(self, node: Node):
         if node in self.nodes:
             self.nodes.remove(node)
+            for name in _MAKERS + _HOOKS:
+                node.__dict__.pop(name, None)
+            for pub in node.publishers:
+                pub.__dict__.pop("publish", None)
+                self._routes.pop(pub, None)
         self._changed()
 
     def close(self):
-        self.nodes.clear()
-        if self in _GROUPS:
-            _GROUPS.remove(self)
-        self._changed()
+        for node in list(self.nodes):
+            self.remove(node)
+
+    def _route(self, pub: Publisher) -> Publisher:
+        """Route ``pub`` through this group: its publish, on the instance, delivers here while it can (a lifecycle
+        publisher only while active, as its own publish does)."""
+        def publish(msg):
+            if getattr(pub, "is_activated", True) and isinstance(msg, (pub.msg_type, bytes)):
+                route = self._routes.get(pub)
+                if route is None:
+                    route = self._routes[pub] = _Route(self, pub)
+                if route.deliver(msg):
+                    return
+            _plain_publish(pub, msg)
+        pub.publish = publish
+        return pub
 
     def _changed(self):
         _VERSION[0] += 1
-        for pub in [p for p, r in _ROUTES.items() if r is None or r.group is self]:
-            del _ROUTES[pub]           # decided again at its next publish
+        self._routes.clear()                       # decided again at each publisher's next publish
 
     def subscriptions(self):
         return [s for n in self.nodes for s in n.subscriptions] + \
@@ -207,47 +245,6 @@ class IntraProcess:
             self._inbox = {s: q for s, q in self._inbox.items() if s in alive}
 
 
-def changed():
-    """A subscription was created or destroyed other than through Node (quadruped_runtime.senders)."""
-    _VERSION[0] += 1
-
-
-def _route_of(pub: Publisher):
-    try:
-        return _ROUTES[pub]
-    except KeyError:
-        pass
-    group = next((g for g in _GROUPS if g.publishes(pub)), None)
-    route = _ROUTES[pub] = _Route(group, pub) if group is not None else None
-    return route
-
-
-_plain_publish = Publisher.publish
-
-
-def _publish(self, msg):
-    route = _route_of(self) if _GROUPS else None
-    if route is not None and isinstance(msg, (self.msg_type, bytes)) and route.deliver(msg):
-        return
-    _plain_publish(self, msg)
-
-
-def _install():
-    """Route Publisher.publish through the groups, and follow subscriptions being created and destroyed
-    (both done once per process; a process with no group publishes exactly as before)."""
-    if Publisher.publish is _publish:
-        return
-    create, destroy = Node.create_subscription, Node.destroy_subscription
-
-    def create_subscription(self, *args, **kwargs):
-        sub = create(self, *args, **kwargs)
-        _VERSION[0] += 1
-        return sub
-
-    def destroy_subscription(self, subscription):
-        done = destroy(self, subscription)
-        _VERSION[0] += 1
-        return done
-
-    Node.create_subscription, Node.destroy_subscription = create_subscription, destroy_subscription
-    Publisher.publish = _publish
+def _plain_publish(pub: Publisher, msg):
+    """Through DDS, as rclpy publishes (LifecyclePublisher's publish checks its activation first)."""
+    type(pub).publish(pub, msg)

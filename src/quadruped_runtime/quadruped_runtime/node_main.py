@@ -97,12 +97,9 @@ def run(factory, name: str, args=None, on_exit=None):
     """
     import rclpy
     from rclpy.executors import ExternalShutdownException
-    from rclpy.impl.implementation_singleton import rclpy_implementation as _impl
-
-    RCLError = _impl.RCLError
-
     from .executor import make_executor, spin_forever
     from .intra_process import for_nodes
+    from .rclpy_compat import RCLError
 
     interrupted, _ = remember_sigint()      # before rclpy.init: rclpy chains to it
     os.environ.update(loopback_defaults(os.environ))     # before rclpy.init reads it
@@ -157,5 +154,7 @@ def default_sim_time(node):
     """Every node of the graph runs on /clock unless use_sim_time was set explicitly."""
     from rclpy.parameter import Parameter
 
-    if "use_sim_time" not in node._parameter_overrides:
+    from .rclpy_compat import parameter_overrides
+
+    if "use_sim_time" not in parameter_overrides(node):
         node.set_parameters([Parameter("use_sim_time", value=True)])

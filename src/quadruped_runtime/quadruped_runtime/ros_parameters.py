@@ -10,6 +10,8 @@ from __future__ import annotations
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
+from .rclpy_compat import declared, parameter_overrides
+
 
 def _params_files() -> list[str]:
     """--params-file arguments of this process (rclpy keeps no copy of the context's arguments)."""
@@ -20,7 +22,7 @@ def _params_files() -> list[str]:
 
 def _where(node, name: str) -> str:
     """' (from FILE)' when the value of ``name`` came from a parameter file of this process."""
-    if name not in node._parameter_overrides:
+    if name not in parameter_overrides(node):
         return ""
     files = _params_files()
     return f" (from {' or '.join(files)})" if files else " (from the command line)"
@@ -50,7 +52,8 @@ def declare(node, table, apply=None) -> dict:
             value = node.declare_parameter(p.name, p.default, desc).value
         except (InvalidParameterValueException, InvalidParameterTypeException) as e:
             # an override outside the descriptor's range (a file's `c: -1.0`): the table says why
-            value = node._parameter_overrides[p.name].value if p.name in node._parameter_overrides else None
+            overrides = parameter_overrides(node)
+            value = overrides[p.name].value if p.name in overrides else None
             try:
                 p.check(value)
             except ValueError as why:
@@ -60,7 +63,7 @@ def declare(node, table, apply=None) -> dict:
             values[p.name] = p.check(value)
         except ValueError as e:
             raise ValueError(f"{node.get_name()}: {e}{where}") from None
-    unknown = sorted(set(node._parameter_overrides) - set(node._parameters))
+    unknown = sorted(set(parameter_overrides(node)) - declared(node))
     if unknown:
         files = _params_files()
         where = f" in {' or '.join(files)}" if files else ""

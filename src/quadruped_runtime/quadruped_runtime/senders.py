@@ -7,91 +7,18 @@ rclpy 7.1.6's message info has no publisher GID (it came with ros2/rclpy#1466, a
 EventsExecutor takes a subscription's messages itself without any info. So this is a Waitable owning its own
 rcl subscription: every executor (EventsExecutor, LeanExecutor, rclpy's own) waits on it like a subscription,
 and it takes each message with rcl's own ``rcl_take_serialized_message``, whose ``rmw_message_info_t`` carries
-the GID, called through ctypes on the libraries rclpy has loaded. In-process delivery
-(quadruped_runtime.intra_process) hands the sending publisher's GID along (``publisher_gid``).
+the GID, called through ctypes on the libraries rclpy has loaded (quadruped_runtime.rclpy_compat.Rcl). In-process
+delivery (quadruped_runtime.intra_process) hands the sending publisher's GID along (``rclpy_compat.publisher_gid``).
 """
 from __future__ import annotations
 
 import ctypes
 
 from rclpy.type_support import check_for_type_support
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.waitable import NumberOfEntities, Waitable
 
-GID_SIZE = 16          # RMW_GID_STORAGE_SIZE since Iron (rmw/types.h)
-RCL_RET_OK, RCL_RET_SUBSCRIPTION_TAKE_FAILED = 0, 401
-
-
-class _Allocator(ctypes.Structure):           # rcutils_allocator_t
-    _fields_ = [("allocate", ctypes.c_void_p), ("deallocate", ctypes.c_void_p), ("reallocate", ctypes.c_void_p),
-                ("zero_allocate", ctypes.c_void_p), ("state", ctypes.c_void_p)]
-
-
-class _Bytes(ctypes.Structure):               # rcutils_uint8_array_t = rmw_serialized_message_t
-    _fields_ = [("buffer", ctypes.c_void_p), ("buffer_length", ctypes.c_size_t),
-                ("buffer_capacity", ctypes.c_size_t), ("allocator", _Allocator)]
-
-
-class _Gid(ctypes.Structure):                 # rmw_gid_t
-    _fields_ = [("implementation_identifier", ctypes.c_char_p), ("data", ctypes.c_uint8 * GID_SIZE)]
-
-
-class _MessageInfo(ctypes.Structure):         # rmw_message_info_t (Jazzy)
-    _fields_ = [("source_timestamp", ctypes.c_int64), ("received_timestamp", ctypes.c_int64),
-                ("publication_sequence_number", ctypes.c_uint64), ("reception_sequence_number", ctypes.c_uint64),
-                ("publisher_gid", _Gid), ("from_intra_process", ctypes.c_bool)]
-
-
-def _loaded(name: str):
-    """A shared library rclpy has loaded, by file name (the wheels' or /opt/ros/jazzy/lib's)."""
-    with open("/proc/self/maps") as maps:
-        for line in maps:
-            path = line.split()[-1]
-            if path.endswith("/" + name):
-                return ctypes.CDLL(path)
-    raise OSError(f"{name} is not loaded: is rclpy imported and initialised?")
-
-
-class _Rcl:
-    """The four rcl / rmw calls, bound once per process."""
-    _lib = None
-
-    @classmethod
-    def get(cls) -> "_Rcl":
-        if cls._lib is None:
-            cls._lib = cls()
-        return cls._lib
-
-    def __init__(self):
-        rcl, rcutils = _loaded("librcl.so"), _loaded("librcutils.so")
-        rcutils.rcutils_get_default_allocator.restype = _Allocator
-        self.allocator = rcutils.rcutils_get_default_allocator()
-        self.array_init = rcutils.rcutils_uint8_array_init
-        self.array_init.argtypes = [ctypes.POINTER(_Bytes), ctypes.c_size_t, ctypes.POINTER(_Allocator)]
-        self.array_fini = rcutils.rcutils_uint8_array_fini
-        self.array_fini.argtypes = [ctypes.POINTER(_Bytes)]
-        self.take = rcl.rcl_take_serialized_message
-        self.take.argtypes = [ctypes.c_void_p, ctypes.POINTER(_Bytes), ctypes.POINTER(_MessageInfo), ctypes.c_void_p]
-        self.rmw_publisher = rcl.rcl_publisher_get_rmw_handle
-        self.rmw_publisher.restype, self.rmw_publisher.argtypes = ctypes.c_void_p, [ctypes.c_void_p]
-        self._gid_for_publisher = None
-
-    def gid_for_publisher(self, rmw_publisher: int) -> bytes:
-        if self._gid_for_publisher is None:          # in the rmw implementation rcl was built with
-            with open("/proc/self/maps") as maps:
-                paths = {line.split()[-1] for line in maps if "/librmw_" in line}
-            for path in sorted(paths):
-                f = getattr(ctypes.CDLL(path), "rmw_get_gid_for_publisher", None)
-                if f is not None and not path.endswith("/librmw.so"):
-                    f.argtypes = [ctypes.c_void_p, ctypes.POINTER(_Gid)]
-                    self._gid_for_publisher = f
-                    break
-            else:
-                raise OSError("no loaded rmw implementation has rmw_get_gid_for_publisher")
-        gid = _Gid()
-        if self._gid_for_publisher(rmw_publisher, ctypes.byref(gid)) != RCL_RET_OK:
-            raise RuntimeError("rmw_get_gid_for_publisher failed")
-        return bytes(gid.data)
+from .rclpy_compat import (RCL_RET_OK, RCL_RET_SUBSCRIPTION_TAKE_FAILED, Bytes, MessageInfo, Rcl,
+                           subscription_handle)
 
 
 # what rmw_dds_common's graph says of an endpoint whose node it has not learnt yet (discovery sends a
@@ -107,13 +34,6 @@ def sender_node(info) -> str | None:
     return f"{info.node_namespace.rstrip('/')}/{info.node_name}"
 
 
-def publisher_gid(publisher) -> bytes:
-    """The GID of an rclpy Publisher, as a subscription's message info and the graph give it."""
-    lib = _Rcl.get()
-    with publisher.handle:
-        return lib.gid_for_publisher(lib.rmw_publisher(publisher.handle.pointer))
-
-
 class SenderSubscription(Waitable):
     """A raw subscription whose callback gets ``(data, publisher_gid)`` (see the module's docstring)."""
     with_sender = True       # for quadruped_runtime.intra_process: deliver with the sender's GID
@@ -123,20 +43,17 @@ class SenderSubscription(Waitable):
         super().__init__(node.default_callback_group)
         self.msg_type, self.qos_profile, self.callback = msg_type, qos_profile, callback
         check_for_type_support(msg_type)
-        with node.handle:
-            self.handle = _rclpy.Subscription(node.handle, msg_type, topic, qos_profile.get_c_qos_profile())
+        self.handle = subscription_handle(node, msg_type, topic, qos_profile)
         self.topic_name = self.handle.get_topic_name()
         self._node = node
-        self._lib = _Rcl.get()
-        self._buffer = _Bytes()
+        self._lib = Rcl.get()
+        self._buffer = Bytes()
         if self._lib.array_init(ctypes.byref(self._buffer), 256, ctypes.byref(self._lib.allocator)) != RCL_RET_OK:
             raise MemoryError("rcutils_uint8_array_init failed")
-        self._info = _MessageInfo()
+        self._info = MessageInfo()
         self._index = None
         self._destroyed = False
         node.add_waitable(self)
-        from . import intra_process
-        intra_process.changed()
 
     def get_publisher_count(self) -> int:
         return self.handle.get_publisher_count()
@@ -187,8 +104,6 @@ class SenderSubscription(Waitable):
             return
         self._destroyed = True
         self._node.remove_waitable(self)
-        from . import intra_process
-        intra_process.changed()
 
     def __del__(self):
         lib = getattr(self, "_lib", None)
