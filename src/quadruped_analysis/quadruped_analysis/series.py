@@ -140,7 +140,7 @@ def series_from_bag(bag) -> Series:
     return s
 
 
-TIMING_STATUS = "simulator: lock-step"    # the simulator's /diagnostics entry that carries its timing
+TIMING_STATUS = interface.DIAG_LOCKSTEP    # the simulator's /diagnostics entry that carries its timing
 
 
 def timing_from_bag(bag) -> dict:

@@ -26,6 +26,27 @@ TF_STATIC = "/tf_static"           # tf2_msgs/TFMessage: the fixed joints, once 
 TRUNK_WRENCH = "/trunk_wrench"     # a force on the trunk, to the simulator (its stamp: when it ends)
 PUSH_APPLIED = "/lateral_push/applied"   # the push as applied (its stamp: when it starts)
 
+# ---- what nodes agree on besides topics: node names, services, /diagnostics entries (each spelled here only)
+SIMULATOR = "simulator"                       # the simulator node's name
+SIMULATOR_PAUSE = f"/{SIMULATOR}/pause"       # std_srvs/SetBool (the node's ~/pause)
+SIMULATOR_RESET = f"/{SIMULATOR}/reset"       # std_srvs/Trigger (the node's ~/reset)
+RECORDER = "recorder"                         # the recorder node's name, and its /diagnostics entry
+DIAG_LOCKSTEP = f"{SIMULATOR}: lock-step"     # the simulator's entry with its lock-step status and timing
+NEWEST_NS = "newest_ns "                      # the recorder's key prefix: "newest_ns <topic>" -> its newest stamp
+
+
+def diag_command(leg: str) -> str:
+    """The simulator's /diagnostics entry for one leg's commands."""
+    return f"{SIMULATOR}: {leg} command"
+
+
+def diag_command_leg(name: str) -> str | None:
+    """The leg of a simulator's command entry (diag_command), else None."""
+    head, tail = f"{SIMULATOR}: ", " command"
+    leg = name[len(head):-len(tail)] if name.startswith(head) and name.endswith(tail) else None
+    return leg if leg in LEGS else None
+
+
 # ---- joint command: one per leg, the PD law's setpoint and gains (Eq 4.12): quadruped_msgs/LegCommand
 COMMAND_INTERFACES = ("position", "velocity", "stiffness", "damping", "effort")   # a JointCommand's fields
 MAX_STIFFNESS = 1000.0   # N m / rad: anything above is refused as absurd

@@ -74,7 +74,7 @@ def _stamp_offset(type_name: str) -> int | None:
 
 class Recorder(Node):
     def __init__(self, **kwargs):
-        super().__init__("recorder", **kwargs)
+        super().__init__(interface.RECORDER, **kwargs)
         default_sim_time(self)
         v = declare(self, PARAMETERS)
         if not v["out"]:
@@ -215,7 +215,7 @@ class Recorder(Node):
         return True
 
     def _publish_diagnostics(self):
-        st = DiagnosticStatus(name="recorder", hardware_id="quadruped_recorder",
+        st = DiagnosticStatus(name=interface.RECORDER, hardware_id="quadruped_recorder",
                               level=DiagnosticStatus.WARN if self.problems else DiagnosticStatus.OK,
                               message="; ".join(f"{t}: {w}" for t, w in sorted(self.problems.items())) or "recording")
         st.values = [KeyValue(key="topics", value=str(len(self.recording()))),
@@ -224,7 +224,7 @@ class Recorder(Node):
                      KeyValue(key="on_disk", value=str(self.bag.on_disk)),   # in finished chunks: survive a SIGKILL
                      KeyValue(key="written out of time order", value=str(self.bag.late))]
         # how far each sim-stamped topic has come: a trial stops its publishers only once these reach its last state
-        st.values += [KeyValue(key=f"newest_ns {t}", value=str(ns)) for t, ns in sorted(self.newest.items())]
+        st.values += [KeyValue(key=f"{interface.NEWEST_NS}{t}", value=str(ns)) for t, ns in sorted(self.newest.items())]
         st.values += [KeyValue(key=f"not recorded from {n}", value=str(c)) for n, c in sorted(self.foreign.items())]
         arr = DiagnosticArray(status=[st])
         arr.header.stamp = self.get_clock().now().to_msg()
@@ -245,7 +245,7 @@ def _finalise(node):
 
 
 def main(args=None):
-    run(Recorder, "recorder", args, on_exit=_finalise)
+    run(Recorder, interface.RECORDER, args, on_exit=_finalise)
 
 
 if __name__ == "__main__":

@@ -45,7 +45,7 @@ STATE_QOS, COMMAND_QOS, LATCHED_QOS = qos.STATE, qos.COMMAND, qos.LATCHED
 
 class Simulator(Node):
     def __init__(self, **kwargs):
-        super().__init__("simulator", **kwargs)
+        super().__init__(interface.SIMULATOR, **kwargs)
         default_sim_time(self)  # its own /clock for the simulator: logs carry sim time like every node
         self.values = validate(declare(self, PARAMETERS, self._on_params), self.get_name())   # the one store
         self.world = World(world_config(self.values))
@@ -361,7 +361,7 @@ class Simulator(Node):
         arr = DiagnosticArray()
         arr.header.stamp = stamp(self.world.time_ns)
         for leg in model.LEGS:
-            st = DiagnosticStatus(name=f"simulator: {leg} command", hardware_id="quadruped_sim")
+            st = DiagnosticStatus(name=interface.diag_command(leg), hardware_id="quadruped_sim")
             if leg in self.stepper.lost:
                 st.level, st.message = DiagnosticStatus.ERROR, "controller lost; holding its last command"
             elif self.rejected[leg]:
@@ -375,7 +375,7 @@ class Simulator(Node):
                          KeyValue(key="lost_after_s", value=f"{self.silent_for[leg]:.3f}")]
             st.values += self.intake.diagnostics(leg)
             arr.status.append(st)
-        st = DiagnosticStatus(name="simulator: lock-step", hardware_id="quadruped_sim",
+        st = DiagnosticStatus(name=interface.DIAG_LOCKSTEP, hardware_id="quadruped_sim",
                               level=DiagnosticStatus.OK, message=self.values["mode"])
         st.values = [KeyValue(key="sim_time_s", value=f"{self.world.time:.3f}"),
                      KeyValue(key="paused", value=str(self.paused))]
@@ -402,7 +402,7 @@ class Simulator(Node):
 
 
 def main(args=None):
-    run(Simulator, "simulator", args)
+    run(Simulator, interface.SIMULATOR, args)
 
 
 if __name__ == "__main__":

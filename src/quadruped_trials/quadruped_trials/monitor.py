@@ -41,7 +41,7 @@ class Monitor:
         self.node.create_subscription(Clock, interface.CLOCK, self._on_clock, deep, event_callbacks=qos.LEAN_SUB)
         if follow_odom:       # (a composed trial reads its simulator directly)
             self.node.create_subscription(Odometry, interface.ODOM, self._on_odom, deep, event_callbacks=qos.LEAN_SUB)
-        self.pause = self.node.create_client(SetBool, "/simulator/pause")
+        self.pause = self.node.create_client(SetBool, interface.SIMULATOR_PAUSE)
         self.modulated: set[str] = set()   # forelegs whose modulation for the first period was seen
         self._mod_subs = []
         self.registered: set[str] = set()
@@ -58,12 +58,12 @@ class Monitor:
 
     def _on_diagnostics(self, msg):
         for st in msg.status:
-            if st.name == "recorder":
+            if st.name == interface.RECORDER:
                 self.recorder_matched = any(kv.key == "matched" and kv.value == "True" for kv in st.values)
-                self.recorder_newest.update({kv.key.split(" ", 1)[1]: int(kv.value) for kv in st.values
-                                             if kv.key.startswith("newest_ns ")})
-            if st.name.startswith("simulator: ") and st.name.endswith(" command"):
-                leg = st.name.split()[1]
+                self.recorder_newest.update({kv.key[len(interface.NEWEST_NS):]: int(kv.value) for kv in st.values
+                                             if kv.key.startswith(interface.NEWEST_NS)})
+            leg = interface.diag_command_leg(st.name)
+            if leg is not None:
                 if any(kv.key == "registered" and kv.value == "True" for kv in st.values):
                     self.registered.add(leg)
 
