@@ -7,7 +7,7 @@ import pytest
 
 from quadruped_description import interface
 from quadruped_description.model import LEGS
-from quadruped_runtime.controllers import registry
+from quadruped_runtime.controllers import ControllerCore, core_mismatches, registry
 
 
 @pytest.mark.parametrize("leg", LEGS)
@@ -33,3 +33,25 @@ def test_a_controllers_node_name_prefix_is_its_executable_and_its_node_class_nam
     if c.package is not None:
         scripts = {e.name: e.value for e in entry_points(group="console_scripts")}
         assert c.executable in scripts and scripts[c.executable].startswith(module + ":"), scripts.get(c.executable)
+
+
+@pytest.mark.parametrize("name", sorted(registry()))
+def test_every_registered_core_satisfies_the_controller_protocol(name):
+    from quadruped_analysis.spec import build
+    from quadruped_runtime.controllers import make_core
+    core = make_core(build("ref", controllers=[name] if name != "thesis" else []).legs["FL"])
+    assert isinstance(core, ControllerCore) and core_mismatches(core) == []
+
+
+def test_a_core_that_differs_is_told_how():
+    class Wrong:
+        params = {}
+
+        def step(self, dt, angles, f_n):
+            pass
+
+        def update(self, changes):
+            pass
+    assert core_mismatches(Wrong()) == ["no take_over", "step(dt, angles, f_n): expected (dt, theta, f_n, omega_mod, "
+                                        "chi_mod)"]
+    assert not isinstance(Wrong(), ControllerCore)

@@ -41,7 +41,7 @@ PACKAGE = {
             def update(self, changes):
                 self.params = validate({**self.params, **changes})
 
-            def take_over(self, stance, phi, q, qd, f_n_lo, phi_aep=float("nan")):
+            def take_over(self, stance, phi, q_cmd, qd_cmd, f_n_lo=0.0, phi_aep=float("nan")):
                 pass
 
             def step(self, dt, theta, f_n, omega_mod=0.0, chi_mod=0.0):
@@ -90,11 +90,13 @@ def quadruped(env, *args, timeout=900):
 
 def test_the_entry_point_makes_the_controller_known(outside):
     _, env = outside
-    probe = ("from quadruped_runtime.controllers import registry; from quadruped_analysis.spec import build; "
+    probe = ("from quadruped_runtime.controllers import core_mismatches, make_core, registry; "
+             "from quadruped_analysis.spec import build; "
              "print(list(registry())); s = build('ref', {'stiffness': 2.0}, ['FL=stand']); "
-             "print(s.legs['FL']['controller'], s.legs['FL']['stiffness'], s.legs['HL'].get('controller'))")
+             "print(s.legs['FL']['controller'], s.legs['FL']['stiffness'], s.legs['HL'].get('controller')); "
+             "print(core_mismatches(make_core(s.legs['FL'])))")
     out = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True, check=True).stdout
-    assert out.split("\n")[:2] == ["['thesis', 'stand', 'tegotae']", "stand 2.0 None"]
+    assert out.split("\n")[:3] == ["['thesis', 'stand', 'tegotae']", "stand 2.0 None", "[]"]   # the protocol, too
 
 
 @pytest.mark.graph

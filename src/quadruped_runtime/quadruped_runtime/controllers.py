@@ -10,8 +10,8 @@ where ``CONTROLLER`` is a :class:`Controller`. Nothing else lists controllers: `
 --controller NAME``, ``quadruped sweep``, the in-process runner, docs/interfaces.md's tables (docgen) and the
 sweep cache's code version all read this group. A controller is
 
-* a pure **core**: ``Core(params)`` with ``step(dt, theta, f_n, omega_mod, chi_mod) -> interface.Output``,
-  ``update(changes)``, ``params`` and ``take_over(stance, phi, q, qd, f_n_lo, phi_aep)``;
+* a pure **core**: ``Core(params)`` satisfying :class:`ControllerCore` (``step``, ``update``, ``take_over``,
+  ``params``; ``test_controllers.py`` checks every registered core against it);
 * a **parameter table**: a module with ``PARAMETERS`` (starting with :data:`NODE_PARAMETERS`) and
   ``validate(values, source)``;
 * a **node**: a subclass of ``quadruped_runtime.leg_node.LegNode`` naming the two above (lifecycle,
@@ -25,6 +25,7 @@ from __future__ import annotations
 import importlib
 from dataclasses import dataclass, field
 from importlib.metadata import entry_points
+from typing import Protocol, runtime_checkable
 
 from quadruped_description.model import LEGS
 
@@ -49,6 +50,38 @@ NODE_PARAMETERS = (
           "arrived, as the in-process runner does; without it for 0.5 s, go on with zero modulation",
           read_only=True),
 )
+
+
+@runtime_checkable
+class ControllerCore(Protocol):
+    """What the node (quadruped_runtime.leg_node) and the in-process runner ask of a controller's core."""
+    params: dict                      # its validated parameters
+
+    def step(self, dt: float, theta, f_n: float, omega_mod: float = 0.0, chi_mod: float = 0.0):
+        """One control period: joint angles theta (hip, knee, ankle) and foot force f_n in, an
+        quadruped_description.interface.Output (the PD setpoint and gains of Eq 4.12, and its state) out."""
+
+    def update(self, changes: dict) -> None:
+        """Parameters changed at run time (validated by its table; raise ValueError to refuse)."""
+
+    def take_over(self, stance: bool, phi: float, q_cmd, qd_cmd, f_n_lo: float = 0.0,
+                  phi_aep: float = float("nan")) -> None:
+        """Continue from another controller's state (quadruped swap: bumpless): its phase, stance, the joint
+        command it last sent (q_cmd, qd_cmd), the load at its last lift-off and its φ̂_AEP."""
+
+
+def core_mismatches(core) -> list[str]:
+    """How ``core`` falls short of ControllerCore: missing members, or methods whose parameters are not the
+    protocol's (by name, in order; more may follow with defaults). Empty: it satisfies it."""
+    import inspect
+    out = [f"no {name}" for name in ("params", "step", "update", "take_over") if not hasattr(core, name)]
+    for name in ("step", "update", "take_over"):
+        if hasattr(core, name):
+            want = list(inspect.signature(getattr(ControllerCore, name)).parameters)[1:]
+            have = list(inspect.signature(getattr(core, name)).parameters)
+            if have[:len(want)] != want:
+                out.append(f"{name}({', '.join(have)}): expected ({', '.join(want)})")
+    return out
 
 
 @dataclass(frozen=True)
