@@ -132,7 +132,7 @@ def series_from_bag(bag) -> Series:
     for topic, _, msg in decoded(bag, set(SeriesBuilder.TOPICS + SeriesBuilder.POWER_TOPICS)):
         if topic != interface.ODOM and not hasattr(msg, "stamp"):
             raise ValueError(f"{bag}: recorded before quadruped_msgs: its {topic} is a labelled sensor_msgs/JointState "
-                             "(the layout of version 0.2, read by the project up to commit c4d0890)")
+                             "(the layout of version 0.2, which this version does not read)")
         b.add(topic, msg)
     s = b.series()
     if not s.t:

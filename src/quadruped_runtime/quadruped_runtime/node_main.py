@@ -136,7 +136,7 @@ def run(factory, name: str, args=None, on_exit=None):
     finally:
         if executor is not None:
             # the executor lets go of every node before they are destroyed: rclpy's EventsExecutor otherwise
-            # still holds their entities' event callbacks (a segfault once at exit, in CI, under load)
+            # still holds their entities' event callbacks, and destroying them then can crash the process
             try:
                 executor.shutdown(timeout_sec=5.0)
             except Exception:      # noqa: BLE001 - stopping anyway

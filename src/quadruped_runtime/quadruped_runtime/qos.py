@@ -3,8 +3,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 # Every control and state topic: reliable (a bag must hold every message), volatile, and a
 # history deep enough (1000 samples = 2 s of sim time) that a subscriber that falls behind for
-# a moment (the recorder) loses nothing: with 100 (0.2 s), a recorder stalled on a busy 2-core CI
-# machine lost 8 of the 10 001 /FL/leg_state samples of a 20 s lock-step walk. Keep-last, not
+# a moment (the recorder on a busy machine) loses nothing (docs/benchmark.md has the measurement). Keep-last, not
 # keep-all: a slow reader must never block the simulator's publish. A controller started late gets the state it must answer
 # because the simulator re-publishes the current state while it waits (docs/interfaces.md).
 STATE = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,

@@ -288,8 +288,7 @@ def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: f
         # every answer to it (a sample that DDS still repairs would be lost with its writer: seen, the last 0.3 s
         # of one leg's phase states); the recorder says how far each topic has come on /diagnostics, once a second.
         # Every topic has the last state (the simulator publishes all of them at stop_at); free-running, a
-        # controller may never answer it. (Without /joint_states here, a slow machine lost its last sample,
-        # and the clip of the walk's last 3 s had 75 frames instead of 76.)
+        # controller may never answer it. /joint_states is among them: the video's last frame comes from it.
         last, end = monitor.odom_ns, time.monotonic() + 6.0
         # Stopped on a fall (paused between overview periods), only the per-period topics have it.
         overview = (interface.CLOCK, interface.JOINT_STATES, interface.IMU, interface.TRUNK_RPY, interface.TF)
