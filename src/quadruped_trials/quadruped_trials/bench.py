@@ -251,6 +251,58 @@ def bench_graph(seconds: float, out: Path, composed: bool = False, layout: str =
     return res
 
 
+PACE_FIXED = (1.0, 0.75, 0.5, 0.25)
+
+
+def bench_pace(seconds: float, out: Path, layout: str = "composed", fixed=PACE_FIXED, rounds: int = 2) -> dict:
+    """The free-running pace: the default (adaptive, up to R = 1) against fixed R, interleaved (adaptive, fixed
+    R_1, adaptive, fixed R_2, ...; ``rounds`` times over): each run's achieved real-time factor and share of
+    commands on time; the highest fixed R with >= 99 % on time, and what the default achieved against it (issue's
+    target: >= 0.9 of it)."""
+    runs = []
+    for k in range(rounds):
+        for r_fixed in fixed:
+            for pace, rate in (("adaptive", 1.0), ("fixed", r_fixed)):
+                name = f"{pace}_{rate:g}_{k}"
+                print(f"  pace {pace}, R {rate:g} (round {k + 1} of {rounds}) ...", flush=True)
+                g = bench_graph(seconds, out / name, composed=layout == "composed", layout=layout, coordination=False,
+                                sim_params={"mode": "free", "pace": pace, "realtime_factor": rate})
+                t = g["timing"]
+                runs.append({"pace": pace, "R": rate, "rtf": t.get("realtime_factor_achieved"),
+                             "on_time_pct": t.get("on_time_pct"), "pace_end": t.get("realtime_factor_pace"),
+                             "fell": g["gait"]["fell"]})
+    kept = [r for r in runs if r["pace"] == "fixed" and (r["on_time_pct"] or 0) >= 99.0 and not r["fell"]]
+    best = max((r["R"] for r in kept), default=None)
+    adaptive = [r["rtf"] for r in runs if r["pace"] == "adaptive" and r["rtf"] is not None]
+    ratio = None if best is None or not adaptive else float(np.median(adaptive)) / best
+    return {"layout": layout, "seconds": seconds, "runs": runs, "best_fixed_R_on_time": best,
+            "adaptive_rtf_median": float(np.median(adaptive)) if adaptive else None, "ratio": ratio}
+
+
+def print_pace(p: dict):
+    print(f"
+free-running pace, layout {p['layout']}, {p['seconds']:g} s each, interleaved:")
+    for r in p["runs"]:
+        print(f"  {r['pace']:<8} R {r['R']:<5g}: achieved {r['rtf'] or float('nan'):.3f}, on time "
+              f"{r['on_time_pct'] or float('nan'):.2f} %, pace at the end {r['pace_end'] or float('nan'):.3f}, "
+              f"fell {r['fell']}")
+    best = p["best_fixed_R_on_time"]
+    print(f"  the highest fixed R with >= 99 % on time: {best if best is not None else 'none'}; the default achieved "
+          f"{p['adaptive_rtf_median'] or float('nan'):.3f} (median), "
+          f"{'–' if p['ratio'] is None else format(p['ratio'], '.2f')} of it (target >= 0.9)")
+
+
+def pace_main(out_file: str | None = None, seconds: float = 10.0, layout: str = "composed"):
+    """`quadruped bench --pace`: bench_pace alone, printed and written to JSON."""
+    import tempfile
+    p = bench_pace(seconds, Path(tempfile.mkdtemp(prefix="quadruped-bench-pace-")), layout)
+    print_pace(p)
+    path = Path(out_file) if out_file else Path("bench_pace.json")
+    path.write_text(json.dumps(p, indent=2, default=float) + "\n")
+    print(f"\nwritten: {path}")
+    return p
+
+
 @contextlib.contextmanager
 def _environment(name: str, value: str):
     """Every node started meanwhile (in this process or a child) sees ``name=value``."""

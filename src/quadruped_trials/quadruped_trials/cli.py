@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import signal
 import sys
 from pathlib import Path
@@ -281,7 +282,11 @@ def cmd_swap(a):
 
 
 def cmd_bench(a):
-    from .bench import main as bench
+    from .bench import executor, main as bench, pace_main
+    if a.pace:
+        with executor(a.executor or os.environ.get("QUADRUPED_EXECUTOR", "events")):
+            pace_main(a.out if a.out != "bench.json" else "bench_pace.json", a.free_seconds, a.pace)
+        return 0
     bench(a.out, a.seconds, a.executor, a.free_seconds)
     return 0
 
@@ -377,6 +382,9 @@ def main(argv=None):
     bn.add_argument("--free-seconds", type=float, default=10.0, help="sim seconds of each free-running walk (default 10)")
     bn.add_argument("--executor", choices=("events", "lean", "stock"), default=None,
                     help="what every node spins on (default: $QUADRUPED_EXECUTOR, else events)")
+    bn.add_argument("--pace", nargs="?", const="composed", choices=("composed", "roles", "nodes"), default=None,
+                    help="only the free-running pace: the default (adaptive) against fixed R 1, 0.75, 0.5, 0.25, "
+                         "interleaved, twice, in this layout (default composed); --free-seconds each")
     bn.set_defaults(fn=cmd_bench)
     a = p.parse_args(argv)
     return a.fn(a)
