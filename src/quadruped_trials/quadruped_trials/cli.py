@@ -291,14 +291,13 @@ def cmd_bench(a):
     return 0
 
 
-def main(argv=None):
-    p = argparse.ArgumentParser(prog="quadruped", description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    sub = p.add_subparsers(dest="cmd", required=True)
+def _trial_parser(sub):
+    """quadruped trial"""
+    patterns = sorted(controllers.get(controllers.DEFAULT).patterns)
+    known = ", ".join(controllers.registry())
     t = sub.add_parser("trial", help="run a walking trial through the ROS graph")
     t.add_argument("--out", required=True, help="output directory (bag/, summary.json, figures)")
     t.add_argument("--duration", type=float, default=20.0, help="sim seconds (default 20)")
-    patterns = sorted(controllers.get(controllers.DEFAULT).patterns)
-    known = ", ".join(controllers.registry())
     t.add_argument("--pattern", default="ref", choices=patterns, help="walking pattern (Sec 5.4)")
     t.add_argument("--config", action="append", help="extra leg-controller parameter file(s), applied last")
     t.add_argument("--set", action="append", metavar="KEY=VALUE",
@@ -328,6 +327,10 @@ def main(argv=None):
     t.add_argument("--composed", action="store_const", const="composed", dest="layout",
                    help="= --layout composed")
     t.set_defaults(fn=cmd_trial)
+
+
+def _bag_parsers(sub):
+    """quadruped report, quadruped bag info | reindex"""
     r = sub.add_parser("report", help="recompute summary.json and the figures from a bag")
     r.add_argument("bag")
     r.add_argument("--out", help="where to write (default: next to the bag)")
@@ -341,6 +344,12 @@ def main(argv=None):
                                          "(as ros2 bag reindex): every reader opens it then")
     bx.add_argument("bag")
     bx.set_defaults(fn=cmd_bag_reindex)
+
+
+def _study_parsers(sub):
+    """quadruped experiment, video, sweep"""
+    patterns = sorted(controllers.get(controllers.DEFAULT).patterns)
+    known = ", ".join(controllers.registry())
     e = sub.add_parser("experiment", help="reproduce a thesis figure or table (in-process runner, parallel)")
     from .experiments import EXPERIMENTS
     e.add_argument("name", choices=[*EXPERIMENTS, "all"], metavar="NAME",
@@ -373,6 +382,10 @@ def main(argv=None):
                     help="run on Dask: a scheduler's address, or none for a LocalCluster on 127.0.0.1")
     sp.add_argument("--cache", default=None, help="cache folder (default OUT.cache)")
     sp.set_defaults(fn=cmd_sweep)
+
+
+def _live_parsers(sub):
+    """quadruped swap, bench"""
     sw = sub.add_parser("swap", help="swap leg controllers on a live graph (strict, bumpless)")
     sw.add_argument("pairs", nargs="+", metavar="OLD:NEW", help="e.g. leg_controller_FL:leg_controller_FL_b")
     sw.set_defaults(fn=cmd_swap)
@@ -386,6 +399,13 @@ def main(argv=None):
                     help="only the free-running pace: the default (adaptive) against fixed R 1, 0.75, 0.5, 0.25, "
                          "interleaved, twice, in this layout (default composed); --free-seconds each")
     bn.set_defaults(fn=cmd_bench)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="quadruped", description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    sub = p.add_subparsers(dest="cmd", required=True)
+    for add in (_trial_parser, _bag_parsers, _study_parsers, _live_parsers):
+        add(sub)
     a = p.parse_args(argv)
     return a.fn(a)
 
