@@ -280,8 +280,7 @@ def bench_pace(seconds: float, out: Path, layout: str = "composed", fixed=PACE_F
 
 
 def print_pace(p: dict):
-    print(f"
-free-running pace, layout {p['layout']}, {p['seconds']:g} s each, interleaved:")
+    print(f"\nfree-running pace, layout {p['layout']}, {p['seconds']:g} s each, interleaved:")
     for r in p["runs"]:
         print(f"  {r['pace']:<8} R {r['R']:<5g}: achieved {r['rtf'] or float('nan'):.3f}, on time "
               f"{r['on_time_pct'] or float('nan'):.2f} %, pace at the end {r['pace_end'] or float('nan'):.3f}, "
@@ -341,9 +340,20 @@ def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = N
     import tempfile
 
     kind = kind or os.environ.get("QUADRUPED_EXECUTOR", "events")
+    res, rtt, graphs = _measure(kind, seconds, free_seconds, Path(tempfile.mkdtemp(prefix="quadruped-bench-")))
+    _derive(res, rtt, graphs, free_seconds)
+    _print(res, rtt, graphs, kind, free_seconds)
+    res["machine"] = {"cpus": os.cpu_count()}
+    path = Path(out_file) if out_file else Path("bench.json")
+    path.write_text(json.dumps(res, indent=2, default=float) + "\n")
+    print(f"\nwritten: {path}")
+    return res
+
+
+def _measure(kind: str, seconds: float, free_seconds: float, tmp: Path):
+    """Every row, measured one after the other: (figures, round trips, graph trials)."""
     res, rtt, graphs = {"executor": kind}, {}, {}
     steps = int(seconds / CONTROL_PERIOD)
-    tmp = Path(tempfile.mkdtemp(prefix="quadruped-bench-"))
     with executor(kind):
         print("measuring (a) PyBullet alone ...", flush=True)
         res["a_world"] = bench_world(seconds)
@@ -376,6 +386,11 @@ def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = N
             graphs[f"free_{layout}"] = bench_graph(free_seconds, tmp / f"free_{layout}", layout=layout,
                                                    composed=layout == "composed", coordination=False,
                                                    sim_params={"mode": "free"})
+    return res, rtt, graphs
+
+
+def _derive(res: dict, rtt: dict, graphs: dict, free_seconds: float):
+    """The ratios, the round trips and the free-running rows from what _measure gave."""
     res["c_graph"], res["c_roles"], res["e_composed"], res["e_composed_dds"] = (
         graphs[k]["rtf"] for k in ("c", "c_roles", "e", "e_dds"))
     rtt.update({k: graphs[k]["rtt_ms"] for k in ("c", "c_roles", "e", "e_dds")})
@@ -400,6 +415,10 @@ def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = N
     res["lockstep_gamma"] = lockstep_gamma
     res["graphs"] = graphs
     res["targets"] = TARGETS
+
+
+def _print(res: dict, rtt: dict, graphs: dict, kind: str, free_seconds: float):
+    lockstep_gamma = res["lockstep_gamma"]
     rows = [("(a) PyBullet stepping alone", "a_world", ""),
             ("(b) in-process controller loop", "b_inprocess", ""),
             ("(c) graph, a process per node, lock-step", "c_graph", ""),
@@ -438,11 +457,6 @@ def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = N
               f"{num(f['on_time_pct'], '.2f')} %, late {num(f['late_pct'], '.2f')} %, missing "
               f"{num(f['missing_pct'], '.2f')} %, gamma {num(f['gamma'], '.3f')} (|d| {num(f['gamma_diff'], '.3f')}), "
               f"I_r {num(f['I_r'], '.2f')}, fell {f['fell']}")
-    res["machine"] = {"cpus": os.cpu_count()}
-    path = Path(out_file) if out_file else Path("bench.json")
-    path.write_text(json.dumps(res, indent=2, default=float) + "\n")
-    print(f"\nwritten: {path}")
-    return res
 
 
 if __name__ == "__main__":
