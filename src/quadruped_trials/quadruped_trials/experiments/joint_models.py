@@ -24,6 +24,7 @@ from quadruped_description.model import LEGS
 from quadruped_description.orientation import rotate
 
 from .common import _fmt, _trials, _write, largest_below_first_failure
+from .traces import first_stance_after
 
 SOFT = ("sim.joints=erp_cfm",)
 GROUND_H = ("H=0.165", "sim.body_height=0.165")      # Ĥ = 0.18 m from the hip to the ground: 0.165 m to the sphere
@@ -127,7 +128,6 @@ def push_trace(sets):
     from .traces import SCENARIOS, measure
     r = measure(SCENARIOS[2], sets)
     a, t0 = r["_a"], r["push_at_s"]
-    from .traces import first_stance_after
     start, end = first_stance_after(a, "FL", t0)
     i = LEGS.index("FL")
     sel = (a["t"] >= start + 0.05) & (a["t"] < (end if end is not None else t0 + 1.0))
@@ -224,9 +224,9 @@ def _plot(path, traces):
         a, t0 = r["_a"], r["push_at_s"]
         sel = (a["t"] > t0 - 0.3) & (a["t"] < t0 + 1.2)
         x = a["t"][sel] - t0
-        for i, leg in enumerate(LEGS):
-            line, = axs[0, col].plot(x, a["f_n"][sel, i], lw=1, label=f"f_n {leg}")
-            axs[0, col].plot(x, a["chi"][sel, i], "--", lw=0.7, color=line.get_color())
+        for k, leg in enumerate(LEGS):
+            line, = axs[0, col].plot(x, a["f_n"][sel, k], lw=1, label=f"f_n {leg}")
+            axs[0, col].plot(x, a["chi"][sel, k], "--", lw=0.7, color=line.get_color())
         roll_rate = np.gradient(a["base"][:, 3], a["t"])
         axs[1, col].plot(x, roll_rate[sel], lw=1)
         feet = foot_positions({k: a[k][sel] for k in ("t", "base", "joints")})
@@ -234,13 +234,16 @@ def _plot(path, traces):
         margin = [support_margin(b[:2], f[s]) for b, f, s in zip(a["base"][sel], feet, stance)]
         axs[2, col].plot(x, 1e3 * np.asarray(margin), lw=1)
         axs[2, col].axhline(0, color="k", lw=0.6)
-        axs[0, col].set(title=f"3 N at HL's swing onset: {name}", ylabel="f_n (—), χ (--) (N)")
+        axs[0, col].set(title=f"3 N at HL's swing onset\n{name}", ylabel="f_n (—), χ (--) (N)", ylim=(0, 40))
         axs[1, col].set(ylabel="roll rate (rad/s)")
         axs[2, col].set(xlabel="t − push (s)", ylabel="CoM to support polygon (mm, + inside)")
         for ax in axs[:, col]:
             ax.axvspan(0, 0.1, color="r", alpha=0.1)
             ax.grid(alpha=0.3)
-        axs[0, col].legend(fontsize=7, ncol=2)
+        start, end = first_stance_after(a, "FL", t0)
+        axs[0, col].axvspan(start - t0, (end if end is not None else t0 + 1.2) - t0, color="tab:orange", alpha=0.08,
+                            label="FL's stance after the push")
+        axs[0, col].legend(fontsize=7, ncol=3, loc="upper right")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
