@@ -263,7 +263,7 @@ def bench_pace(seconds: float, out: Path, layout: str = "composed", fixed=PACE_F
     for k in range(rounds):
         for r_fixed in fixed:
             for pace, rate in (("adaptive", 1.0), ("fixed", r_fixed)):
-                name = f"{pace}_{rate:g}_{k}"
+                name = f"{len(runs):02d}_{pace}_{rate:g}"
                 print(f"  pace {pace}, R {rate:g} (round {k + 1} of {rounds}) ...", flush=True)
                 g = bench_graph(seconds, out / name, composed=layout == "composed", layout=layout, coordination=False,
                                 sim_params={"mode": "free", "pace": pace, "realtime_factor": rate})
