@@ -116,3 +116,17 @@ def test_a_world_a_little_slower_than_asked_does_not_ratchet_the_pace_down():
         p.ticked(t)
         t += H / (0.86 * p.r)
     assert p.r == 1.0 and p.achieved == pytest.approx(0.86, rel=0.01)
+
+
+def test_a_late_burst_the_recent_windows_absorb_does_not_lower_the_pace():
+    """A window with 5 of its 200 commands late after four good ones (a machine that holds R with 99.4 % on time
+    has such bursts): R stays; windows that keep coming late lower it."""
+    p = Pacer(H, 1.0, adaptive=True, window=50, start=1.0)
+    for _ in range(4 * 50):
+        p.counted(4, 4)
+    for k in range(50):
+        p.counted(4, 3 if k < 5 else 4)           # 97.5 % on time, 99.5 % over the last five windows
+    assert p.r == 1.0 and p.lowerings == 0
+    for _ in range(3 * 50):
+        p.counted(4, 3)                           # late for good: lowered
+    assert p.r < 1.0 and p.lowerings >= 1

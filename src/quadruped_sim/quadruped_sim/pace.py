@@ -15,8 +15,10 @@ robot fell. Two rules keep that from happening silently:
   eighth of its ceiling (``realtime_factor``) and doubles after each window whose commands were all
   on time, until the ceiling or the first window with fewer than ``target`` on time, which takes it
   back to the last R that kept up (TCP's slow start: the App. D transient is never run late to find
-  out). From then on R is lowered only when a window falls short of ``target`` (to R x the share on
-  time, by at least ``shrink``), and the R of that window is remembered as where commands came late.
+  out). From then on R is lowered only when a window falls short of ``target`` and so do the last
+  ``judge`` windows together (a late burst the recent windows absorb is not a reason: a machine that
+  holds R with 99.4 % on time has such bursts), to R x the share on time, by at least ``shrink``; the
+  R of that window is remembered as where commands came late.
   After ``hold`` windows on time R is raised: by ``grow`` while it is below 0.95 of that R (never
   past it), so that a passing slowdown lowers R for a while, never for good (back within about 20
   windows); from there by ``probe`` (5 %), a probe that fails doubling the wait before the next one
@@ -30,10 +32,13 @@ robot fell. Two rules keep that from happening silently:
 """
 from __future__ import annotations
 
+import collections
+
 
 class Pacer:
     def __init__(self, control_period: float, realtime_factor: float, adaptive: bool, window: int = 50,
                  target: float = 0.99, grow: float = 1.25, shrink: float = 0.85, hold: int = 5, probe: float = 1.05,
+                 judge: int = 5,
                  r_min: float = 0.01, start: float | None = None):
         self.h = control_period
         self.r_max = realtime_factor
@@ -42,6 +47,7 @@ class Pacer:
         self._slow_start = adaptive and self.r < self.r_max
         self.window, self.target, self.grow, self.shrink, self.probe = window, target, grow, shrink, probe
         self.late_at = None          # the R of the last window whose commands came late (None: none yet)
+        self._recent = collections.deque(maxlen=judge)     # (on time, due) of the last windows at this R
         self.hold_base = self.hold = hold
         self.r_min = min(r_min, realtime_factor)
         self.due = None              # wall s at which the next period starts
@@ -86,6 +92,8 @@ class Pacer:
         if self._n < self.window * due:
             return None
         share = self._ok / self._n
+        self._recent.append((self._ok, self._n))
+        recent = sum(ok for ok, _ in self._recent) / sum(n for _, n in self._recent)
         self._n = self._ok = 0
         old = self.r
         # the world itself may not keep R (the process cannot step that fast, every command on time
@@ -94,9 +102,12 @@ class Pacer:
             self.achieved = (self._periods - 1) * self.h / (self._now - self._window_wall)
         self._window_wall, self._periods = None, 0
         slow_world = self.achieved is not None and self.achieved < 0.9 * self.r
+        if share < self.target and not self._slow_start and recent >= self.target:
+            return None          # absorbed by the recent windows: R stays, and so does the count of good windows
         if share < self.target:
             self.lowerings += 1
             self.late_at = old
+            self._recent.clear()
         if share < self.target and self._slow_start:
             self.r, self._slow_start = max(self.r_min, self.r / 2), False
             self.reason = (f"adaptive: {100 * (1 - share):.1f} % of the commands of a window came late at "
