@@ -275,8 +275,10 @@ def bench_pace(seconds: float, out: Path, layout: str = "composed", fixed=PACE_F
     best = max((r["R"] for r in kept), default=None)
     adaptive = [r["rtf"] for r in runs if r["pace"] == "adaptive" and r["rtf"] is not None]
     ratio = None if best is None or not adaptive else float(np.median(adaptive)) / best
+    best_rtf = None if best is None else float(np.median([r["rtf"] for r in kept if r["R"] == best]))
     return {"layout": layout, "seconds": seconds, "runs": runs, "best_fixed_R_on_time": best,
-            "adaptive_rtf_median": float(np.median(adaptive)) if adaptive else None, "ratio": ratio}
+            "best_fixed_rtf_median": best_rtf, "adaptive_rtf_median": float(np.median(adaptive)) if adaptive else None,
+            "ratio": ratio, "ratio_achieved": None if ratio is None else float(np.median(adaptive)) / best_rtf}
 
 
 def print_pace(p: dict):
@@ -288,7 +290,8 @@ def print_pace(p: dict):
     best = p["best_fixed_R_on_time"]
     print(f"  the highest fixed R with >= 99 % on time: {best if best is not None else 'none'}; the default achieved "
           f"{p['adaptive_rtf_median'] or float('nan'):.3f} (median), "
-          f"{'–' if p['ratio'] is None else format(p['ratio'], '.2f')} of it (target >= 0.9)")
+          f"{'–' if p['ratio'] is None else format(p['ratio'], '.2f')} of it (target >= 0.9), "
+          f"{'–' if p['ratio'] is None else format(p['ratio_achieved'], '.2f')} of what that fixed R achieved")
 
 
 def pace_main(out_file: str | None = None, seconds: float = 10.0, layout: str = "composed"):
