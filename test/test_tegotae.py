@@ -98,13 +98,21 @@ def test_the_node_has_the_leg_controllers_interfaces(graph):
     assert "load feedback" in node.describe_parameter("sigma").description
     graph.spin_until(lambda: sim.world.time >= 0.1, 60, "0.1 s of lock-step with a Tegotae leg")
     assert sim.stepper.registered == {"FL"} and not sim.rejected["FL"]
-    wanted = {interface.command_topic("FL"): ["quadruped_msgs/msg/LegCommand"],
-              interface.phase_state_topic("FL"): ["quadruped_msgs/msg/PhaseState"]}
-    topics = lambda: dict(node.get_publisher_names_and_types_by_node(node.get_name(), "/"))  # noqa: E731
+    from quadruped_runtime.rclpy_compat import GID_SIZE, publisher_gid
+    wanted = {interface.command_topic("FL"): ("quadruped_msgs/msg/LegCommand", node.pub_cmd),
+              interface.phase_state_topic("FL"): ("quadruped_msgs/msg/PhaseState", node.pub_phase)}
+
+    def listed(topic):
+        """The graph's type for this node's own publisher of ``topic``, found by its GID (not by the node's name:
+        a node of an earlier test in this domain may still be listed under the same name until its lease ends)."""
+        gid = publisher_gid(wanted[topic][1])
+        return [i.topic_type for i in node.get_publishers_info_by_topic(topic)
+                if bytes(i.endpoint_gid)[:GID_SIZE] == gid and i.node_name == node.get_name()]
     # the ROS graph is eventually consistent (a node's own entities reach it through discovery): wait for them
     seen = []
     try:
-        graph.spin_until(lambda: seen.append(topics()) or all(seen[-1].get(t) == v for t, v in wanted.items()), 120,
+        graph.spin_until(lambda: seen.append({t: listed(t) for t in wanted})
+                         or all(seen[-1][t] == [v[0]] for t, v in wanted.items()), 120,
                          "the node's command and phase-state publishers in the ROS graph, with their types")
     except TimeoutError as e:       # say what the graph held instead
         raise AssertionError(f"{e}; last seen: {seen[-1] if seen else None}; nodes: "
