@@ -13,6 +13,14 @@ def roll_pitch_yaw(quaternion) -> tuple[float, float, float]:
     return roll, pitch, yaw
 
 
+def quaternion(roll: float, pitch: float, yaw: float) -> tuple[float, float, float, float]:
+    """The quaternion (x, y, z, w) of roll, pitch, yaw (rad): the inverse of roll_pitch_yaw."""
+    cr, sr, cp, sp = math.cos(roll / 2), math.sin(roll / 2), math.cos(pitch / 2), math.sin(pitch / 2)
+    cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
+    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy,
+            cr * cp * cy + sr * sp * sy)
+
+
 def rotate(q, v):
     """v, given in the frame of orientation q (x, y, z, w), expressed in the world frame."""
     x, y, z, w = q

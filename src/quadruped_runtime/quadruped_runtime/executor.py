@@ -218,17 +218,13 @@ def make_executor(context=None, batch: float = 0.0) -> Executor:
     """
     kind = os.environ.get("QUADRUPED_EXECUTOR", "events")
     if kind == "events":
-        return _events_executor(context)
+        import rclpy
+        return events_executor(context if context is not None else rclpy.get_default_context())
     if kind == "stock":
         return SingleThreadedExecutor(context=context)
     if kind != "lean":
         raise ValueError(f"QUADRUPED_EXECUTOR={kind!r}: expected 'events', 'lean' or 'stock'")
     return LeanExecutor(context=context, batch=batch)
-
-
-def _events_executor(context):
-    import rclpy
-    return events_executor(context if context is not None else rclpy.get_default_context())
 
 
 def spin_forever(executor) -> None:

@@ -194,9 +194,6 @@ class IntraProcess:
         return [s for n in self.nodes for s in n.subscriptions] + \
                [w for n in self.nodes for w in n.waitables if getattr(w, "with_sender", False)]
 
-    def publishes(self, pub: Publisher) -> bool:
-        return any(pub in n.publishers for n in self.nodes)
-
     def subscribed_elsewhere(self, topic: str) -> bool:
         """Whether a node not added here subscribes to ``topic`` (the graph, as discovery has it)."""
         if not self.nodes:

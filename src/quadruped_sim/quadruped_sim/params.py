@@ -10,7 +10,7 @@ from quadruped_runtime.parameters import Param, validate_values
 
 from . import terrain
 from .joints import JOINT_MODELS
-from .world import WorldConfig
+from .world import FOOT_FORCES, WorldConfig
 
 PARAMETERS = (
     Param("mode", "lockstep", "'lockstep': advance one control period when every registered leg controller "
@@ -67,7 +67,7 @@ PARAMETERS = (
           "does not say; Webots' ContactProperties default 0.5, above 0.01 m/s)", 0.0, 1.0, read_only=True),
     Param("foot_force", WorldConfig.foot_force, "what f_n is: 'normal', the sum of the sensor sphere's contact normal "
           "forces (Table 4.1: the normal reaction force), or 'total', the magnitude of its total contact force",
-          choices=("normal", "total"), read_only=True),
+          choices=FOOT_FORCES, read_only=True),
     Param("friction", WorldConfig.friction, "Coulomb friction coefficient of feet and ground (not in the thesis)", 0.0, 10.0,
           read_only=True),
     Param("body_height", WorldConfig.body_height, "initial hip height above the foot sensor centres (m), App. D", 0.10, 0.24),

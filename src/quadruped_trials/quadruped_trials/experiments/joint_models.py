@@ -21,7 +21,7 @@ from quadruped_analysis.spec import build, parse_sets
 from quadruped_description import model
 from quadruped_description.kinematics import forward
 from quadruped_description.model import LEGS
-from quadruped_description.orientation import rotate
+from quadruped_description.orientation import quaternion, rotate
 
 from .common import _fmt, _trials, _write, largest_below_first_failure
 from .traces import first_stance_after
@@ -69,8 +69,7 @@ def foot_positions(a) -> np.ndarray:
     angles (App. C.3's forward kinematics in each hip's sagittal plane)."""
     out = np.zeros((len(a["t"]), 4, 2))
     for k, (b, q) in enumerate(zip(a["base"], a["joints"])):
-        roll, pitch, yaw = b[3:6]
-        quat = _quat(roll, pitch, yaw)
+        quat = quaternion(*b[3:6])
         for i, leg in enumerate(LEGS):
             x, y_down = forward(q[3 * i:3 * i + 3])
             hip = model.hip_position(leg)
@@ -78,13 +77,6 @@ def foot_positions(a) -> np.ndarray:
             w = rotate(quat, local)
             out[k, i] = (b[0] + w[0], b[1] + w[1])
     return out
-
-
-def _quat(roll, pitch, yaw):
-    cr, sr, cp, sp, cy, sy = (math.cos(roll / 2), math.sin(roll / 2), math.cos(pitch / 2), math.sin(pitch / 2),
-                              math.cos(yaw / 2), math.sin(yaw / 2))
-    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy,
-            cr * cp * cy + sr * sp * sy)
 
 
 def support_margin(point, feet) -> float:
