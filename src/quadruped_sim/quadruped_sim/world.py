@@ -33,7 +33,9 @@ class WorldConfig:
     torque_limit: float = 20.0            # N m, |Gamma| clip per joint
     contact_stiffness: float = 3.0e4      # N/m (App. E.2)
     contact_damping: float = 2.0e3        # N s/m (App. E.2)
-    joints: str = "rigid"                 # 'rigid' | 'erp_cfm' (App. E.2's ERP/CFM on the joints too: joints.py)
+    # App. E.2: "the computation of the constraining forces associated to predefined constraints or collisions
+    # involves two parameters: ERP and CFM"; set once per world, they soften the joints' rows too (joints.py)
+    joints: str = "erp_cfm"               # 'erp_cfm' (App. E.2) | 'rigid' (PyBullet's exact joints)
     joint_stiffness: float = 3.0e4        # N/m, a joint row's k_p under Webots' world ERP/CFM (App. E.2)
     joint_damping: float = 2.0e3          # N s/m, its k_d
     joints_in_series: int = 3             # joints in a foot's load path: hip, knee, ankle (+1: the sensor mount)

@@ -26,16 +26,17 @@ from quadruped_description.orientation import quaternion, rotate
 from .common import _fmt, _trials, _write, largest_below_first_failure
 from .traces import first_stance_after
 
-SOFT = ("sim.joints=erp_cfm",)
+SOFT = ("sim.joints=erp_cfm",)         # the default (App. E.2); every row names its joints, so a default never decides
+RIGID = ("sim.joints=rigid",)
 GROUND_H = ("H=0.165", "sim.body_height=0.165")      # Ĥ = 0.18 m from the hip to the ground: 0.165 m to the sphere
 BOUNCE = ("sim.contact_restitution=0.5",)
 TOTAL = ("sim.foot_force=total",)
-CHOICES = (("rigid joints (as implemented)", ()),
+CHOICES = (("rigid joints (PyBullet's exact joints)", RIGID),
            ("soft joints: hip, knee, ankle (joints=erp_cfm)", SOFT),
            ("soft joints and the sensor mount", SOFT + ("sim.joints_in_series=4",)),
-           ("Ĥ to the ground, rigid", GROUND_H), ("Ĥ to the ground, soft", GROUND_H + SOFT),
-           ("Webots' bounce 0.5, rigid", BOUNCE), ("Webots' bounce 0.5, soft", BOUNCE + SOFT),
-           ("f_n the total contact force, rigid", TOTAL), ("f_n the total contact force, soft", TOTAL + SOFT))
+           ("Ĥ to the ground, rigid", GROUND_H + RIGID), ("Ĥ to the ground, soft", GROUND_H + SOFT),
+           ("Webots' bounce 0.5, rigid", BOUNCE + RIGID), ("Webots' bounce 0.5, soft", BOUNCE + SOFT),
+           ("f_n the total contact force, rigid", TOTAL + RIGID), ("f_n the total contact force, soft", TOTAL + SOFT))
 SEARCHED = (0, 1)                       # the rows whose Fig 4.11 search runs (about 150 trials each)
 CS = (0.75, 1.0, 1.25)
 CORNER = ((0.6, 1.2), (0.6, 1.6), (0.8, 1.2), (0.8, 1.6))     # (c fore, c hind)
