@@ -92,3 +92,22 @@ def test_another_legs_state_or_garbage_is_ignored(graph):
     assert leg._js_ns is None and leg._theta is None        # nothing taken, nothing answered
     leg._on_leg_state(serialize_message(LegState(leg="FL", position=[0.3, 0.2, 0.1], foot_force=2.5)))
     assert leg._js_ns == 0 and leg._theta == (0.3, 0.2, 0.1) and leg._f_n == 2.5     # its own leg's: taken
+
+
+def test_a_transition_callback_that_raises_is_refused_and_says_why(graph, capfd):
+    """rclpy turns the exception into ERROR silently; the node logs it, and a second configure can succeed."""
+    from rclpy.lifecycle import TransitionCallbackReturn
+
+    class Flaky(LegControllerNode):
+        failures = 1
+
+        def on_configure(self, state):
+            if Flaky.failures:
+                Flaky.failures -= 1
+                raise OSError("the sensor mount is missing")
+            return super().on_configure(state)
+
+    node = graph.add(Flaky, leg="HL", parameter_overrides=[Parameter("configure_at_start", value=False)])
+    assert node.trigger_configure() == TransitionCallbackReturn.ERROR
+    assert "on_configure failed" in capfd.readouterr().err and node.controller is None
+    assert node.trigger_configure() == TransitionCallbackReturn.SUCCESS and node.controller is not None

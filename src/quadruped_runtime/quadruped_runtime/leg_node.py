@@ -17,8 +17,10 @@ neither, and wait unconfigured for a lifecycle manager (a trial's bring-up).
 """
 from __future__ import annotations
 
+import functools
 import math
 import sys
+import traceback
 
 from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
@@ -39,10 +41,32 @@ from .stamps import to_ns as _ns
 MODULATION_TIMEOUT = 0.5       # wall s without the modulation of the previous period: coordination is gone
 
 
+def _reported(callback):
+    """A transition callback whose exception is logged: rclpy 7.1.6 turns it into ERROR without a word
+    (LifecycleNode.__execute_callback), and a lifecycle manager then sees only a refused transition."""
+    @functools.wraps(callback)
+    def wrapper(self, state):
+        try:
+            return callback(self, state)
+        except Exception:
+            self.get_logger().error(f"{callback.__name__} failed:\n{traceback.format_exc()}")
+            return TransitionCallbackReturn.ERROR
+    return wrapper
+
+
 class LegNode(LifecycleNode):
     """The node around a leg-controller core; a subclass names the core, its table and its node name."""
     CORE = PARAMETERS = VALIDATE = NAME = None
     SHOWN = ()                    # the parameters its start-up line names
+
+    TRANSITIONS = ("on_configure", "on_activate", "on_deactivate", "on_cleanup")
+
+    def __init_subclass__(cls, **kwargs):
+        """A subclass's own transition callbacks are reported too (_reported)."""
+        super().__init_subclass__(**kwargs)
+        for name in cls.TRANSITIONS:
+            if name in cls.__dict__:
+                setattr(cls, name, _reported(cls.__dict__[name]))
 
     def __init__(self, leg: str | None = None, node_name: str | None = None, **kwargs):
         overrides = list(kwargs.pop("parameter_overrides", []))
@@ -79,6 +103,7 @@ class LegNode(LifecycleNode):
         return {p.name: self.get_parameter(p.name).value for p in self.PARAMETERS}
 
     # ---------------------------------------------------------------- lifecycle
+    @_reported
     def on_configure(self, state) -> TransitionCallbackReturn:
         self.controller = self.CORE(self.parameters())
         self.answerer = Answerer(CONTROL_PERIOD_NS, self.get_parameter("wait_for_modulation").value)
@@ -99,6 +124,7 @@ class LegNode(LifecycleNode):
         self._track(True)
         return TransitionCallbackReturn.SUCCESS
 
+    @_reported
     def on_activate(self, state) -> TransitionCallbackReturn:
         if self._seen_cmd is not None and self._seen_phase is not None:
             ph = self._seen_phase
@@ -115,12 +141,14 @@ class LegNode(LifecycleNode):
         self._answer()
         return result
 
+    @_reported
     def on_deactivate(self, state) -> TransitionCallbackReturn:
         result = super().on_deactivate(state)
         self._seen_cmd = self._seen_phase = None
         self._track(True)
         return result
 
+    @_reported
     def on_cleanup(self, state) -> TransitionCallbackReturn:
         self._track(False)
         for sub in self._subs:

@@ -13,6 +13,7 @@ or an error, and the recorder last so that the bag is finalised.
 from __future__ import annotations
 
 import json
+import contextlib
 import os
 import signal
 import subprocess
@@ -168,11 +169,20 @@ class ProcessGraph:
         for name, package, executable, args in self.extra_nodes:
             self._start(name, package, executable, args)
 
+    def log_tail(self, name: str, chars: int = 2000) -> str:
+        """The end of the log of ``name``'s process (a leg controller's: its process's, in the roles layout)."""
+        if name not in self.procs:
+            name = next((self.spec.controller(n.leg).container for n in graph_nodes(self.spec, self.out)
+                         if n.name == name and n.leg), name)
+        try:
+            return (self.log_dir / f"{name}.log").read_text()[-chars:]
+        except OSError:
+            return f"(no log for {name})"
+
     def check_alive(self):
         for name, p in self.procs.items():
             if p.poll() is not None:
-                tail = (self.log_dir / f"{name}.log").read_text()[-2000:]
-                raise RuntimeError(f"{name} exited with code {p.returncode}:\n{tail}")
+                raise RuntimeError(f"{name} exited with code {p.returncode}:\n{self.log_tail(name)}")
 
     def cpu_seconds(self) -> dict:
         """CPU time (user + system) each process has used so far, from /proc."""
@@ -198,8 +208,9 @@ class ProcessGraph:
                 p = self.procs[n]
                 try:
                     p.wait(max(0.1, end - time.monotonic()))
-                except subprocess.TimeoutExpired:
-                    p.kill()
+                except subprocess.TimeoutExpired:   # its whole session: a stock `ros2 run` has a child
+                    with contextlib.suppress(ProcessLookupError):
+                        os.killpg(p.pid, signal.SIGKILL)
                     p.wait(5)
 
 
@@ -229,11 +240,21 @@ def start_legs(spec: TrialSpec, transition) -> None:
                 raise RuntimeError(f"{spec.leg_node(leg)}: the lifecycle transition {name} failed")
 
 
-def _by_service(switch: Switcher, spec: TrialSpec, timeout: float):
+def _by_service(switch: Switcher, spec: TrialSpec, timeout: float, graph: "ProcessGraph"):
     from lifecycle_msgs.msg import Transition
     ids = {"configure": (Transition.TRANSITION_CONFIGURE, "inactive"),
            "activate": (Transition.TRANSITION_ACTIVATE, "active")}
-    return lambda leg, name: switch.bring_to(spec.leg_node(leg), *ids[name], timeout)
+
+    def transition(leg, name):
+        node = spec.leg_node(leg)
+        if switch.bring_to(node, *ids[name], timeout):
+            return True
+        # a lifecycle manager's failure names what it met, how many nodes answer to the name, and the node's log
+        same = sum(n == node for n, _ in switch.node.get_node_names_and_namespaces())
+        raise RuntimeError(f"{node}: the lifecycle transition {name} failed within {timeout} s "
+                           f"({switch.attempts()}; {same} node(s) named {node} in the graph)\n"
+                           + graph.log_tail(node))
+    return transition
 
 
 def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: float = 60.0,
@@ -258,7 +279,7 @@ def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: f
                                        f"(logs: {graph.log_dir})")
                 monitor.spin(0.1)
             if topics is not every:       # the recorder follows the first ones: now the controllers start
-                start_legs(spec, _by_service(Switcher(monitor.node, monitor.spin), spec, bring_up_timeout))
+                start_legs(spec, _by_service(Switcher(monitor.node, monitor.spin), spec, bring_up_timeout, graph))
         wait_registered(monitor, spec, bring_up_timeout, graph.check_alive, graph.log_dir)
         wait_recorded(monitor, spec, bring_up_timeout, graph.check_alive, graph.log_dir)
         monitor.set_paused(False)

@@ -72,14 +72,24 @@ class Switcher:
         client); such a call is made again after ``attempt`` s, the state checked first (get_state is safe to
         repeat), until ``timeout``."""
         end = time.monotonic() + timeout
+        self.tried = []          # what each attempt met, for the error that follows a False
         while time.monotonic() < end:
             left = min(attempt, end - time.monotonic())
             try:
-                if self.state(name, left) == goal or self.transition(name, tid, left):
+                state = self.state(name, left)
+                if state == goal or self.transition(name, tid, left):
                     return True
-            except RuntimeError:       # no answer within the attempt: ask again
-                continue
+                self.tried.append(f"refused in state {state}")
+            except RuntimeError as e:       # no answer within the attempt: ask again
+                self.tried.append(str(e).removeprefix(f"{name}: "))
         return False
+
+    def attempts(self) -> str:
+        """What the last ``bring_to``'s attempts met, counted: '3 x no lifecycle service ..., 1 x refused ...'."""
+        counts = {}
+        for t in getattr(self, "tried", []):
+            counts[t] = counts.get(t, 0) + 1
+        return ", ".join(f"{n} x {t}" for t, n in counts.items()) or "no attempt"
 
     def switch(self, pairs, timeout=5.0):
         """pairs: [(old node name, new node name)]. Returns (ok, message)."""
