@@ -16,7 +16,7 @@ def test_series_of_equal_time_constants_is_one_kelvin_voigt_element():
 
 
 def test_rigid_joints_leave_the_contact_as_app_e2_gives_it():
-    assert foot_contact(WorldConfig()) == (3e4, 2e3)
+    assert foot_contact(WorldConfig(joints="rigid")) == (3e4, 2e3)
     assert foot_contact(WorldConfig(joints="erp_cfm", joints_in_series=4)) == pytest.approx((6e3, 400.0))
 
 
@@ -24,7 +24,7 @@ def test_rigid_joints_leave_the_contact_as_app_e2_gives_it():
 def test_a_static_stance_sags_by_each_feet_load_over_the_joint_springs(n):
     """Standing on four feet, each hip of the soft-jointed robot stands lower than the rigid one's by its foot's
     load times n / k_j (n rows of k_j = 3e4 N/m in its load path); the load split itself is unchanged."""
-    rigid, soft = standing(), standing(joints="erp_cfm", joints_in_series=n)
+    rigid, soft = standing(joints="rigid"), standing(joints="erp_cfm", joints_in_series=n)
     assert soft["f_n"] == pytest.approx(rigid["f_n"], rel=0.01)
     assert sum(soft["f_n"]) == pytest.approx(model.TOTAL_MASS * model.GRAVITY, rel=0.01)
     for leg in range(4):

@@ -30,7 +30,7 @@ def standing(seconds: float = 2.0, **config) -> dict:
 
 
 if __name__ == "__main__":
-    rigid = standing()
+    rigid = standing(joints="rigid")
     for n in (3, 4):
         soft = standing(joints="erp_cfm", joints_in_series=n)
         for i, leg in enumerate(LEGS):
