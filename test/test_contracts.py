@@ -37,7 +37,7 @@ def test_a_controllers_node_name_prefix_is_its_executable_and_its_node_class_nam
 
 @pytest.mark.parametrize("name", sorted(registry()))
 def test_every_registered_core_satisfies_the_controller_protocol(name):
-    from quadruped_analysis.spec import build
+    from quadruped_runners.spec import build
     from quadruped_runtime.controllers import make_core
     core = make_core(build("ref", controllers=[name] if name != "thesis" else []).legs["FL"])
     assert isinstance(core, ControllerCore) and core_mismatches(core) == []

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from quadruped_description import model
-from quadruped_trials import sweep, trial
+from quadruped_runners import sweep, trial
 from quadruped_trials.experiments import chapter4, common
-from quadruped_analysis.spec import build
+from quadruped_runners.spec import build
 
 
 def test_largest_below_first_failure():
@@ -39,7 +39,7 @@ def test_model_choices_reach_the_urdf_and_the_sweep():
 
 
 def test_a_model_choice_changes_the_trajectory():
-    from quadruped_trials import inprocess
+    from quadruped_runners import inprocess
     ref = inprocess.simulate(build("ref", duration=0.5)).arrays()
     heavy = inprocess.simulate(build("ref", {"model.sensor_mass": 0.1}, duration=0.5)).arrays()
     assert not np.array_equal(ref["base"], heavy["base"])
@@ -52,7 +52,7 @@ def test_leg_stiffness_reads_the_swing_path_as_the_controller_draws_it():
     import math
 
     from leg_controller.swing import SwingTrajectory
-    from quadruped_trials.experiments.stiffness import swing_height_left
+    from quadruped_studies.stiffness import swing_height_left
 
     phi_aep = 1.5
     traj = SwingTrajectory(r_lo=(-0.05, 0.18), v_lo=(0.0, 0.0), r_aep=(0.05, 0.18), phi_aep=phi_aep)
@@ -69,7 +69,7 @@ def _row(gamma=0.2, hind=0.67, fore=0.67, fell=False, i_r=5.0):
 
 def test_the_adjustment_target_is_the_thesis_sentence():
     """Sec 4.6.1: "stable walk with gamma ~ 0.20 and beta_bar in [0.65, 0.70]", fore and hind each, I_r >= 1.8."""
-    from quadruped_trials.experiments.adjustments import miss
+    from quadruped_experiments.adjustments import miss
     assert miss(_row()) == 0.0
     assert miss(_row(gamma=0.23)) == pytest.approx(3.0)
     assert miss(_row(hind=0.62, fore=0.72)) == pytest.approx(5.0)         # 0.03 below, 0.02 above
@@ -103,7 +103,7 @@ def test_experiment_all_names_every_experiment_and_refuses_unknown_ones():
 
 
 def test_settled_from_is_the_first_time_every_later_value_stays_near_the_steady_one():
-    from quadruped_trials.experiments.traces import settled_from
+    from quadruped_experiments.traces import settled_from
     t = np.arange(10.0)
     v = np.array([5.0, 0.5, 1.3, 1.02, 0.97, 1.0, 1.0, 1.01, 0.99, 1.0])    # steady 1.0 from t = 5 on
     assert settled_from(t, v, 5.0) == 3.0                                   # 1.3 at t = 2 is the last miss
@@ -111,7 +111,7 @@ def test_settled_from_is_the_first_time_every_later_value_stays_near_the_steady_
 
 
 def test_four_legs_loaded_counts_only_the_time_between_the_push_and_the_lift_off():
-    from quadruped_trials.experiments.traces import _four_legs_loaded
+    from quadruped_experiments.traces import _four_legs_loaded
     t = np.arange(0.0, 1.0, 0.002)
     stance = np.ones((len(t), 4), dtype=bool)
     stance[t < 0.3, 0] = False                      # HL swings until 0.3 s: four feet down from 0.3 s on

@@ -11,9 +11,9 @@ import pytest
 from mcap.reader import make_reader
 
 from quadruped_description import model
-from quadruped_trials import inprocess
-from quadruped_analysis.spec import build
-from quadruped_trials.bringup import run_composed, run_graph
+from quadruped_runners import inprocess
+from quadruped_runners.spec import build
+from quadruped_runners.bringup import run_composed, run_graph
 from quadruped_trials.cli import main as cli
 from test_sim_node import Commander
 

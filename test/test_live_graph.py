@@ -13,11 +13,11 @@ import yaml
 from mcap.reader import make_reader
 
 from quadruped_description import interface, model
-from quadruped_trials import inprocess
-from quadruped_analysis.spec import build, legs_for
-from quadruped_trials.bringup import run_graph
+from quadruped_runners import inprocess
+from quadruped_runners.spec import build, legs_for
+from quadruped_runners.bringup import run_graph
 from quadruped_trials.cli import main as cli
-from quadruped_analysis.series import series_from_bag
+from quadruped_runners.runs import series_from_bag
 from test_sim_node import Commander
 
 from conftest import CONFIG
@@ -150,7 +150,7 @@ def run_swaps(spec, extra, plan, tmp_path, hold=False):
     from rcl_interfaces.msg import Parameter as ParameterMsg, ParameterType, ParameterValue
     from rcl_interfaces.srv import SetParameters
 
-    from quadruped_trials.swap import Switcher
+    from quadruped_runners.swap import Switcher
     done = []
     if hold:
         spec = replace(spec, sim={**spec.sim, "stop_at": plan[0][0]})
@@ -182,7 +182,7 @@ def test_swap_controllers_mid_walk_is_bumpless(tmp_path):
     """Swap FL at t = 5 s and all four at t = 10 s of a 20 s lock-step trial (standby controllers
     with the same parameters): no fall, walk gait before, between and after."""
     from quadruped_analysis import gait_metrics as gm
-    from quadruped_trials.bringup import ros_value
+    from quadruped_runners.bringup import ros_value
 
     spec = build("ref", duration=20.0, layout="nodes")
     extra = []
@@ -272,7 +272,7 @@ def test_swap_to_tegotae_and_back_on_a_live_walk(tmp_path):
     (their phase states: phi_aep = pi). Each newcomer picks its phase from the phase state of the controller it
     replaces (the fraction of the swing or stance done) and starts from its last command."""
     from quadruped_analysis import gait_metrics as gm
-    from quadruped_trials.bringup import ros_value
+    from quadruped_runners.bringup import ros_value
     teg = legs_for(controllers=["tegotae"])
     extra = []
     for leg in model.LEGS:

@@ -157,9 +157,9 @@ def test_an_attacker_beside_a_trial_changes_neither_its_bag_nor_its_trajectory(t
     (well-formed, current stamps) and HL (another type): the same messages in both bags, byte for byte."""
     import threading
 
-    from quadruped_analysis.spec import build
+    from quadruped_runners.spec import build
     from quadruped_recorder.bag import read_messages
-    from quadruped_trials.bringup import run_graph
+    from quadruped_runners.bringup import run_graph
     spec = build("ref", duration=1.0, layout="nodes")
     wall_timed = {"/rosout", "/parameter_events", "/diagnostics"}
 

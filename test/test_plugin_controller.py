@@ -91,7 +91,7 @@ def quadruped(env, *args, timeout=900):
 def test_the_entry_point_makes_the_controller_known(outside):
     _, env = outside
     probe = ("from quadruped_runtime.controllers import core_mismatches, make_core, registry; "
-             "from quadruped_analysis.spec import build; "
+             "from quadruped_runners.spec import build; "
              "print(list(registry())); s = build('ref', {'stiffness': 2.0}, ['FL=stand']); "
              "print(s.legs['FL']['controller'], s.legs['FL']['stiffness'], s.legs['HL'].get('controller')); "
              "print(core_mismatches(make_core(s.legs['FL'])))")

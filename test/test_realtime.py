@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 
 from quadruped_sim.timing import DelayedCommands, PeriodStats
-from quadruped_trials import inprocess
-from quadruped_analysis.spec import build
-from quadruped_trials.bringup import run_composed
+from quadruped_runners import inprocess
+from quadruped_runners.spec import build
+from quadruped_runners.bringup import run_composed
 from quadruped_trials.cli import main as cli
-from quadruped_analysis.series import timing_from_bag
+from quadruped_runners.runs import timing_from_bag
 
 H = 2_000_000
 

@@ -1,9 +1,9 @@
 """One trial specification for every runner: the --set grammar, validation once by the declaring table, and
-what each runner refuses by name (quadruped_analysis.spec)."""
+what each runner refuses by name (quadruped_runners.spec)."""
 import numpy as np
 import pytest
 
-from quadruped_analysis.spec import build, parse_sets
+from quadruped_runners.spec import build, parse_sets
 from quadruped_description.model import LEGS
 
 
@@ -74,7 +74,7 @@ def test_values_read_as_yaml():
 
 
 def test_the_inprocess_runner_refuses_before_it_steps():
-    from quadruped_trials import inprocess
+    from quadruped_runners import inprocess
     with pytest.raises(ValueError, match="sim.realtime_factor"):
         inprocess.simulate(build("ref", ["sim.realtime_factor=0.5"]))
 
@@ -83,8 +83,8 @@ def test_a_coordination_parameter_turns_it_on_and_reaches_every_runner(tmp_path)
     """--set coordination.lambda=0 (Fig 5.10's "mod. chi only"): validated by the coordination's table, given to the
     graph's coordination node, and the in-process core's ω modulation is off (the trajectory differs from λ = 1)."""
     from coordination.params import core_arguments
-    from quadruped_trials import inprocess
-    from quadruped_trials.bringup import graph_nodes
+    from quadruped_runners import inprocess
+    from quadruped_runners.bringup import graph_nodes
     chi_only = build("ref", ["coordination.lambda=0"], duration=1.5)
     assert chi_only.coordination and core_arguments(chi_only.coordination_values())["lam"] == 0.0
     assert chi_only.record()["coordination_params"] == {"lambda": 0}

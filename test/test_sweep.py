@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from quadruped_trials import sweep
+from quadruped_runners import sweep
 
 
 def test_axes_from_lists_and_ranges():
@@ -82,7 +82,7 @@ def test_the_code_version_covers_every_module_a_trial_runs():
     src = str(Path(__file__).resolve().parent.parent / "src")
     probe = (
         "import sys, os\n"
-        "from quadruped_trials import sweep\n"
+        "from quadruped_runners import sweep\n"
         "sweep.run_one(sweep.trial_spec({'c': 1.0, 'push.force': 5.0, 'terrain.type': 'fore_step', 'terrain.height': 0.01},"
         " duration=0.2, coordination=True, controllers=['HL=tegotae']))\n"
         "for name, m in list(sys.modules.items()):\n"

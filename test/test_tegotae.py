@@ -8,7 +8,7 @@ from rclpy.parameter import Parameter
 
 from quadruped_analysis import gait_metrics as gm
 from quadruped_description.kinematics import forward
-from quadruped_analysis.spec import build, legs_for, parse_controllers
+from quadruped_runners.spec import build, legs_for, parse_controllers
 from quadruped_runtime.controllers import make_core
 from tegotae_controller import phase
 from tegotae_controller.controller import TegotaeController, phase_from
@@ -130,7 +130,7 @@ def test_swaps_both_ways_keep_the_commanded_foot_continuous(monkeypatch):
     thesis's touchdown starts the stance from the measured foot, r_TD); without the blend (take_over_blend 0) the
     Tegotae take-over jumps 30 mm and this fails."""
     from leg_controller.controller import LegController
-    from quadruped_trials import inprocess
+    from quadruped_runners import inprocess
 
     jumps = {"swap": [], "other": []}
 

@@ -11,7 +11,6 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>quadruped_runtime</exec_depend>
-  <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <test_depend>python3-pytest</test_depend>
 

@@ -9,12 +9,9 @@
 
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>quadruped_runtime</exec_depend>
-  <exec_depend>quadruped_sim</exec_depend>
-  <exec_depend>quadruped_recorder</exec_depend>
-  <exec_depend>leg_controller</exec_depend>
-  <exec_depend>perturbation</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -7,13 +7,16 @@
   <maintainer email="maintainers@quadruped-walk.invalid">quadruped-walk maintainers</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>quadruped_msgs</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>quadruped_runtime</exec_depend>
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <!-- From PyPI, not from rosdep (requirements.txt pins them): pip install mcap mcap-ros2-support zstandard -->
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -13,6 +13,7 @@
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>quadruped_description</exec_depend>
+  <exec_depend>rosidl_parser</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

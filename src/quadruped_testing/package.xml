@@ -14,9 +14,9 @@
   <exec_depend>quadruped_runtime</exec_depend>
   <exec_depend>quadruped_sim</exec_depend>
   <exec_depend>quadruped_analysis</exec_depend>
-  <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
 
+  <exec_depend>quadruped_runners</exec_depend>
   <export>
     <build_type>ament_python</build_type>
   </export>

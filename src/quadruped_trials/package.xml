@@ -3,32 +3,28 @@
 <package format="3">
   <name>quadruped_trials</name>
   <version>0.2.0</version>
-  <description>Walking trials of the whole graph: bring-up, reports, figures, experiments, benchmark, live swaps; the quadruped CLI.</description>
+  <description>The quadruped command line and its tools: trials, reports, bags, sweeps, experiments, benchmark, live swaps, video, docs.</description>
   <maintainer email="maintainers@quadruped-walk.invalid">quadruped-walk maintainers</maintainer>
   <license>Apache-2.0</license>
-
-  <exec_depend>quadruped_msgs</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>quadruped_runtime</exec_depend>
   <exec_depend>quadruped_sim</exec_depend>
-  <exec_depend>leg_controller</exec_depend>
-  <exec_depend>tegotae_controller</exec_depend>
   <exec_depend>coordination</exec_depend>
   <exec_depend>perturbation</exec_depend>
   <exec_depend>quadruped_recorder</exec_depend>
   <exec_depend>quadruped_view</exec_depend>
-  <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
-  <exec_depend>nav_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
-  <exec_depend>std_srvs</exec_depend>
-  <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>quadruped_analysis</exec_depend>
   <!-- From PyPI, not from rosdep (requirements.txt pins them): pip install tqdm mcap-ros2-support -->
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>quadruped_runners</exec_depend>
+  <exec_depend>quadruped_experiments</exec_depend>
+  <exec_depend>quadruped_studies</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

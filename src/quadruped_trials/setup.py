@@ -5,14 +5,14 @@ package_name = 'quadruped_trials'
 setup(
     name=package_name,
     version='0.2.0',
-    packages=[package_name, package_name + '.experiments'],
+    packages=[package_name],
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
     ],
     install_requires=['setuptools'],
     zip_safe=True,
-    description='Walking trials of the whole graph: bring-up, reports, figures, experiments, benchmark, live swaps; the quadruped CLI.',
+    description='The quadruped command line and its tools: trials, reports, bags, sweeps, experiments, benchmark, live swaps, video, docs.',
     license='Apache-2.0',
     entry_points={
         'console_scripts': [

@@ -7,7 +7,6 @@
   <maintainer email="maintainers@quadruped-walk.invalid">quadruped-walk maintainers</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>quadruped_msgs</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>quadruped_runtime</exec_depend>
@@ -17,6 +16,7 @@
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <!-- From PyPI, not from rosdep (requirements.txt pins them): pip install foxglove-sdk mcap-ros2-support -->
+  <exec_depend>tf2_msgs</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

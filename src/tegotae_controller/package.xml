@@ -6,8 +6,6 @@
   <description>Tegotae leg controller (Owaki et al. 2013, Owaki and Ishiguro 2017): d phi/dt = omega - sigma N cos phi, with the thesis leg controller's interfaces.</description>
   <maintainer email="maintainers@quadruped-walk.invalid">quadruped-walk maintainers</maintainer>
   <license>Apache-2.0</license>
-
-  <exec_depend>rclpy</exec_depend>
   <exec_depend>leg_controller</exec_depend>
   <exec_depend>quadruped_description</exec_depend>
   <exec_depend>quadruped_runtime</exec_depend>

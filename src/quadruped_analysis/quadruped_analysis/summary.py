@@ -42,7 +42,7 @@ SCHEMA = {
                                "(m g v), the torques and speeds of /<LEG>/leg_state; null after a fall"),
     "samples_missing": ("count", "control periods between the first and last sample without a sample"),
     # ---- the run
-    "layout": ("name", "how the graph ran: composed, roles or nodes (quadruped_analysis.spec.LAYOUTS)"),
+    "layout": ("name", "how the graph ran: composed, roles or nodes (quadruped_runners.spec.LAYOUTS)"),
     "wall_duration_s": ("s", "wall time of the walk, from resume to the last state"),
     "real_time_factor": ("1", "sim_duration_s / wall_duration_s"),
     "timing": ("mapping", "the simulator's own timing figures from /diagnostics: realtime_factor_achieved, "
@@ -53,48 +53,10 @@ SCHEMA = {
                         "the walk persists from survival.SETTLE s after it)"),
     "cpu_ms_per_period": ("per process, ms", "CPU time each process spent per 2 ms control period (layouts nodes "
                                              "and roles)"),
-    "configuration": ("mapping", "the trial's specification (quadruped_analysis.spec.TrialSpec.record): pattern, "
+    "configuration": ("mapping", "the trial's specification (quadruped_runners.spec.TrialSpec.record): pattern, "
                                  "files, set, legs (every leg's parameters), sim, model, push, coordination, "
                                  "duration, layout, controllers"),
 }
-
-
-def push_outcome(series, bag, push: dict) -> dict:
-    """When the push was applied (from the bag) and whether the walk survived it, judged as the
-    experiments judge Fig 5.4 (Sec 5.2.3: no fall, and the walk persists SETTLE s after the push on)."""
-    from quadruped_description import interface
-    from quadruped_recorder.bag import decoded
-    from quadruped_runtime.stamps import to_ns
-
-    from .survival import SETTLE, walk_persists
-
-    applied = None
-    for _, _, msg in decoded(bag, {interface.PUSH_APPLIED}):
-        applied = to_ns(msg.header.stamp) * 1e-9
-    fell = series.summary()["fell"]
-    survived = applied is not None and not fell and walk_persists(series, applied + SETTLE)
-    return {"leg": push["leg"], "force": push["force"], "cycle": push["cycle"], "applied_at_s": applied,
-            "fell": fell, "survived": bool(survived)}
-
-
-def trial_summary(spec, run) -> dict:
-    """summary.json of a graph trial: ``run`` is what the runner gave (series, bag, wall, cpu)."""
-    from quadruped_description.model import CONTROL_PERIOD
-
-    from .series import timing_from_bag
-
-    s = run.series.summary()
-    s["layout"] = spec.layout
-    s["wall_duration_s"] = run.wall
-    s["real_time_factor"] = s["sim_duration_s"] / run.wall if run.wall > 0 else None
-    s["timing"] = timing_from_bag(run.bag)
-    if spec.push:
-        s["push"] = push_outcome(run.series, run.bag, spec.push)
-    periods = s["sim_duration_s"] / CONTROL_PERIOD
-    if run.cpu and periods > 0:
-        s["cpu_ms_per_period"] = {k: 1e3 * v / periods for k, v in run.cpu.items()}
-    s["configuration"] = spec.record()
-    return s
 
 
 def _clean(o):

@@ -1,7 +1,7 @@
 """The smallest harness to test a controller against the thesis's robot (needs rclpy).
 
 The project's simulator, in lock-step, in the test's isolated context: a test adds its controller
-node(s), or a trial specification's (quadruped_analysis.spec; what the harness cannot honour, such as a push,
+node(s), or a trial specification's (quadruped_runners.spec; what the harness cannot honour, such as a push,
 is refused by name), steps N control periods (deterministically: each step waits for every controller's
 answer), and reads what the robot did.
 """
@@ -60,7 +60,7 @@ class LockstepSim:
         """The specification's controller node on each of the legs (the REF walk's without a spec)."""
         from rclpy.parameter import Parameter
 
-        from quadruped_analysis.spec import build
+        from quadruped_runners.spec import build
         from quadruped_runtime.controllers import import_object
 
         spec = self.spec or build("ref")

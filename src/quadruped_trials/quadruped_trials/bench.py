@@ -61,8 +61,8 @@ def bench_world(seconds: float) -> float:
 
 
 def bench_inprocess(seconds: float) -> float:
-    from . import inprocess
-    from quadruped_analysis.spec import build
+    from quadruped_runners import inprocess
+    from quadruped_runners.spec import build
 
     spec = build("ref", duration=seconds)
     t0 = time.perf_counter()
@@ -216,9 +216,9 @@ def bench_graph(seconds: float, out: Path, composed: bool = False, layout: str =
     """One trial of the REF walk through the graph: real-time factor (sim s per wall s), the
     simulator's answer timing, CPU per period per process, publishes and deliveries per period,
     and the gait summary."""
-    from .bringup import run_composed, run_graph
-    from quadruped_analysis.spec import build
-    from quadruped_analysis.series import timing_from_bag
+    from quadruped_runners.bringup import run_composed, run_graph
+    from quadruped_runners.spec import build
+    from quadruped_runners.runs import timing_from_bag
 
     spec = build("ref", {f"sim.{k}": v for k, v in (sim_params or {}).items()}, duration=seconds,
                  coordination=coordination, layout="composed" if composed else layout)
@@ -402,8 +402,8 @@ def _derive(res: dict, rtt: dict, graphs: dict, free_seconds: float):
     res["ratio_e_b"] = res["e_composed"] / res["b_inprocess"]
     res["ratio_b_a"] = res["b_inprocess"] / res["a_world"]
     res["rtt_ms"] = {f"{k}_{q}": v[i] for k, v in rtt.items() for i, q in enumerate(("p50", "p99"))}
-    from . import inprocess
-    from quadruped_analysis.spec import build
+    from quadruped_runners import inprocess
+    from quadruped_runners.spec import build
     lockstep_gamma = inprocess.simulate(build("ref", duration=free_seconds)).summary()["gamma"]
     for layout in FREE_LAYOUTS:
         g = graphs[f"free_{layout}"]

@@ -21,8 +21,8 @@ import sys
 from pathlib import Path
 
 from quadruped_analysis import summary as summary_file
-from quadruped_analysis.series import timing_from_bag
-from quadruped_analysis.spec import DEFAULT_LAYOUT, LAYOUTS, build
+from quadruped_runners.runs import timing_from_bag, trial_summary
+from quadruped_runners.spec import DEFAULT_LAYOUT, LAYOUTS, build
 from quadruped_runtime import controllers
 
 
@@ -49,8 +49,8 @@ def cmd_trial(a):
 
     from quadruped_runtime.node_main import remember_sigint
 
-    from . import figures
-    from .bringup import run_trial
+    from quadruped_analysis import figures
+    from quadruped_runners.bringup import run_trial
 
     try:
         sets = list(a.set or [])
@@ -93,7 +93,7 @@ def cmd_trial(a):
             return 1
         finally:
             signal.signal(signal.SIGINT, previous)
-    summary = summary_file.trial_summary(spec, run)
+    summary = trial_summary(spec, run)
     summary_file.write(out / "summary.json", summary)
     figs = figures.all_figures(run.series, summary, out)
     if not a.no_video:                    # a short clip of the end of the walk, beside the figures
@@ -158,8 +158,8 @@ def print_timing(s: dict, file=None):
 
 
 def cmd_report(a):
-    from . import figures
-    from quadruped_analysis.series import series_from_bag
+    from quadruped_analysis import figures
+    from quadruped_runners.runs import series_from_bag
 
     bag = Path(a.bag)
     try:
@@ -241,7 +241,7 @@ def cmd_video(a):
 
 @_refusing("sweep", ValueError)
 def cmd_sweep(a):
-    from .sweep import METRICS, parse_axis, run_sweep
+    from quadruped_runners.sweep import METRICS, parse_axis, run_sweep
 
     axes = [parse_axis(s) for s in a.set]
     metrics = [m for m in a.metrics.split(",") if m]
@@ -258,7 +258,7 @@ def cmd_swap(a):
     import rclpy
     from quadruped_runtime.executor import make_executor
 
-    from .swap import Switcher
+    from quadruped_runners.swap import Switcher
 
     pairs = []
     for item in a.pairs:
@@ -302,7 +302,7 @@ def _trial_parser(sub):
     t.add_argument("--config", action="append", help="extra leg-controller parameter file(s), applied last")
     t.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="KEY (all legs), LEG.KEY (one leg), sim.KEY, terrain.KEY, push.KEY, controller, coordination "
-                        "(the grammar: quadruped_analysis/spec.py)")
+                        "(the grammar: quadruped_runners/spec.py)")
     t.add_argument("--controller", action="append", metavar="NAME|LEG=NAME", default=None,
                    help=f"leg controller ({known}; the entry points quadruped.controllers) for every leg, or "
                         "LEG=NAME for one leg (repeatable, applied in order: --controller tegotae --controller HL=thesis)")

@@ -174,14 +174,14 @@ def fig4_13(res: Path) -> list[str]:
 
 
 def fig5_4(res: Path) -> list[str]:
-    from .experiments.chapter5 import FIG5_4_THESIS
+    from quadruped_experiments.chapter5 import FIG5_4_THESIS
     rows = [[r["controller"]] + [f"{r[leg]:g}" for leg in LEGS] + [FIG5_4_THESIS[r["controller"]]]
             for r in read(res, "fig5_4")]
     return _table(["stance exit", *LEGS, "thesis"], rows) + ["", _src("fig5_4")]
 
 
 def push_survival(res: Path) -> list[str]:
-    from .experiments.chapter5 import FIG5_4_THESIS
+    from quadruped_experiments.chapter5 import FIG5_4_THESIS
     rows = read(res, "push_survival")
     names = list(dict.fromkeys(r["controller"] for r in rows))
     at = {(r["controller"], r["leg"]): r for r in rows}
@@ -240,7 +240,7 @@ def table5_2(res: Path) -> list[str]:
 
 
 def unloading(res: Path) -> list[str]:
-    from .experiments.traces import SCENARIOS
+    from quadruped_experiments.traces import SCENARIOS
     thesis = {(p, f): t for p, f, _, t in SCENARIOS}
     rows = [[f"{r['force_N']:g} N at {r['push_leg']}", r["watch"], str(r["fell"]),
              "never" if r["stance_s"] is None else f3(r["stance_s"]), f3(r["stance_unpushed_s"]),
@@ -275,7 +275,7 @@ def terrain_survival(res: Path) -> list[str]:
 
 
 def joint_models(res: Path) -> list[str]:
-    from .experiments.joint_models import THESIS
+    from quadruped_studies.joint_models import THESIS
     rows = []
     for r in read(res, "joint_models"):
         fl = "stays loaded" if r["fl_3n_liftoff_after_push_s"] is None else \

@@ -17,14 +17,14 @@ from pathlib import Path
 
 import numpy as np
 
-from quadruped_analysis.spec import build, parse_sets
+from quadruped_runners.spec import build, parse_sets
 from quadruped_description import model
 from quadruped_description.kinematics import forward
 from quadruped_description.model import LEGS
 from quadruped_description.orientation import quaternion, rotate
 
-from .common import _fmt, _trials, _write, largest_below_first_failure
-from .traces import first_stance_after
+from quadruped_experiments.common import _fmt, _trials, _write, largest_below_first_failure
+from quadruped_experiments.traces import first_stance_after
 
 SOFT = ("sim.joints=erp_cfm",)         # the default (App. E.2); every row names its joints, so a default never decides
 RIGID = ("sim.joints=rigid",)
@@ -52,7 +52,7 @@ def _fixed(sets) -> list:
 
 def walk(sets) -> dict:
     """The REF walk (20 s, c = 1) with ``sets``: duty ratios, stance and swing times, the touchdown's share."""
-    from quadruped_trials import inprocess
+    from quadruped_runners import inprocess
     spec = build("ref", list(sets), duration=20.0)
     summary = inprocess.simulate(spec).summary()
     row = {"fell": summary["fell"], "gamma": summary["gamma"], "T_tot_s": summary["T_tot_s"]}
@@ -118,7 +118,7 @@ def _hull(points):
 
 def push_trace(sets):
     """3 N at HL's swing onset (Fig 5.9's case) with ``sets``: the series, the push time, FL's stance after it."""
-    from .traces import SCENARIOS, measure
+    from quadruped_experiments.traces import SCENARIOS, measure
     r = measure(SCENARIOS[2], sets)
     a, t0 = r["_a"], r["push_at_s"]
     start, end = first_stance_after(a, "FL", t0)
@@ -132,7 +132,7 @@ def push_trace(sets):
 def _row(out: Path, name: str, sets, workers: int, pushed) -> dict:
     from perturbation.push import LateralPush
     from quadruped_analysis.survival import JUDGE, SETTLE
-    from .traces import FIG5_10_VARIANTS, _fig5_10_run
+    from quadruped_experiments.traces import FIG5_10_VARIANTS, _fig5_10_run
     slug = "_".join(s.replace("=", "_").replace(".", "_") for s in sets) or "rigid"
     fixed = _fixed(sets)
     row = {"choice": name, "sets": " ".join(sets) or "-", **walk(sets)}
@@ -157,7 +157,7 @@ def _row(out: Path, name: str, sets, workers: int, pushed) -> dict:
 
 def _fig4_11(out, sets, workers):
     """Fig 4.11's search at T̂_sw 0.15 s, β̂ 0.75 with ``sets`` kept: (fore c, hind c, Δy_AEP^F, miss)."""
-    from .adjustments import coarse, search
+    from quadruped_experiments.adjustments import coarse, search
     fixed = parse_sets(list(sets))
     slug = "_".join(s.replace("=", "_").replace(".", "_") for s in sets) or "rigid"
     (s, r, miss, n), = search(out, f"joint_models_fig4_11_{slug}", {(0.15, 0.75): coarse(0.15, 0.75, fixed)},

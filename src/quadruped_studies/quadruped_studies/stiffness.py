@@ -13,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from quadruped_analysis.spec import build
+from quadruped_runners.spec import build
 from quadruped_description.model import LEGS
 
-from .common import _fmt, _write
+from quadruped_experiments.common import _fmt, _write
 
 CS = (0.5, 0.75, 1.0, 1.25, 1.5)
 # derived from the thesis's text (not stated as such): T_tot ~ 0.4 s and beta 0.686 (Table 4.3 walk) give a
@@ -41,7 +41,7 @@ def vertical_stiffness(theta, kp) -> float:
 
 
 def measure(c: float) -> dict:
-    from quadruped_trials import inprocess
+    from quadruped_runners import inprocess
 
     spec = build("ref", [f"c={c}"], duration=20.0)
     s = inprocess.simulate(spec)

@@ -14,7 +14,7 @@ def _trials(out: Path, name: str, axes, duration: float, workers: int, pattern: 
             coordination: bool = False, zipped: bool = False) -> list[dict]:
     """The experiments' one code path: a `quadruped sweep` of the axes, cached in OUT/.cache/NAME.cache
     (an experiment stopped half-way resumes; re-running one costs nothing)."""
-    from ..sweep import run_sweep
+    from quadruped_runners.sweep import run_sweep
     return run_sweep(axes, out / ".cache" / name, pattern=pattern, duration=duration, coordination=coordination,
                      zipped=zipped, workers=workers, plot=False)
 

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from quadruped_analysis.gait_metrics import WALK_BAND, is_walk
-from quadruped_analysis.spec import build, parse_sets
+from quadruped_runners.spec import build, parse_sets
 from quadruped_description.model import LEGS
 
 from .common import _fmt, _trials, _write, largest_below_first_failure
@@ -30,7 +30,7 @@ def _run(push, sets=()):
     """(arrays, summary, push time) of the REF walk (with --set items ``sets``), pushed = (leg, force) as
     trial_row pushes, or not."""
     from perturbation.push import LateralPush
-    from quadruped_trials import inprocess
+    from quadruped_runners import inprocess
     pushed = [] if push is None else [f"push.leg={push[0]}", f"push.force={push[1]}"]
     spec = build("ref", [*sets, *pushed], duration=DURATION)
     p = LateralPush(**spec.push) if spec.push else None
@@ -182,7 +182,7 @@ def transient(out: Path, quick: bool, workers: int):
     amplitude as well as the cyclic periods stabilize" (thesis: after around 1.6 s): the time from which each
     roll extremum (Eq 4.13) and each cycle of every leg stays within 10 % of its steady value (from 5 s)."""
     from quadruped_analysis.gait_metrics import roll_extrema
-    from quadruped_trials import inprocess
+    from quadruped_runners import inprocess
 
     a = inprocess.simulate(build("ref", duration=20.0)).arrays()
     t, stance = a["t"], a["stance"].astype(bool)
@@ -221,7 +221,7 @@ FIG4_13_BETAS = (0.60, 0.55, 0.50)
 
 def _gamma_trace(beta):
     from quadruped_analysis.gait_metrics import phase_differences_at
-    from quadruped_trials import inprocess
+    from quadruped_runners import inprocess
     run = inprocess.simulate(build("ref", [f"beta={beta}", "T_sw=0.25"], duration=20.0))
     a, summary = run.arrays(), run.summary(t_start=0.0)
     times, gammas = phase_differences_at(a["t"], a["stance"][:, 0], a["stance"][:, 1])    # HL -> FL, Eq 4.3
@@ -277,7 +277,7 @@ FIG5_10_FORCES = (7.0, 10.0)   # the thesis's 7 N, and one above our HL limit wi
 def _fig5_10_run(job):
     """One variant pushed at HL's swing onset: the foreleg FL's first stance after the push, its χ, the roll."""
     from perturbation.push import LateralPush
-    from quadruped_trials import inprocess
+    from quadruped_runners import inprocess
     (name, sets), force = job
     spec = build("ref", sets + ["push.leg=HL", f"push.force={force}"], duration=DURATION)
     p = LateralPush(**spec.push)

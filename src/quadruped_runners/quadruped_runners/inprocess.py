@@ -19,7 +19,7 @@ from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_sim.world import World
 from quadruped_analysis.gait_metrics import fallen
 from quadruped_analysis.series import Series, leg_power
-from quadruped_analysis.spec import TrialSpec
+from quadruped_runners.spec import TrialSpec
 from quadruped_runtime.controllers import make_core
 
 

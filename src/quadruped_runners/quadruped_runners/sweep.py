@@ -3,7 +3,7 @@
 Axes (``--set``, repeatable):
 
 * ``KEY=V1,V2,...`` or ``KEY=START:STOP:STEP`` (STOP included when the steps land on it);
-* ``KEY`` is any key of the trial grammar (quadruped_analysis.spec, as ``quadruped trial --set``): a
+* ``KEY`` is any key of the trial grammar (quadruped_runners.spec, as ``quadruped trial --set``): a
   leg-controller parameter for every leg (``c``) or one (``FL.dy_aep``), ``controller``, ``coordination``,
   a simulator parameter the in-process runner honours (``sim.friction``, ``sim.torque_limit``, ...), a model
   constant (``model.hip_x``), a push setting (``push.leg``, ``push.force``) or a terrain setting
@@ -75,9 +75,9 @@ def grid(axes, zipped: bool = False) -> list[dict]:
 
 def trial_spec(point: dict, pattern: str = "ref", duration: float = 10.0, coordination: bool = False,
                controllers=()):
-    """The validated specification of one trial of the grid (quadruped_analysis.spec: the same --set grammar as
+    """The validated specification of one trial of the grid (quadruped_runners.spec: the same --set grammar as
     `quadruped trial`; an axis ``controller`` adds to ``controllers``)."""
-    from quadruped_analysis.spec import build
+    from quadruped_runners.spec import build
 
     spec = build(pattern, point, controllers, duration=float(duration), coordination=coordination)
     spec.refuse_for("inprocess")
@@ -96,7 +96,8 @@ def key_of(config: dict) -> str:
 # What a trial's outcome is made of besides its configuration: the packages and modules that run it and
 # compute its row (not the CLI, the figures or the experiments' tables), and every registered controller's.
 TRIAL_CODE = ("quadruped_description", "quadruped_runtime", "quadruped_sim", "quadruped_analysis", "coordination",
-              "perturbation", "quadruped_trials.inprocess", "quadruped_trials.trial", "quadruped_trials.sweep")
+              "perturbation", "quadruped_runners.spec", "quadruped_runners.inprocess", "quadruped_runners.trial",
+              "quadruped_runners.sweep")
 
 
 def trial_code() -> tuple:

@@ -6,7 +6,7 @@ import time
 
 from coordination.ascending import FORELEGS
 from quadruped_analysis.gait_metrics import fallen
-from quadruped_analysis.spec import TrialSpec
+from quadruped_runners.spec import TrialSpec
 from quadruped_description import interface
 from quadruped_description.model import LEGS
 from quadruped_description.orientation import roll_pitch_yaw

@@ -1,5 +1,5 @@
 """Bring a walking trial's graph up and down (ros2 launch is not installable here): the runners of a
-TrialSpec (quadruped_analysis.spec) that start nodes.
+TrialSpec (quadruped_runners.spec) that start nodes.
 
 Layouts ``nodes`` and ``roles`` (run_graph): every node, or every role, is its own `ros2 run` process:
 simulator (started paused), four leg controllers, the recorder, and optionally the coordination,
@@ -29,8 +29,8 @@ from quadruped_runtime.node_main import loopback_env
 from quadruped_description import interface
 from quadruped_description.model import LEGS
 
-from quadruped_analysis.series import series_from_bag
-from quadruped_analysis.spec import TrialSpec
+from .runs import series_from_bag
+from quadruped_runners.spec import TrialSpec
 from quadruped_runtime.controllers import import_object
 from quadruped_sim.params import file_values, sim_file
 

@@ -9,11 +9,11 @@ import numpy as np
 from quadruped_analysis.gait_metrics import WALK_BAND
 from quadruped_description.model import LEGS
 
-from quadruped_analysis.spec import build
+from quadruped_runners.spec import build
 from quadruped_analysis.survival import JUDGE, SETTLE
 from perturbation.push import LateralPush
 
-from ..trial import trial_row
+from quadruped_runners.trial import trial_row
 from .common import _bar_plot, _fmt, _push_panels, _slug, _trials, _write, largest_below_first_failure
 
 # ------------------------------------------------------------------ Fig 5.4
@@ -180,7 +180,7 @@ PUSH_TRIAL = 14.0                                # s
 def push_trials(out: Path, name: str, quick: bool, workers: int, extra=(), coordination: bool = False):
     """The 5-onset push protocol: every timing leg, force and onset, 0.1 s toward the left, 14 s trials, cached
     under push_NAME (push_survival and tegotae_push share the thesis controller's). Returns (forces, rows)."""
-    from ..sweep import parse_axis
+    from quadruped_runners.sweep import parse_axis
     forces = parse_axis("push.force=4:24:4" if quick else "push.force=2:30:2")
     return forces[1], _trials(out, f"push_{name}", [("push.leg", list(LEGS)), forces, PUSH_ONSETS, *extra],
                               PUSH_TRIAL, workers, coordination=coordination)

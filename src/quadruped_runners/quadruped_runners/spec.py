@@ -4,7 +4,7 @@ validated once, by the tables that declare each value (no rclpy).
 ``quadruped trial``, ``quadruped sweep`` (one specification per point of its grid), the experiments, the
 benchmark and the test plugin's harness all build a :class:`TrialSpec` with :func:`build`; the runners take
 it: a graph of processes (layouts ``nodes`` and ``roles``), the composed graph (``composed``: every node in
-the trial's process), the in-process runner (quadruped_trials.inprocess, no DDS) and the plugin's lock-step
+the trial's process), the in-process runner (quadruped_runners.inprocess, no DDS) and the plugin's lock-step
 harness (quadruped_testing.harness). A value a runner cannot honour is refused by its key
 (:meth:`TrialSpec.refuse_for`), never silently dropped.
 

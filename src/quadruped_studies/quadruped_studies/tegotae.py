@@ -6,12 +6,12 @@ from pathlib import Path
 
 from quadruped_description.model import LEGS
 
-from quadruped_analysis.spec import build
-from ..trial import trial_row
-from .adjustments import period_search
-from .chapter4 import curve, fig4_15_sets
-from .chapter5 import PUSH_TRIAL, push_trials, survival
-from .common import _mean_of, _push_panels, _trials, _write, largest_below_first_failure
+from quadruped_runners.spec import build
+from quadruped_runners.trial import trial_row
+from quadruped_experiments.adjustments import period_search
+from quadruped_experiments.chapter4 import curve, fig4_15_sets
+from quadruped_experiments.chapter5 import PUSH_TRIAL, push_trials, survival
+from quadruped_experiments.common import _mean_of, _push_panels, _trials, _write, largest_below_first_failure
 
 # ------------------------------------------------------------------ the Tegotae controller (issue: beyond the thesis)
 GAIT_COLOURS = {"walk": "tab:green", "trot": "tab:blue", "pace": "tab:orange", "bound": "tab:purple",
@@ -28,7 +28,8 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .. import figures, inprocess
+    from quadruped_analysis import figures
+    from quadruped_runners import inprocess
 
     omegas = [8.0, 12.5, 15.7, 20.0, 30.0] if quick else [6.0, 8.0, 10.0, 12.5, 15.7, 20.0, 25.0, 30.0, 35.0, 40.0, 50.0,
                                                            60.0]

@@ -5,10 +5,10 @@ from pathlib import Path
 
 from quadruped_description.model import LEGS
 
-from quadruped_analysis.spec import build
+from quadruped_runners.spec import build
 from quadruped_runtime.lockstep import DEFAULT_STEP_LIMIT
 
-from .common import _bar_plot, _fmt, _trials, _write
+from quadruped_experiments.common import _bar_plot, _fmt, _trials, _write
 
 # ------------------------------------------------------------------ ablation of the model's open choices
 ABLATION = {   # choice: (sweep key, values (ours marked in OURS), unit)
@@ -65,7 +65,7 @@ FREEZE_VARIANTS = {   # name: (what the simulator gives the lost leg, the contro
 
 def freeze_trial(job) -> bool:
     """One leg's controller frozen for a while in the REF walk (8 s): did the robot fall?"""
-    from .. import inprocess
+    from quadruped_runners import inprocess
     leg, start, duration, lost_leg, max_step = job
     series = inprocess.simulate(build("ref", duration=8.0), freeze=(leg, start, duration), lost_leg=lost_leg,
                                 max_step_ns=max_step)
@@ -80,7 +80,7 @@ def freeze(out: Path, quick: bool, workers: int):
     onsets = [4.0 + 0.049 * m for m in range(4 if quick else 8)]
     durations = (0.5, 1.0)
     jobs = [(leg, t, d, *v) for v in FREEZE_VARIANTS.values() for d in durations for leg in LEGS for t in onsets]
-    from ..sweep import process_pool
+    from quadruped_runners.sweep import process_pool
     with process_pool(workers) as ex:
         fell = list(tqdm(ex.map(freeze_trial, jobs), total=len(jobs), desc="freeze trials", unit="trial"))
     per = len(LEGS) * len(onsets)

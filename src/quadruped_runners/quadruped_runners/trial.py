@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from perturbation.push import LateralPush
 from quadruped_analysis.gait_metrics import STEADY_FROM
-from quadruped_analysis.spec import TrialSpec
+from quadruped_runners.spec import TrialSpec
 from quadruped_analysis.survival import SETTLE, phase_at_liftoff, walk_persists
 
 ROW_KEYS = ("T_tot_s", "gamma", "beta", "roll_amplitude_rad", "regularity_index", "speed_mps", "roll_mean_rad",

@@ -10,14 +10,14 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from .adjustments import fig4_10_adjusted, fig4_15_adjusted
-from .chapter4 import fig4_7, fig4_8, fig4_10, fig4_15, patterns
-from .joint_models import joint_models
-from .chapter5 import fig5_4, fig5_11, push_survival, sec5_2_3, table5_2, terrain_survival
-from .model_choices import ablation, freeze
-from .stiffness import leg_stiffness
-from .traces import fig4_13, fig5_10, transient, unloading, unloading_candidates
-from .tegotae import tegotae_gaits, tegotae_push
+from quadruped_experiments.adjustments import fig4_10_adjusted, fig4_15_adjusted
+from quadruped_experiments.chapter4 import fig4_7, fig4_8, fig4_10, fig4_15, patterns
+from quadruped_studies.joint_models import joint_models
+from quadruped_experiments.chapter5 import fig5_4, fig5_11, push_survival, sec5_2_3, table5_2, terrain_survival
+from quadruped_studies.model_choices import ablation, freeze
+from quadruped_studies.stiffness import leg_stiffness
+from quadruped_experiments.traces import fig4_13, fig5_10, transient, unloading, unloading_candidates
+from quadruped_studies.tegotae import tegotae_gaits, tegotae_push
 
 EXPERIMENTS = {"patterns": patterns, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10, "fig4_10_adjusted": fig4_10_adjusted,
                "fig4_15": fig4_15, "fig4_15_adjusted": fig4_15_adjusted, "fig5_4": fig5_4, "push_survival": push_survival,

@@ -1,0 +1,24 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>quadruped_studies</name>
+  <version>0.2.0</version>
+  <description>Studies beyond the thesis: App. E.2's joint models, model ablations, leg stiffness, Tegotae.</description>
+  <maintainer email="maintainers@quadruped-walk.invalid">quadruped-walk maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>quadruped_description</exec_depend>
+  <exec_depend>quadruped_analysis</exec_depend>
+  <exec_depend>quadruped_runners</exec_depend>
+  <exec_depend>quadruped_experiments</exec_depend>
+  <exec_depend>perturbation</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>leg_controller</exec_depend>
+  <exec_depend>quadruped_runtime</exec_depend>
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>
