@@ -63,3 +63,22 @@ def test_package_xml_declares_exactly_the_ros_packages_it_imports(package):
     assert uses - says == set(), f"{package.name}/package.xml lacks {sorted(uses - says)}"
     extra = says - uses
     assert extra == set(), f"{package.name}/package.xml declares {sorted(extra)}, which it never imports"
+
+
+# The packages' layers, lowest first (README, "Layout"): a package imports only from layers below its own.
+LAYERS = (("quadruped_msgs", "quadruped_description"),
+          ("quadruped_runtime",),
+          ("quadruped_sim", "leg_controller", "coordination", "perturbation", "quadruped_recorder", "quadruped_analysis"),
+          ("tegotae_controller", "quadruped_view"),
+          ("quadruped_runners",),
+          ("quadruped_testing", "quadruped_experiments"),
+          ("quadruped_studies",),
+          ("quadruped_trials",))
+
+
+def test_every_package_has_a_layer_and_imports_only_from_below_it():
+    layer = {name: i for i, names in enumerate(LAYERS) for name in names}
+    assert {p.name for p in PACKAGES} == set(layer), "a package without a layer (LAYERS, README's layout)"
+    upward = {p.name: sorted(n for n in imported(p) if n in layer and n != p.name and layer[n] >= layer[p.name])
+              for p in PYTHON}
+    assert {k: v for k, v in upward.items() if v} == {}
