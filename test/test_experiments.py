@@ -5,7 +5,7 @@ import pytest
 
 from quadruped_description import model
 from quadruped_runners import sweep, trial
-from quadruped_trials.experiments import chapter4, common
+from quadruped_experiments import chapter4, common
 from quadruped_runners.spec import build
 
 
@@ -79,7 +79,7 @@ def test_the_adjustment_target_is_the_thesis_sentence():
 def test_the_adjustment_search_walks_to_the_best_neighbour(monkeypatch, tmp_path):
     """The search itself, on a made-up landscape (no simulation): gamma grows with the fore c, beta with dy; it
     refines from the coarse grid's best toward the target and reports every trial it ran."""
-    from quadruped_trials.experiments import adjustments as adj
+    from quadruped_experiments import adjustments as adj
     runs = []
 
     def fake(out, name, sets, workers):

@@ -91,7 +91,7 @@ def test_the_code_version_covers_every_module_a_trial_runs():
     loaded = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout.split()
     assert "quadruped_sim.world" in loaded and "tegotae_controller.controller" in loaded
     covered = lambda m: any(m == c or m.startswith(c + ".") for c in sweep.trial_code())  # noqa: E731
-    assert [m for m in loaded if not covered(m) and m != "quadruped_trials"] == []
+    assert [m for m in loaded if not covered(m) and m != "quadruped_runners"] == []
 
 
 @pytest.mark.graph
