@@ -75,7 +75,8 @@ def test_free_running_that_keeps_up_is_the_inprocess_runner_with_the_delay(graph
         sim._free_period()
     t = sim.timing.summary(0.0)
     assert t["on_time_pct"] == 100.0 and t["leg_periods"] == 4 * n
-    delayed = inprocess.simulate(spec, actuation_delay=1).arrays()["base"][:, :3]
+    free = build("ref", ["sim.mode=free", "sim.actuation_delay=1"], duration=spec.duration)
+    delayed = inprocess.simulate(free).arrays()["base"][:, :3]
     lockstep = inprocess.simulate(spec).arrays()["base"][:, :3]
     assert np.array_equal(np.array(base), delayed)
     assert not np.array_equal(delayed, lockstep)

@@ -55,10 +55,11 @@ def test_each_runner_refuses_what_it_cannot_honour():
     for runner in ("composed", "processes", "harness"):
         with pytest.raises(ValueError, match=f"the {runner} runner cannot honour: model.sensor_mass"):
             model.refuse_for(runner)
-    free = build("ref", ["sim.mode=free"])
-    with pytest.raises(ValueError, match="sim.mode"):
+    free = build("ref", ["sim.mode=free", "sim.realtime_factor=0.5"])
+    with pytest.raises(ValueError, match="sim.realtime_factor"):   # free-running's delay, but no pacing
         free.refuse_for("inprocess")
     free.refuse_for("composed")
+    build("ref", ["sim.mode=free", "sim.actuation_delay=2", "sim.lost_leg=hold"]).refuse_for("inprocess")
     pushed = build("ref", ["push.force=3"], coordination=True)
     with pytest.raises(ValueError, match="push; coordination"):
         pushed.refuse_for("harness")
@@ -77,6 +78,27 @@ def test_the_inprocess_runner_refuses_before_it_steps():
     from quadruped_runners import inprocess
     with pytest.raises(ValueError, match="sim.realtime_factor"):
         inprocess.simulate(build("ref", ["sim.realtime_factor=0.5"]))
+
+
+def test_a_freeze_is_a_key_of_the_specification_and_only_the_inprocess_runner_takes_it():
+    """freeze.* (a leg controller that stops answering) is validated once, recorded, refused by every graph
+    runner by name, and the in-process Series says when it held and when the push began."""
+    from quadruped_runners import inprocess
+    spec = build("ref", ["freeze.leg=FR", "freeze.start=0.2", "freeze.duration=0.1", "push.leg=HL",
+                         "push.force=2", "push.after=0.1"], duration=0.6)
+    assert spec.freeze == {"leg": "FR", "start": 0.2, "duration": 0.1, "step_limit": True}
+    assert spec.record()["freeze"] == spec.freeze
+    for runner in ("processes", "composed", "harness"):
+        with pytest.raises(ValueError, match="freeze"):
+            spec.refuse_for(runner)
+    s = inprocess.simulate(spec, stop_on_fall=False)
+    assert s.frozen == ("FR", 0.2, pytest.approx(0.3)) and 0.1 <= s.push_applied_at <= 0.6
+    for bad, why in (("freeze.leg=XX", "freeze.leg='XX'"), ("freeze.start=-1", "freeze.start=-1"),
+                     ("freeze.when=1", "freeze.when"), ("freeze.step_limit=2", "true or false")):
+        with pytest.raises(ValueError, match=why.replace("(", r"\(").replace(".", r"\.")):
+            build("ref", ["freeze.leg=FL", "freeze.start=1", "freeze.duration=0.5", bad])
+    with pytest.raises(ValueError, match="freeze.duration: missing"):
+        build("ref", ["freeze.leg=FL", "freeze.start=1"])
 
 
 def test_a_coordination_parameter_turns_it_on_and_reaches_every_runner(tmp_path):

@@ -15,7 +15,6 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>leg_controller</exec_depend>
-  <exec_depend>quadruped_runtime</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

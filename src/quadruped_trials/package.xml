@@ -22,6 +22,8 @@
   <exec_depend>quadruped_analysis</exec_depend>
   <!-- From PyPI, not from rosdep (requirements.txt pins them): pip install tqdm mcap-ros2-support -->
   <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>lifecycle_msgs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>quadruped_runners</exec_depend>
   <exec_depend>quadruped_experiments</exec_depend>
   <exec_depend>quadruped_studies</exec_depend>

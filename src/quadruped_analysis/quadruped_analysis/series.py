@@ -26,9 +26,12 @@ class Series:
     joints: list = field(default_factory=list)     # 12 joint angles
     ground: list = field(default_factory=list)     # ground height under the trunk (in-process runner only)
     power: list = field(default_factory=list)      # sum over joints of |torque x joint speed| (W; from /<LEG>/leg_state in a bag)
+    push_applied_at: float | None = None           # sim s the push began (in-process runner; a bag has /push_applied)
+    frozen: tuple | None = None                    # (leg, from s, to s) a controller was frozen (in-process runner)
 
     def arrays(self) -> dict:
-        return {k: np.asarray(v) for k, v in self.__dict__.items()}
+        """The per-period rows as arrays."""
+        return {k: np.asarray(v) for k, v in self.__dict__.items() if isinstance(v, list)}
 
     def summary(self, t_start: float = gait_metrics.STEADY_FROM) -> dict:
         """Gait metrics from t_start."""

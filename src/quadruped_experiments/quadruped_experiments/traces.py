@@ -29,13 +29,10 @@ DURATION = 9.0
 def _run(push, sets=()):
     """(arrays, summary, push time) of the REF walk (with --set items ``sets``), pushed = (leg, force) as
     trial_row pushes, or not."""
-    from perturbation.push import LateralPush
     from quadruped_runners import inprocess
     pushed = [] if push is None else [f"push.leg={push[0]}", f"push.force={push[1]}"]
-    spec = build("ref", [*sets, *pushed], duration=DURATION)
-    p = LateralPush(**spec.push) if spec.push else None
-    s = inprocess.simulate(spec, push=p, stop_on_fall=False)
-    return s.arrays(), s.summary(), (p.applied_at if p else None)
+    s = inprocess.simulate(build("ref", [*sets, *pushed], duration=DURATION), stop_on_fall=False)
+    return s.arrays(), s.summary(), s.push_applied_at
 
 
 def first_stance_after(a, leg: str, t0: float):
@@ -276,13 +273,11 @@ FIG5_10_FORCES = (7.0, 10.0)   # the thesis's 7 N, and one above our HL limit wi
 
 def _fig5_10_run(job):
     """One variant pushed at HL's swing onset: the foreleg FL's first stance after the push, its χ, the roll."""
-    from perturbation.push import LateralPush
     from quadruped_runners import inprocess
     (name, sets), force = job
-    spec = build("ref", sets + ["push.leg=HL", f"push.force={force}"], duration=DURATION)
-    p = LateralPush(**spec.push)
-    s = inprocess.simulate(spec, push=p, stop_on_fall=False)
-    a, t0 = s.arrays(), p.applied_at
+    s = inprocess.simulate(build("ref", sets + ["push.leg=HL", f"push.force={force}"], duration=DURATION),
+                           stop_on_fall=False)
+    a, t0 = s.arrays(), s.push_applied_at
     if t0 is None:                # it fell (or HL never swung) before the push was due
         return {"variant": name, "force_N": force, "fell": s.summary()["fell"], "push_at_s": None,
                 "fl_liftoff_after_push_s": None, "fl_next_swing_s": None, "chi_fl_max_N": None, "roll_peak_rad": None,

@@ -32,7 +32,7 @@ from quadruped_description.model import LEGS
 from .runs import series_from_bag
 from quadruped_runners.spec import TrialSpec
 from quadruped_runtime.controllers import import_object
-from quadruped_sim.params import file_values, sim_file
+from quadruped_sim.params import sim_file
 
 from .monitor import MONITOR_NODE, Monitor, first_state_topics, topics_ready, wait_recorded, wait_registered
 from .swap import Switcher
@@ -90,6 +90,15 @@ class GraphNode:
     params: dict
     params_file: Path | None = None
     leg: str | None = None        # a leg controller's leg
+
+
+def file_params(path: Path, node: str) -> dict:
+    """What a ROS parameter file gives the node ``node``: its '/**' entry, then its own (as rcl reads it)."""
+    doc = yaml.safe_load(Path(path).read_text()) or {}
+    out = {}
+    for key in ("/**", node, "/" + node):
+        out.update((doc.get(key) or {}).get("ros__parameters", {}))
+    return out
 
 
 def graph_nodes(spec: TrialSpec, bag_dir: Path) -> list:
@@ -352,8 +361,9 @@ def run_composed(spec: TrialSpec, out_dir: Path) -> Run:
     ex = make_executor(ctx)
     intra = None
     try:
-        for n in graph_nodes(spec, bag_dir):
-            values = {**(file_values() if n.params_file else {}), **n.params}     # (sim.yaml is the one file)
+        graph = graph_nodes(spec, bag_dir)
+        for n in graph:
+            values = {**(file_params(n.params_file, n.name) if n.params_file else {}), **n.params}
             nodes.append(import_object(n.node)(context=ctx, **({"leg": n.leg} if n.leg else {}), parameter_overrides=[
                 Parameter(k, value=v) for k, v in values.items()]))
         for n in nodes + [monitor.node]:
@@ -361,7 +371,7 @@ def run_composed(spec: TrialSpec, out_dir: Path) -> Run:
         intra = for_nodes(ex, nodes + [monitor.node])      # one process: in-process delivery
         monitor._ex = ex
         sim, rec = nodes[0], nodes[1]
-        legs = {n.leg: node for n, node in zip(graph_nodes(spec, bag_dir), nodes) if n.leg}
+        legs = {n.leg: node for n, node in zip(graph, nodes) if n.leg}
         end = time.monotonic() + 30
         every = expected_topics(spec)
         for topics in (before_configure(spec), every):

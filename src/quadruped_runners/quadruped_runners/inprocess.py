@@ -23,22 +23,20 @@ from quadruped_runners.spec import TrialSpec
 from quadruped_runtime.controllers import make_core
 
 
-def simulate(spec: TrialSpec, stop_on_fall=True, actuation_delay: int = 0, freeze=None, lost_leg: str = "stand",
-             max_step_ns=DEFAULT_STEP_LIMIT, push=None) -> Series:
-    """Run the trial ``spec`` describes (its legs, world, push and coordination; refused: what a lock-step
-    in-process run cannot honour). The rest are instruments of the experiments:
+def simulate(spec: TrialSpec, stop_on_fall=True) -> Series:
+    """Run the trial ``spec`` describes (its legs, world, push, freeze and coordination; refused: what a
+    lock-step in-process run cannot honour). Beside the world's keys it honours:
 
-    actuation_delay: control periods from a state to the period its command acts in, as the
-    free-running simulator models it (quadruped_sim.timing; a leg's first command acts at once);
-    0 is lock-step.
+    sim.mode free with sim.actuation_delay d: the free-running simulator's delay with every command on time
+    (quadruped_sim.timing: a command acts d control periods after the state it answers; a leg's first
+    command acts at once); lock-step (the default) is d = 0.
 
-    freeze: (leg, start s, duration s): that leg's controller stops answering meanwhile, as a frozen
-    process would; the simulator then gives its leg ``lost_leg`` ('stand': the App. D posture,
-    'hold': the last command), and the controller resumes with the Answerer's step limit
-    (``max_step_ns``: default, or None for none). Lock-step's wait before declaring it lost
-    takes no sim time, so the freeze starts at once.
+    freeze (leg, start, duration, step_limit): that leg's controller stops answering meanwhile, as a frozen
+    process would; the simulator then gives its leg sim.lost_leg ('stand': the App. D posture, 'hold': the
+    last command), and the controller resumes with the Answerer's step limit (or none). Lock-step's wait
+    before declaring it lost takes no sim time, so the freeze starts at once.
 
-    push: the perturbation core to use instead of spec.push's (to read when it was applied afterwards).
+    The Series carries when the push began (push_applied_at) and when the freeze held (frozen).
     """
     from coordination.ascending import AscendingCoordination
     from coordination.params import core_arguments
@@ -46,8 +44,11 @@ def simulate(spec: TrialSpec, stop_on_fall=True, actuation_delay: int = 0, freez
 
     spec.refuse_for("inprocess")
     leg_params, duration = spec.legs, spec.duration
-    if push is None and spec.push:
-        push = LateralPush(**spec.push)
+    sim = spec.sim_values()
+    actuation_delay = round(sim["actuation_delay"]) if sim["mode"] == "free" else 0
+    lost_leg, freeze = sim["lost_leg"], spec.freeze
+    max_step_ns = DEFAULT_STEP_LIMIT if freeze is None or freeze["step_limit"] else None
+    push = LateralPush(**spec.push) if spec.push else None
     coordination = AscendingCoordination(**core_arguments(spec.coordination_values())) if spec.coordination else None
     world = World(spec.world_config())
     try:
@@ -57,9 +58,10 @@ def simulate(spec: TrialSpec, stop_on_fall=True, actuation_delay: int = 0, freez
         stepper = Stepper(LEGS, LEGS)
         sent = [collections.deque(maxlen=actuation_delay + 1) for _ in LEGS]   # the last d + 1 commands
         answerers = [Answerer(h_ns, coordination is not None and leg in FORELEGS, max_step_ns) for leg in LEGS]
-        frozen = (LEGS.index(freeze[0]), round(freeze[1] * 1e9), round((freeze[1] + freeze[2]) * 1e9)) \
-            if freeze else None
-        series = Series()
+        frozen = (LEGS.index(freeze["leg"]), round(freeze["start"] * 1e9),
+                  round((freeze["start"] + freeze["duration"]) * 1e9)) if freeze else None
+        series = Series(frozen=(freeze["leg"], freeze["start"], freeze["start"] + freeze["duration"]) if freeze
+                        else None)
         mods = {leg: (0.0, 0.0) for leg in LEGS}
         state = world.state()
         outs_last = None
@@ -108,6 +110,7 @@ def simulate(spec: TrialSpec, stop_on_fall=True, actuation_delay: int = 0, freez
                         answerer.on_modulation(now)      # the modulation computed from this period
             if push is not None:
                 push.update(state.time_ns * 1e-9, dict(zip(LEGS, outs)), world)
+                series.push_applied_at = push.applied_at
             if k < n:
                 if not stepper.ready(now):
                     raise RuntimeError("lock-step protocol: not every leg answered in the in-process runner")

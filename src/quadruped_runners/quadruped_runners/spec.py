@@ -26,6 +26,9 @@ key                    sets                                                     
                        ``terrain.height``)
 ``model.KEY``          a model constant the thesis does not fix (``model.hip_x``)     model.CHOICES
 ``push.KEY``           a lateral push (Sec 5.2.1) and its parameter (``push.force``)  perturbation.params
+``freeze.KEY``         a leg controller that stops answering (``freeze.leg``,         FREEZE (below)
+                       ``.start``, ``.duration`` s; ``.step_limit``: it steps at most
+                       5 periods on resuming); in-process only
 =====================  ============================================================  ==========================
 """
 from __future__ import annotations
@@ -45,6 +48,33 @@ LAYOUTS = {"composed": "every node in this process, on one executor, in-process 
            "nodes": "a process per node"}
 DEFAULT_LAYOUT = "composed"
 RUNNERS = ("processes", "composed", "inprocess", "harness")
+# a frozen leg controller (as SIGSTOP freezes its process): key -> (default, check, what it must be)
+FREEZE = {"leg": (None, lambda v: v in LEGS, f"one of {', '.join(LEGS)}"),
+          "start": (None, lambda v: _number(v) and v >= 0, "sim seconds >= 0"),
+          "duration": (None, lambda v: _number(v) and v > 0, "sim seconds > 0"),
+          "step_limit": (True, lambda v: isinstance(v, bool), "true or false")}
+# the simulator's parameters the in-process runner honours beside its world's: the free-running simulator's
+# actuation delay (mode free: every command on time, no pacing) and what a lost leg gets
+INPROCESS_SIM = ("mode", "actuation_delay", "lost_leg")
+
+
+def _number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def validate_freeze(values: dict) -> dict:
+    """--set freeze.* -> the complete freeze (ValueError names the bad key)."""
+    unknown = sorted(set(values) - set(FREEZE))
+    if unknown:
+        raise ValueError(f"--set freeze.{unknown[0]}: the freeze keys are freeze.{', freeze.'.join(FREEZE)}")
+    out = {k: values.get(k, default) for k, (default, _, _) in FREEZE.items()}
+    for k, (_, ok, what) in FREEZE.items():
+        if out[k] is None:
+            raise ValueError(f"--set freeze.{k}: missing (a freeze needs freeze.leg, freeze.start, freeze.duration)")
+        if not ok(out[k]):
+            raise ValueError(f"--set freeze.{k}={out[k]!r}: expected {what}")
+    out["start"], out["duration"] = float(out["start"]), float(out["duration"])
+    return out
 
 
 @dataclass
@@ -54,6 +84,7 @@ class TrialSpec:
     sim: dict = field(default_factory=dict)       # simulator parameters set (over sim.yaml), as given
     model: dict = field(default_factory=dict)     # model.CHOICES overrides (in-process only)
     push: dict | None = None                      # lateral push parameters (complete), or None
+    freeze: dict | None = None                    # a frozen leg controller (FREEZE, complete), or None
     coordination: bool = False
     coordination_params: dict = field(default_factory=dict)   # its parameters set (Table 5.1's otherwise)
     duration: float = 10.0                        # sim seconds
@@ -131,9 +162,13 @@ class TrialSpec:
         if runner != "inprocess" and self.model:
             bad += [f"model.{k} (the simulator node has no model constants: the in-process runner, as "
                     "`quadruped sweep` and the experiments use, takes them)" for k in self.model]
+        if runner != "inprocess" and self.freeze:
+            bad.append("freeze (a frozen controller is the in-process runner's instrument: in a graph, SIGSTOP "
+                       "the controller's process)")
         if runner == "inprocess":
-            bad += [f"sim.{k} (the in-process runner is lock-step and has no pacing: it takes sim."
-                    f"{', sim.'.join(WORLD_KEYS)})" for k in self.sim if k not in WORLD_KEYS]
+            honoured = WORLD_KEYS + INPROCESS_SIM
+            bad += [f"sim.{k} (the in-process runner has no pacing: it takes sim.{', sim.'.join(honoured)})"
+                    for k in self.sim if k not in honoured]
             if self.foxglove is not None:
                 bad.append("foxglove (no graph runs)")
         if runner == "processes":
@@ -151,6 +186,8 @@ class TrialSpec:
         out = {"pattern": self.pattern, "files": self.files, "set": list(self.sets), "legs": self.legs,
                "sim": self.sim, "model": self.model, "push": self.push, "coordination": self.coordination,
                "duration": self.duration, "layout": self.layout}
+        if self.freeze:
+            out["freeze"] = self.freeze
         if self.coordination_params:
             out["coordination_params"] = self.coordination_params
         if set(controller_names(self.legs).values()) != {ctl.DEFAULT}:
@@ -204,7 +241,7 @@ def build(pattern: str = "ref", sets=None, controllers=(), configs=(), **fields)
     items = [f"{k}={v}" for k, v in sets.items()] if isinstance(sets, dict) else list(sets or [])
     values = dict(sets) if isinstance(sets, dict) else parse_sets(items)
     wanted = list(controllers)
-    leg_sets, sim, terrain, model, push, coordination = {}, {}, {}, {}, {}, {}
+    leg_sets, sim, terrain, model, push, coordination, freeze = {}, {}, {}, {}, {}, {}, {}
     for key, value in values.items():
         head, _, tail = key.partition(".")
         if key == "controller":
@@ -215,7 +252,7 @@ def build(pattern: str = "ref", sets=None, controllers=(), configs=(), **fields)
             fields["coordination"] = value
         elif head == "coordination" and tail:
             coordination[tail] = value
-        elif head in ("sim", "terrain", "model", "push") and not tail:
+        elif head in ("sim", "terrain", "model", "push", "freeze") and not tail:
             raise ValueError(f"--set {key}: expected {head}.KEY")
         elif head == "sim":
             sim[tail] = value
@@ -229,6 +266,8 @@ def build(pattern: str = "ref", sets=None, controllers=(), configs=(), **fields)
             model[tail] = float(value)
         elif head == "push":
             push[tail] = value
+        elif head == "freeze":
+            freeze[tail] = value
         else:
             leg_sets[key] = value
     if isinstance(sim.get("terrain"), dict):        # --set 'sim.terrain={type: hind_step}': a YAML mapping
@@ -243,7 +282,8 @@ def build(pattern: str = "ref", sets=None, controllers=(), configs=(), **fields)
         fields["coordination"] = True
     legs, files = _legs(pattern, configs, leg_sets, parse_controllers(wanted))
     spec = TrialSpec(legs=legs, sim=sim, model=model, push=validate_push(push, "--set push.*") if push else None,
-                     pattern=pattern, files=files, sets=items, coordination_params=coordination, **fields)
+                     freeze=validate_freeze(freeze) if freeze else None, pattern=pattern, files=files, sets=items,
+                     coordination_params=coordination, **fields)
     spec.sim_values()                  # validated here, once: a bad sim.* is refused before anything runs
     spec.coordination_values()         # and a bad coordination.*
     return spec
@@ -260,7 +300,7 @@ def _legs(pattern: str, configs, leg_sets: dict, choice: dict):
     for key, value in leg_sets.items():
         leg, _, k = key.rpartition(".")
         if leg and leg not in LEGS:
-            raise ValueError(f"--set {key}: unknown leg {leg!r} (or prefix: sim., terrain., model., push.)")
+            raise ValueError(f"--set {key}: unknown leg {leg!r} (or prefix: sim., terrain., model., push., freeze.)")
         names = {choice[leg]} if leg else {n for n, t in tables.items() if k in t}
         if not names or (leg and k not in tables[choice[leg]]):
             raise ValueError(f"--set {key}: {k!r} is not a parameter of the "

@@ -5,7 +5,7 @@ answering the state of period k acts from period k + d (``actuation_delay`` d, i
 periods). That is the read -> update -> write cycle of ros2_control with the write landing d
 cycles later, as on a real leg whose bus and drive add a delay; lock-step is d = 0. With a
 fixed d, a free-running trial whose commands all arrive in time is the in-process runner's
-trajectory with the same delay (``inprocess.simulate(spec, actuation_delay=d)``). A command that misses
+trajectory with the same delay (``inprocess.simulate`` of ``--set sim.mode=free sim.actuation_delay=d``). A command that misses
 its period (late) acts from the next period it can; meanwhile the leg holds its last command.
 
 ``PeriodStats`` measures, in wall time on the simulator's steady clock:

@@ -6,7 +6,6 @@ from pathlib import Path
 from quadruped_description.model import LEGS
 
 from quadruped_runners.spec import build
-from quadruped_runtime.lockstep import DEFAULT_STEP_LIMIT
 
 from quadruped_experiments.common import _bar_plot, _fmt, _trials, _write
 
@@ -55,20 +54,20 @@ def ablation(out: Path, quick: bool, workers: int):
 
 
 # ------------------------------------------------------------------ frozen controllers (not in the thesis)
-FREEZE_VARIANTS = {   # name: (what the simulator gives the lost leg, the controller's step limit)
-    "hold, no step limit": ("hold", None),
-    "hold, step limit": ("hold", DEFAULT_STEP_LIMIT),
-    "App. D posture, no step limit": ("stand", None),
-    "App. D posture, step limit (the default)": ("stand", DEFAULT_STEP_LIMIT),
+FREEZE_VARIANTS = {   # name: (what the simulator gives the lost leg, whether the controller limits its step)
+    "hold, no step limit": ("hold", False),
+    "hold, step limit": ("hold", True),
+    "App. D posture, no step limit": ("stand", False),
+    "App. D posture, step limit (the default)": ("stand", True),
 }
 
 
 def freeze_trial(job) -> bool:
     """One leg's controller frozen for a while in the REF walk (8 s): did the robot fall?"""
     from quadruped_runners import inprocess
-    leg, start, duration, lost_leg, max_step = job
-    series = inprocess.simulate(build("ref", duration=8.0), freeze=(leg, start, duration), lost_leg=lost_leg,
-                                max_step_ns=max_step)
+    leg, start, duration, lost_leg, step_limit = job
+    series = inprocess.simulate(build("ref", {"freeze.leg": leg, "freeze.start": start, "freeze.duration": duration,
+                                              "freeze.step_limit": step_limit, "sim.lost_leg": lost_leg}, duration=8.0))
     return bool(series.summary()["fell"] or series.t[-1] < 8.0 - 1e-6)
 
 

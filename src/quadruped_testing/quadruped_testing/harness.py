@@ -28,8 +28,11 @@ class LockstepSim:
             spec.refuse_for("harness")
         self.graph, self.spec = graph, spec
         self.legs = legs = list(legs or LEGS)
-        overrides = [Parameter("wait_for_legs", value=legs), Parameter("realtime_factor", value=0.0)]
-        overrides += [Parameter(k, value=v) for k, v in {**(spec.sim if spec else {}), **params}.items()]
+        # the graph's simulator parameters (TrialSpec.sim_overrides), but the owners: a test's controllers may have
+        # names of their own, and add_controllers hands each leg to its controller
+        given = {k: v for k, v in (spec.sim_overrides() if spec else {}).items() if not k.startswith("owner.")}
+        overrides = [Parameter(k, value=v) for k, v in {"wait_for_legs": legs, "realtime_factor": 0.0, **given,
+                                                         **params}.items()]
         self.sim = graph.add(Simulator, parameter_overrides=overrides)
         self.phase: dict[str, dict] = {}        # the last phase state of each leg
         self._series = SeriesBuilder()
