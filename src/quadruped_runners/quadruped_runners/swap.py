@@ -18,6 +18,9 @@ from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
 
 
+READY_WAIT = 1.0       # s: how long a call waits for the service to look ready before it is sent anyway
+
+
 class Switcher:
     SERVICES = {ChangeState: "change_state", GetState: "get_state", GetParameters: "get_parameters",
                 SetParameters: "set_parameters"}
@@ -35,14 +38,18 @@ class Switcher:
             self._clients[key] = self.node.create_client(srv, f"/{name}/{self.SERVICES[srv]}")
         cli = self._clients[key]
         end = time.monotonic() + timeout
-        while not cli.service_is_ready():
-            if time.monotonic() > end:
-                raise RuntimeError(f"{name}: no lifecycle service (is the node running?)")
+        # service_is_ready() compares the counts of the service's request readers and response writers in the
+        # graph (rmw_fastrtps): a same-named node of an earlier graph still listed makes them differ for a while.
+        # After READY_WAIT the request is sent anyway: a server that is there answers it.
+        ready_by = time.monotonic() + min(READY_WAIT, timeout / 2)
+        while not cli.service_is_ready() and time.monotonic() < ready_by:
             self.spin(0.02)
         fut = cli.call_async(request)
         while not fut.done():
             if time.monotonic() > end:
-                raise RuntimeError(f"{name}: lifecycle call timed out")
+                cli.remove_pending_request(fut)
+                raise RuntimeError(f"{name}: no answer (is the node running?)" if not cli.service_is_ready()
+                                   else f"{name}: the call timed out")
             self.spin(0.005)
         return fut.result()
 

@@ -130,10 +130,14 @@ class Graph:
     def call(self, srv_type, name: str, request, timeout: float = 10.0):
         cli = self.node.create_client(srv_type, name)
         end = time.monotonic() + timeout
-        while not cli.service_is_ready():
-            if time.monotonic() > end:
-                raise LookupError(f"{name}: no such service (is the node running?)")
+        # service_is_ready() compares the counts of the service's request readers and response writers: a
+        # same-named node that left lately can keep them apart; after a while the request is sent anyway
+        ready_by = time.monotonic() + min(3.0, timeout / 2)
+        while not cli.service_is_ready() and time.monotonic() < ready_by:
             self.spin(0.05)
+        if not cli.service_is_ready() and not any(n == name.rsplit("/", 1)[0].strip("/").rsplit("/", 1)[-1]
+                                                  for n, _ in self.node.get_node_names_and_namespaces()):
+            raise LookupError(f"{name}: no such service (is the node running?)")
         fut = cli.call_async(request)
         while not fut.done():
             if time.monotonic() > end:
