@@ -137,17 +137,19 @@ class ProcessGraph:
         self.out = Path(out_dir)
         self.log_dir = Path(log_dir or self.out / "logs")
         self.procs: dict[str, subprocess.Popen] = {}
+        self.commands: dict[str, tuple] = {}    # name -> (package, executable, args) it was started with
         self.env = loopback_env(os.environ)      # a trial's processes never leave this machine
 
     # ----------------------------------------------------------------- processes
     def _start(self, name, package, executable, args):
         self.log_dir.mkdir(parents=True, exist_ok=True)
-        log = open(self.log_dir / f"{name}.log", "w")
+        log = open(self.log_dir / f"{name}.log", "a")
         if "--ros-args" not in args:
             args = ["--ros-args", *args]
         p = subprocess.Popen(["ros2", "run", package, executable, *args],
                              stdout=log, stderr=subprocess.STDOUT, env=self.env, start_new_session=True)
         self.procs[name] = p
+        self.commands[name] = (package, executable, args)
         with open(self.log_dir / "pids.txt", "a") as f:   # what this trial started, for the record
             f.write(f"{p.pid} {name}\n")
         return p
@@ -187,6 +189,12 @@ class ProcessGraph:
             return (self.log_dir / f"{name}.log").read_text()[-chars:]
         except OSError:
             return f"(no log for {name})"
+
+    def restart(self, name: str, *more_args: str) -> subprocess.Popen:
+        """Start ``name``'s process again (after it was killed) with its arguments and ``more_args`` after them
+        (a later ``-p k:=v`` wins)."""
+        package, executable, args = self.commands[name]
+        return self._start(name, package, executable, [*args, *more_args])
 
     def check_alive(self):
         for name, p in self.procs.items():
@@ -266,6 +274,27 @@ def _by_service(switch: Switcher, spec: TrialSpec, timeout: float, graph: "Proce
     return transition
 
 
+def bring_up(spec: TrialSpec, graph: "ProcessGraph", monitor: Monitor, bag_dir: Path, timeout: float) -> None:
+    """Start the graph's processes and bring it up: the recorder follows the first topics, the leg controllers
+    are configured and activated, every leg has registered, the recorder has the first state and its answers;
+    then the simulator runs."""
+    graph.start(bag_dir)
+    end = time.monotonic() + timeout
+    every = expected_topics(spec)
+    for topics in (before_configure(spec), every):
+        while not (monitor.publishers_on(topics) and monitor.subscribed_by("recorder", topics)
+                   and monitor.recorder_matched):
+            graph.check_alive()
+            if time.monotonic() > end:
+                raise RuntimeError(f"the graph did not come up within {timeout} s (logs: {graph.log_dir})")
+            monitor.spin(0.1)
+        if topics is not every:       # the recorder follows the first ones: now the controllers start
+            start_legs(spec, _by_service(Switcher(monitor.node, monitor.spin), spec, timeout, graph))
+    wait_registered(monitor, spec, timeout, graph.check_alive, graph.log_dir)
+    wait_recorded(monitor, spec, timeout, graph.check_alive, graph.log_dir)
+    monitor.set_paused(False)
+
+
 def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: float = 60.0,
               stop_on_fall: bool = True, on_tick=None, extra_nodes=()) -> Run:
     """Run one trial through a graph of processes (``progress(sim seconds advanced)``, ``on_tick(monitor)``
@@ -276,22 +305,7 @@ def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: f
     graph = ProcessGraph(spec, out_dir, extra_nodes=extra_nodes)
     monitor = Monitor()
     try:
-        graph.start(bag_dir)
-        end = time.monotonic() + bring_up_timeout
-        every = expected_topics(spec)
-        for topics in (before_configure(spec), every):
-            while not (monitor.publishers_on(topics) and monitor.subscribed_by("recorder", topics)
-                       and monitor.recorder_matched):
-                graph.check_alive()
-                if time.monotonic() > end:
-                    raise RuntimeError(f"the graph did not come up within {bring_up_timeout} s "
-                                       f"(logs: {graph.log_dir})")
-                monitor.spin(0.1)
-            if topics is not every:       # the recorder follows the first ones: now the controllers start
-                start_legs(spec, _by_service(Switcher(monitor.node, monitor.spin), spec, bring_up_timeout, graph))
-        wait_registered(monitor, spec, bring_up_timeout, graph.check_alive, graph.log_dir)
-        wait_recorded(monitor, spec, bring_up_timeout, graph.check_alive, graph.log_dir)
-        monitor.set_paused(False)
+        bring_up(spec, graph, monitor, bag_dir, bring_up_timeout)
         t0 = time.monotonic()
         cpu0 = graph.cpu_seconds()
         last = 0.0

@@ -230,6 +230,39 @@ def cmd_experiment(a):
     return 0
 
 
+def cmd_soak(a):
+    from quadruped_runners.soak import FAULTS, Soak, run_soak, verdict
+
+    kinds = tuple(a.faults.split(",")) if a.faults else tuple(FAULTS)
+    bad = [k for k in kinds if k not in FAULTS]
+    if bad or a.duration <= 0 or a.every <= 0:
+        print(f"quadruped soak: " + (f"--faults {','.join(bad)}: choose from {', '.join(FAULTS)}" if bad
+                                     else "--duration and --every are positive wall seconds"), file=sys.stderr)
+        return 2
+    out = Path(a.out)
+    if out.exists() and any(out.iterdir()):
+        print(f"quadruped soak: {out} exists and is not empty (a soak never writes over one)", file=sys.stderr)
+        return 2
+    out.mkdir(parents=True, exist_ok=True)
+    report = run_soak(Soak(out, a.duration, a.every, a.seed, kinds))
+    print(f"soak: {report['wall_s']:.0f} s of walking, {len(report['faults'])} faults, "
+          f"{len(report['falls'])} falls ({sum(not f['allowed'] for f in report['falls'])} not after a fault that "
+          f"may make it fall), {len(report['deaths'])} unplanned process exits")
+    for name, g in sorted(report["memory"].items()):
+        print(f"  {name:28s} {g['first_MB']:7.1f} -> {g['last_MB']:7.1f} MB  ({g['MB_per_hour']:+.1f} MB/h)")
+    print(f"  commands on time: min {report['on_time_pct']['min']}%, last {report['on_time_pct']['last']}%")
+    for b in report["bags"]:
+        print(f"  {b['bag']}: " + (f"{b['messages']} messages, {len(b['gaps'])} /odom gaps" if b["readable"]
+                                   else f"NOT READABLE: {b['error']}"))
+    print(f"report: {out / 'soak.json'}, {out / 'soak.png'}")
+    if report["interrupted"]:
+        return 130
+    failures = verdict(report, a.max_growth)
+    for f in failures:
+        print(f"soak: FAILED: {f}", file=sys.stderr)
+    return 1 if (a.check and failures) else 0
+
+
 @_refusing("video", FileNotFoundError, ValueError)
 def cmd_video(a):
     from .video import render
@@ -350,6 +383,16 @@ def _study_parsers(sub):
     """quadruped experiment, video, sweep"""
     patterns = sorted(controllers.get(controllers.DEFAULT).patterns)
     known = ", ".join(controllers.registry())
+    k = sub.add_parser("soak", help="walk free-running for a long time with a fault every EVERY s (docs/benchmark.md)")
+    k.add_argument("--out", required=True, help="output directory (new): the bags, soak.json, soak.png, logs/")
+    k.add_argument("--duration", type=float, default=3600.0, help="wall seconds (default 3600)")
+    k.add_argument("--every", type=float, default=30.0, help="wall seconds between faults (default 30)")
+    k.add_argument("--seed", type=int, default=1, help="the fault schedule's seed (default 1)")
+    k.add_argument("--faults", default="", help="the fault kinds, comma-separated (default: all of them)")
+    k.add_argument("--check", action="store_true", help="exit 1 unless what must hold on any machine held")
+    k.add_argument("--max-growth", type=float, default=50.0,
+                   help="--check: MB a process's resident memory may grow after its first minute (default 50)")
+    k.set_defaults(fn=cmd_soak)
     e = sub.add_parser("experiment", help="reproduce a thesis figure or table (in-process runner, parallel)")
     from .experiments import EXPERIMENTS
     e.add_argument("name", choices=[*EXPERIMENTS, "all"], metavar="NAME",

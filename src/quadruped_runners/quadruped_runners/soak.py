@@ -1,0 +1,377 @@
+"""Walking for a long time with faults (needs rclpy): `quadruped soak`.
+
+A free-running trial at the default pace, a process per node, with a fault every ``every`` wall seconds drawn
+from a seeded schedule (FAULTS); measured throughout: falls (each with the fault before it; the simulator is
+reset and the walk goes on), every process's resident memory, CPU per control period, commands on time (the
+simulator's /diagnostics), and at the end every bag (one per recorder: a killed recorder is replaced by a new
+one with a new bag), read back with a reader that is not the recorder's own code path (mcap's), its /odom gaps
+named. Ctrl-C stops it at any point: every process is stopped and every bag finalised.
+"""
+from __future__ import annotations
+
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from quadruped_description import interface
+from quadruped_description.model import CONTROL_PERIOD, LEGS
+
+from .bringup import ProcessGraph, bring_up, ros_value
+from .monitor import Monitor
+from .spec import build
+
+# the faults, and whether the robot may fall after one (a fall after any other is a failure of the soak)
+FAULTS = {
+    "kill_leg": ("SIGKILL a leg controller, start it again: the simulator stands the lost leg, the new process "
+                 "takes over", True),
+    "stop_leg": ("SIGSTOP a leg controller for 1 s, then SIGCONT: lost, then resumed with the step limit", True),
+    "swap": ("swap the four controllers to standby Tegotae controllers and back 5 s later (quadruped swap)", True),
+    "push": ("a lateral push of 2 N for 0.1 s of sim time on /trunk_wrench", True),
+    "bad_commands": ("another process publishes NaN and spoofed commands for 3 s: refused and counted", False),
+    "kill_recorder": ("SIGKILL the recorder, start a new one with a new bag", False),
+    "cpu_burst": ("a process that keeps one core busy for 5 s", True),
+}
+MAY_FALL_WITHIN = 10.0      # wall s after a fault that may make it fall
+SAMPLE_EVERY = 5.0          # wall s between measurements
+
+
+@dataclass
+class Soak:
+    out: Path
+    duration: float             # wall seconds
+    every: float                # wall seconds between faults
+    seed: int = 1
+    kinds: tuple = tuple(FAULTS)
+    faults: list = field(default_factory=list)     # (wall s, kind, detail)
+    falls: list = field(default_factory=list)      # (wall s, sim s, the fault before it or None)
+    samples: list = field(default_factory=list)    # (wall s, {process: RSS MB}, on-time %, realtime factor)
+    deaths: list = field(default_factory=list)     # (wall s, process, return code): not killed on purpose
+    bags: list = field(default_factory=list)       # bag directories, in order
+    refused: dict = field(default_factory=dict)    # the simulator's refused-command counts at the end
+
+    def schedule(self) -> list:
+        """The faults' kinds in order: every kind once in a seeded order, then seeded draws."""
+        rng = random.Random(self.seed)
+        n = max(1, int(self.duration // self.every) - 1)
+        first = list(self.kinds)
+        rng.shuffle(first)
+        return (first + [rng.choice(self.kinds) for _ in range(max(0, n - len(first)))])[:n]
+
+
+def _rss_mb(pid: int) -> float | None:
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1]) / 1024.0
+    except OSError:
+        return None
+    return None
+
+
+def _tegotae_standby() -> list:
+    """Four Tegotae controllers, configured and inactive, waiting for a swap (as test_live_graph's)."""
+    teg = build("ref", controllers=["tegotae"]).legs
+    out = []
+    for leg in LEGS:
+        args = ["-p", f"leg:={leg}", "-p", "autostart:=false"]
+        args += [a for k, v in teg[leg].items() if k not in ("leg", "autostart", "controller")
+                 for a in ("-p", f"{k}:={ros_value(v)}")]
+        out.append((f"tegotae_controller_{leg}", "tegotae_controller", "tegotae_controller", args))
+    return out
+
+
+class _Diagnostics:
+    """The simulator's timing report (/diagnostics), as it comes."""
+
+    def __init__(self, node):
+        from diagnostic_msgs.msg import DiagnosticArray
+        self.timing = {}
+        self.refused = {}          # "LEG: publisher" -> the simulator's count of its refused commands
+        node.create_subscription(DiagnosticArray, interface.DIAGNOSTICS, self._on, 10)
+
+    def _on(self, msg):
+        for st in msg.status:
+            if st.name == interface.DIAG_LOCKSTEP:
+                for kv in st.values:
+                    try:
+                        v = float(kv.value)
+                    except ValueError:
+                        continue
+                    if v == v:                      # (NaN before the first window)
+                        self.timing[kv.key] = v
+            leg = interface.diag_command_leg(st.name)
+            for kv in st.values if leg else ():
+                if kv.key.startswith("refused from "):
+                    self.refused[f"{leg}: {kv.key[len('refused from '):]}"] = int(kv.value)
+
+
+def run_soak(soak: Soak, progress=print) -> dict:
+    """Run the soak; its report (also written to OUT/soak.json)."""
+    from geometry_msgs.msg import WrenchStamped
+    from lifecycle_msgs.msg import Transition
+    from std_srvs.srv import Trigger
+
+    from .swap import Switcher
+
+    out = Path(soak.out)
+    spec = build("ref", ["sim.mode=free"], duration=1e6, layout="nodes")
+    graph = ProcessGraph(spec, out, extra_nodes=_tegotae_standby())
+    monitor = Monitor()
+    diag = _Diagnostics(monitor.node)
+    wrench = monitor.node.create_publisher(WrenchStamped, interface.TRUNK_WRENCH, 10)
+    reset = monitor.node.create_client(Trigger, interface.SIMULATOR_RESET)
+    switch = Switcher(monitor.node, monitor.spin)
+    killed = set()                 # processes ended on purpose (their exit is no failure)
+    helpers = []                   # attacker and load processes
+    interrupted = False
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    t_start = time.monotonic()
+
+    def now():
+        return time.monotonic() - t_start
+
+    def last_fault():
+        return soak.faults[-1] if soak.faults else None
+
+    def watch(seconds: float):
+        """Spin, noticing falls (reset and go on) and processes that died without being killed."""
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            monitor.spin(0.1)
+            for name, p in graph.procs.items():
+                if p.poll() is not None and name not in killed:
+                    soak.deaths.append((now(), name, p.returncode))
+                    killed.add(name)        # reported once
+            if monitor.fallen:
+                soak.falls.append((now(), monitor.sim_time, last_fault()))
+                progress(f"soak: fell at {now():.0f} s (sim {monitor.sim_time:.1f} s) after {last_fault()}")
+                _call(reset, Trigger.Request())
+                monitor.spin(1.0)                   # the states from before the reset are through
+                monitor.fallen = False
+                monitor.sim_time = 0.0
+
+    def _call(client, request, timeout=10.0):
+        fut = client.call_async(request)
+        end = time.monotonic() + timeout
+        while not fut.done() and time.monotonic() < end:
+            monitor.spin(0.02)
+        return fut.result() if fut.done() else None
+
+    def leg_node(leg):
+        return spec.leg_node(leg)
+
+    def fault(kind, rng):
+        leg = rng.choice(LEGS)
+        if kind == "kill_leg":
+            name = leg_node(leg)
+            killed.add(name)
+            os.killpg(graph.procs[name].pid, signal.SIGKILL)
+            graph.procs[name].wait(10)
+            watch(1.0)
+            graph.restart(name, "-p", "configure_at_start:=true")
+            killed.discard(name)
+            return name
+        if kind == "stop_leg":
+            pid = graph.procs[leg_node(leg)].pid
+            os.killpg(pid, signal.SIGSTOP)
+            watch(1.0)
+            os.killpg(pid, signal.SIGCONT)
+            return leg_node(leg)
+        if kind == "swap":
+            to = [(leg_node(x), f"tegotae_controller_{x}") for x in LEGS]
+            ok, msg = switch.switch(to, timeout=10.0)
+            if ok:
+                watch(5.0)
+                ok, msg = switch.switch([(b, a) for a, b in to], timeout=10.0)
+            return msg
+        if kind == "push":
+            end_ns = round((monitor.sim_time + 0.1) * 1e9)
+            m = WrenchStamped()
+            m.header.stamp.sec, m.header.stamp.nanosec = divmod(end_ns, 1_000_000_000)
+            m.wrench.force.y = 2.0
+            wrench.publish(m)
+            return "2 N"
+        if kind == "bad_commands":
+            helpers.append(subprocess.Popen([sys.executable, "-m", "quadruped_runners.soak", "attacker", "3"],
+                                            env=graph.env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                            start_new_session=True))
+            return "3 s"
+        if kind == "kill_recorder":
+            killed.add("recorder")
+            os.killpg(graph.procs["recorder"].pid, signal.SIGKILL)
+            graph.procs["recorder"].wait(10)
+            bag = out / f"bag_{len(soak.bags)}"
+            soak.bags.append(bag)
+            graph.restart("recorder", "-p", f"out:={bag}")
+            killed.discard("recorder")
+            return str(bag.name)
+        if kind == "cpu_burst":
+            helpers.append(subprocess.Popen([sys.executable, "-c", "import time\nend = time.time() + 5\n"
+                                             "while time.time() < end: pass"], start_new_session=True))
+            return "5 s"
+        raise ValueError(kind)
+
+    rng = random.Random(soak.seed + 1)
+    try:
+        soak.bags.append(out / "bag")
+        bring_up(spec, graph, monitor, out / "bag", 120.0)
+        t_start = time.monotonic()
+        plan = soak.schedule()
+        cpu0, sim0, next_sample = graph.cpu_seconds(), 0.0, 0.0
+        for k in range(len(plan) + 1):
+            until = (k + 1) * soak.every if k < len(plan) else soak.duration
+            while now() < until:
+                watch(min(1.0, until - now()))
+                if now() >= next_sample:
+                    rss = {f"{n} ({p.pid})": _rss_mb(p.pid) for n, p in graph.procs.items() if p.poll() is None}
+                    soak.samples.append((now(), rss, diag.timing.get("on_time_pct"),
+                                         diag.timing.get("realtime_factor_achieved")))
+                    next_sample = now() + SAMPLE_EVERY
+            if k < len(plan):
+                detail = fault(plan[k], rng)
+                soak.faults.append((round(now(), 1), plan[k], detail))
+                progress(f"soak: {now():6.0f} s  {plan[k]}: {detail}")
+        cpu = {n: v - cpu0.get(n, 0.0) for n, v in graph.cpu_seconds().items()}
+        soak.refused = dict(diag.refused)
+    except KeyboardInterrupt:
+        interrupted = True
+        cpu = {}
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        for h in helpers:
+            if h.poll() is None:
+                h.kill()
+            h.wait(10)
+        try:
+            graph.stop()
+        finally:
+            monitor.close()
+    report = summarize(soak, cpu, interrupted)
+    (out / "soak.json").write_text(json.dumps(report, indent=1, default=str) + "\n")
+    plot(soak, out / "soak.png")
+    return report
+
+
+def read_bags(bags) -> list:
+    """Each bag read back: its messages per topic and its /odom gaps (sim s) of more than 10 control periods."""
+    from quadruped_recorder.bag import read_messages, rewrite
+    out = []
+    for bag in bags:
+        row = {"bag": str(bag), "readable": True, "messages": 0, "gaps": [], "first_odom_s": None, "last_odom_s": None}
+        try:
+            if not (Path(bag) / "metadata.yaml").exists():
+                rewrite(bag)                    # a killed recorder's bag: `quadruped bag reindex`
+            last = None
+            for topic, _, t, _ in read_messages(bag):
+                row["messages"] += 1
+                if topic == interface.ODOM:
+                    if last is not None and t > last and (t - last) * 1e-9 > 10 * CONTROL_PERIOD:
+                        row["gaps"].append((last * 1e-9, t * 1e-9))
+                    last = t
+                    row["first_odom_s"] = row["first_odom_s"] if row["first_odom_s"] is not None else t * 1e-9
+                    row["last_odom_s"] = t * 1e-9
+        except Exception as e:        # noqa: BLE001 - what a reader meets is the finding
+            row.update(readable=False, error=f"{type(e).__name__}: {e}")
+        out.append(row)
+    return out
+
+
+def summarize(soak: Soak, cpu: dict, interrupted: bool) -> dict:
+    """The soak's figures and its verdict (what must hold on any machine)."""
+    falls = []
+    for t, sim_t, before in soak.falls:
+        allowed = before is not None and FAULTS[before[1]][1] and t - before[0] <= MAY_FALL_WITHIN + 10.0
+        falls.append({"wall_s": round(t, 1), "sim_s": round(sim_t, 2), "after": before, "allowed": bool(allowed)})
+    growth = {}
+    for name in {n for _, rss, _, _ in soak.samples for n in rss}:
+        pts = [(t, rss[name]) for t, rss, _, _ in soak.samples if rss.get(name) is not None]
+        pts = [p for p in pts if p[0] >= 60.0] or pts          # after its first minute (start-up allocations)
+        if len(pts) >= 2 and pts[-1][0] > pts[0][0]:
+            growth[name] = {"first_MB": round(pts[0][1], 1), "last_MB": round(pts[-1][1], 1),
+                            "MB_per_hour": round((pts[-1][1] - pts[0][1]) / (pts[-1][0] - pts[0][0]) * 3600, 1)}
+    on_time = [s[2] for s in soak.samples if s[2] is not None]
+    periods = max(1.0, sum(s[3] or 0 for s in soak.samples) * SAMPLE_EVERY / CONTROL_PERIOD)
+    bags = read_bags(soak.bags)
+    # the recorder's own gaps: from a killed recorder's last /odom to its successor's first
+    restarts = [(a["last_odom_s"], b["first_odom_s"]) for a, b in zip(bags, bags[1:])]
+    return {"recorder_restarts": restarts, "refused": dict(soak.refused), "wall_s": round(soak.samples[-1][0], 1) if soak.samples else 0.0, "interrupted": interrupted,
+            "seed": soak.seed, "faults": soak.faults, "falls": falls, "deaths": soak.deaths,
+            "memory": growth, "on_time_pct": {"min": min(on_time, default=None), "last": on_time[-1] if on_time else None},
+            "cpu_ms_per_period": {k: round(1e3 * v / periods, 3) for k, v in cpu.items()}, "bags": bags}
+
+
+def verdict(report: dict, max_growth_mb: float) -> list:
+    """What must hold on any machine: the failures (empty: it held)."""
+    bad = [f"{d[1]} exited with code {d[2]} at {d[0]:.0f} s without being killed" for d in report["deaths"]]
+    bad += [f"a fall at {f['wall_s']} s after {f['after']}: not a fault that may make it fall" for f in report["falls"]
+            if not f["allowed"]]
+    bad += [f"{b['bag']}: {b.get('error')}" for b in report["bags"] if not b["readable"]]
+    bad += [f"{n}: resident memory grew {g['last_MB'] - g['first_MB']:.1f} MB (bound {max_growth_mb} MB)"
+            for n, g in report["memory"].items() if g["last_MB"] - g["first_MB"] > max_growth_mb]
+    bad += [f"{b['bag']}: /odom gap {a:.3f}-{z:.3f} s (not a recorder restart)" for b in report["bags"]
+            for a, z in b["gaps"]]
+    if any(f[1] == "bad_commands" for f in report["faults"]) and not any(
+            k.endswith("/soak_attacker") and v > 0 for k, v in report["refused"].items()):
+        bad.append("bad commands were sent but the simulator's /diagnostics counts none refused from /soak_attacker")
+    return bad
+
+
+def plot(soak: Soak, path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    for name in sorted({n for _, rss, _, _ in soak.samples for n in rss}):
+        pts = [(t / 60, rss[name]) for t, rss, _, _ in soak.samples if rss.get(name) is not None]
+        ax1.plot(*zip(*pts), label=name, lw=1)
+    ax1.set_ylabel("resident memory (MB)")
+    ax1.legend(fontsize=6, ncol=4)
+    pts = [(t / 60, s) for t, _, s, _ in soak.samples if s is not None]
+    if pts:
+        ax2.plot(*zip(*pts), color="k", lw=1)
+    ax2.set_ylabel("commands on time (%)")
+    ax2.set_xlabel("wall time (min)")
+    for t, kind, _ in soak.faults:
+        for ax in (ax1, ax2):
+            ax.axvline(t / 60, color="0.8", lw=0.5)
+        ax2.annotate(kind, (t / 60, ax2.get_ylim()[0]), rotation=90, fontsize=5, va="bottom")
+    for t, _, _ in soak.falls:
+        for ax in (ax1, ax2):
+            ax.axvline(t / 60, color="r", lw=1)
+    fig.suptitle("quadruped soak: faults (grey), falls (red)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _attacker(seconds: float) -> None:
+    """Another process: NaN commands on FL and well-formed ones on HR (current stamps), for ``seconds``."""
+    import rclpy
+    from quadruped_msgs.msg import JointCommand, LegCommand, LegState
+
+    from quadruped_description.interface import COMMAND_INTERFACES
+    from quadruped_runtime import qos
+    rclpy.init()
+    node = rclpy.create_node("soak_attacker")
+    pubs = {leg: node.create_publisher(LegCommand, interface.command_topic(leg), qos.COMMAND) for leg in ("FL", "HR")}
+
+    def on_state(msg):
+        for leg, value in (("FL", float("nan")), ("HR", 0.0)):
+            joints = [JointCommand(**{k: value for k in COMMAND_INTERFACES}) for _ in range(3)]
+            pubs[leg].publish(LegCommand(stamp=msg.stamp, leg=leg, joints=joints))
+    node.create_subscription(LegState, interface.leg_state_topic("FL"), on_state, qos.STATE)
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=0.05)
+    node.destroy_node()
+    rclpy.try_shutdown()
+
+
+if __name__ == "__main__" and len(sys.argv) == 3 and sys.argv[1] == "attacker":
+    _attacker(float(sys.argv[2]))
