@@ -17,11 +17,12 @@ from quadruped_analysis.series import Series  # noqa: E402
 COLOURS = {"HL": "tab:orange", "FL": "tab:red", "HR": "tab:blue", "FR": "tab:cyan"}
 
 
-
-def _save(fig, path):
+def save(fig, path, dpi: int = 120) -> None:
+    """Lay out, write and close a figure (every figure of the project ends here)."""
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=dpi)
     plt.close(fig)
+
 
 def _title(summary: dict) -> str:
     b = summary["beta"]
@@ -51,7 +52,7 @@ def gait_diagram(series: Series, summary: dict, path):
     ax.set_ylabel("leg (bar = stance)")
     ax.set_title("Gait diagram: " + _title(summary), fontsize=9)
     ax.grid(axis="x", alpha=0.3)
-    _save(fig, path)
+    save(fig, path)
 
 
 def roll(series: Series, summary: dict, path):
@@ -69,7 +70,7 @@ def roll(series: Series, summary: dict, path):
                  f"sigma = {summary['roll_sigma']:.3f}, I_r = {summary['regularity_index']:.2f}", fontsize=9)
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(alpha=0.3)
-    _save(fig, path)
+    save(fig, path)
 
 
 def foot_forces(series: Series, summary: dict, path, last=2.0):
@@ -86,7 +87,7 @@ def foot_forces(series: Series, summary: dict, path, last=2.0):
     axes[0].legend(loc="upper right", fontsize=8, ncol=2)
     axes[0].set_title("Foot normal force and the stance-exit threshold chi", fontsize=9)
     axes[-1].set_xlabel("sim time (s)")
-    _save(fig, path)
+    save(fig, path)
 
 
 def phases(series: Series, summary: dict, path, last=2.0):
@@ -102,7 +103,7 @@ def phases(series: Series, summary: dict, path, last=2.0):
                  "holds there until the transition (Eq 4.3, 4.7)", fontsize=9)
     ax.legend(loc="upper right", fontsize=8, ncol=4)
     ax.grid(alpha=0.3)
-    _save(fig, path)
+    save(fig, path)
 
 
 def trunk(series: Series, summary: dict, path):
@@ -123,7 +124,7 @@ def trunk(series: Series, summary: dict, path):
     ax2.legend(loc="upper right", fontsize=8)
     ax2.grid(alpha=0.3)
     ax1.set_title(f"Trunk: steady speed {summary['speed_mps']:.3f} m/s", fontsize=9)
-    _save(fig, path)
+    save(fig, path)
 
 
 def all_figures(series: Series, summary: dict, out_dir) -> list[str]:

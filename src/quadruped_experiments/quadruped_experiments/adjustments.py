@@ -19,6 +19,7 @@ import math
 import numpy as np
 
 from .common import _fmt, _trials, _write
+from quadruped_analysis.figures import save
 
 GAMMA_TARGET = 0.20                 # Sec 4.6.1: gamma ~ 0.20
 BETA_BAND = (0.65, 0.70)            # Sec 4.6.1: beta_bar in [0.65, 0.70]
@@ -246,9 +247,7 @@ def _plot_periods(path, rows):
         ax.legend(fontsize=7)
     for ax in axs:
         ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path, dpi=110)
 
 
 def _plot_speeds(path, rows, plain, swings, betas):
@@ -276,6 +275,4 @@ def _plot_speeds(path, rows, plain, swings, betas):
         ax.set(xlabel="beta^", ylabel=lab, title=t)
         ax.grid(alpha=0.3)
     axs[0].legend(fontsize=6)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path, dpi=110)

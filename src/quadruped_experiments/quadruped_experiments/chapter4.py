@@ -6,6 +6,7 @@ import math
 import numpy as np
 
 from .common import _fmt, _trials, _write
+from quadruped_analysis.figures import save
 
 def curve(out, name, values, make_sets, workers, duration=20.0) -> list[dict]:
     """The trials of a Chapter 4 curve, one per value with the leg settings ``make_sets(value)`` (zipped axes),
@@ -44,9 +45,7 @@ def _sweep(name, values, make_sets, xlabel, out, workers, thesis_note, duration=
         ax.set_ylabel(lab)
         ax.grid(alpha=0.3)
     fig.suptitle(name)
-    fig.tight_layout()
-    fig.savefig(out / f"{name}.png", dpi=110)
-    plt.close(fig)
+    save(fig, out / f"{name}.png", dpi=110)
     return rows
 
 
@@ -94,9 +93,7 @@ def _map(name, xs, ys, make_sets, labels, out, workers, thesis_note, min_regular
         ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys], fontsize=7)
         ax.set(xlabel=labels[0], ylabel=labels[1], title=lab)
     fig.suptitle(f"{name} (blank: fell or I_r < {min_regularity})")
-    fig.tight_layout()
-    fig.savefig(out / f"{name}.png", dpi=110)
-    plt.close(fig)
+    save(fig, out / f"{name}.png", dpi=110)
     return rows
 
 

@@ -15,6 +15,7 @@ from perturbation.push import LateralPush
 
 from quadruped_runners.trial import trial_row
 from .common import _bar_plot, _fmt, _push_panels, _slug, _trials, _write, largest_below_first_failure
+from quadruped_analysis.figures import save
 
 # ------------------------------------------------------------------ Fig 5.4
 PUSH_CONTROLLERS = ("phase exit", "load exit", "load exit + coordination")
@@ -156,9 +157,7 @@ def terrain_survival(out: Path, quick: bool, workers: int):
     axs[0].set_ylabel("did not fall (of 5 places)")
     axs[0].legend(fontsize=7)
     fig.suptitle("Uneven terrain (Table 5.2) met at 5 places in the cycle (dotted: the thesis's values)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(out / "terrain_survival.png", dpi=110)
-    plt.close(fig)
+    save(fig, out / "terrain_survival.png", dpi=110)
     md = ["# Table 5.2 as survival over 5 places in the cycle\n", (terrain_survival.__doc__ or "").split("\n\n")[0]
           .replace("\n    ", " ").strip() + f" {n} magnitudes per terrain.\n",
           "| terrain | condition | largest survived at all 5 places, and all below (ours) | first survived at fewer than "

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from quadruped_description.model import LEGS
+from quadruped_analysis.figures import save
 
 
 def _trials(out: Path, name: str, axes, duration: float, workers: int, pattern: str = "ref",
@@ -62,9 +63,7 @@ def _bar_plot(path, rows, cats, ylabel, title):
     ax.set_title(title)
     ax.legend(fontsize=8)
     ax.grid(axis="y", alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save(fig, path, dpi=120)
 
 
 def _push_panels(path, plot_leg, ylabel, title):
@@ -81,9 +80,7 @@ def _push_panels(path, plot_leg, ylabel, title):
     axs[0].set_ylabel(ylabel)
     axs[0].legend(fontsize=6)
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path, dpi=110)
 
 
 def _mean_of(r, keys):

@@ -18,6 +18,7 @@ from quadruped_runners.spec import build, parse_sets
 from quadruped_description.model import LEGS
 
 from .common import _fmt, _trials, _write, largest_below_first_failure
+from quadruped_analysis.figures import save
 
 SCENARIOS = (("FR", 15.0, "FL", "Figs 5.6-5.7: the stance is extended, then the posture recovers"),
              ("HL", 2.0, "FL", "Fig 5.8: the duty ratios adjust, the walk recovers"),
@@ -155,9 +156,7 @@ def _plot(path, rows):
         ax.grid(alpha=0.3)
     axs[0].set_ylabel("foot force (N)")
     axs[0].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path, dpi=110)
 
 
 # ------------------------------------------------------------------ App. D: the transient from rest
@@ -206,9 +205,7 @@ def transient(out: Path, quick: bool, workers: int):
     ax.set(xlim=(0, 6), xlabel="t (s)", title="App. D: transient from rest")
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(out / "transient.png", dpi=110)
-    plt.close(fig)
+    save(fig, out / "transient.png", dpi=110)
     return row
 
 
@@ -259,9 +256,7 @@ def fig4_13(out: Path, quick: bool, workers: int):
     ax.set(xlabel="t (s)", ylabel="gamma per cycle", title="Fig 4.13: T_sw 0.25 s, Table 4.3 otherwise")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(out / "fig4_13.png", dpi=110)
-    plt.close(fig)
+    save(fig, out / "fig4_13.png", dpi=110)
     return rows
 
 
@@ -342,6 +337,4 @@ def _plot_fig5_10(path, rows):
             ax.axvspan(0, 0.1, color="r", alpha=0.1)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path, dpi=110)

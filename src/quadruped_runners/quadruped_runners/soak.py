@@ -25,6 +25,7 @@ from quadruped_description.model import CONTROL_PERIOD, LEGS
 from .bringup import ProcessGraph, bring_up, ros_value
 from .monitor import Monitor
 from .spec import build
+from quadruped_analysis.figures import save
 
 # the faults, and whether the robot may fall after one (a fall after any other is a failure of the soak)
 FAULTS = {
@@ -345,9 +346,7 @@ def plot(soak: Soak, path: Path) -> None:
         for ax in (ax1, ax2):
             ax.axvline(t / 60, color="r", lw=1)
     fig.suptitle("quadruped soak: faults (grey), falls (red)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save(fig, path, dpi=120)
 
 
 def _attacker(seconds: float) -> None:

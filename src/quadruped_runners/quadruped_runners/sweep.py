@@ -288,6 +288,5 @@ def _plot(table, keys, metrics, path):
         if others:
             ax.legend(fontsize=7)
     axs[-1, 0].set_xlabel(x)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    from quadruped_analysis.figures import save
+    save(fig, path, dpi=110)

@@ -25,6 +25,7 @@ from quadruped_description.orientation import quaternion, rotate
 
 from quadruped_experiments.common import _fmt, _trials, _write, largest_below_first_failure
 from quadruped_experiments.traces import first_stance_after
+from quadruped_analysis.figures import save
 
 SOFT = ("sim.joints=erp_cfm",)         # the default (App. E.2); every row names its joints, so a default never decides
 RIGID = ("sim.joints=rigid",)
@@ -237,6 +238,4 @@ def _plot(path, traces):
         axs[0, col].axvspan(start - t0, (end if end is not None else t0 + 1.2) - t0, color="tab:orange", alpha=0.08,
                             label="FL's stance after the push")
         axs[0, col].legend(fontsize=7, ncol=3, loc="upper right")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path, dpi=110)

@@ -17,6 +17,7 @@ from quadruped_runners.spec import build
 from quadruped_description.model import LEGS
 
 from quadruped_experiments.common import _fmt, _write
+from quadruped_analysis.figures import save
 
 CS = (0.5, 0.75, 1.0, 1.25, 1.5)
 # derived from the thesis's text (not stated as such): T_tot ~ 0.4 s and beta 0.686 (Table 4.3 walk) give a
@@ -136,6 +137,4 @@ def _plot(path, rows):
         a.set_xlabel("c (Eq 4.17-4.18)")
         a.set_title(title)
         a.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path, dpi=110)

@@ -12,6 +12,7 @@ from quadruped_experiments.adjustments import period_search
 from quadruped_experiments.chapter4 import curve, fig4_15_sets
 from quadruped_experiments.chapter5 import PUSH_TRIAL, push_trials, survival
 from quadruped_experiments.common import _mean_of, _push_panels, _trials, _write, largest_below_first_failure
+from quadruped_analysis.figures import save
 
 # ------------------------------------------------------------------ the Tegotae controller (issue: beyond the thesis)
 GAIT_COLOURS = {"walk": "tab:green", "trot": "tab:blue", "pace": "tab:orange", "bound": "tab:purple",
@@ -110,9 +111,7 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
     axs[1].set_title("mechanical cost of transport")
     axs[1].grid(alpha=0.3)
     axs[1].legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "tegotae_gaits.png", dpi=110)
-    plt.close(fig)
+    save(fig, out / "tegotae_gaits.png", dpi=110)
     # a gait diagram per regime (the first point of each)
     for g, points in found.items():
         if g in ("fell", "no stepping"):
