@@ -127,3 +127,17 @@ def test_what_the_controller_cannot_do_is_refused_by_name(outside, tmp_path):
                   "--set", "stiffnes=2")
     assert r.returncode == 2 and "'stiffnes' is not a parameter of the stand controller" in r.stderr
     assert not (tmp_path / "n").exists() or not any((tmp_path / "n").iterdir())
+
+
+def test_a_plug_in_controller_is_scored_in_the_league_without_an_edit(outside, tmp_path):
+    """quadruped league finds the plug-in through its entry point: its row in league.csv, every score present."""
+    _, env = outside
+    r = quadruped(env, "league", "--quick", "--entrant", "stand", "--out", str(tmp_path), "--jobs", "2")
+    assert r.returncode == 0, r.stderr[-3000:]
+    with open(tmp_path / "league.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert [row["entrant"] for row in rows] == ["stand"]
+    row = rows[0]
+    assert row["gait"] == "no stepping" and row["fell_flat"] == "False"       # it stands, as it says
+    assert all(row[f"push_{leg}_N"] != "" for leg in ("HL", "FL", "HR", "FR")) and row["freeze_survived"] == "2 / 2"
+    assert "| stand | no stepping |" in (tmp_path / "league.md").read_text()

@@ -96,15 +96,16 @@ def test_interface_show_prints_the_definition():
 
 
 def test_pub_once_pushes_the_trunk(walking):
-    """Last (the push may end the walk): 100 N toward the left for 0.1 s of sim time; the bag shows the trunk
-    thrown left (the trial stops on a fall, or here, and finalises the bag)."""
+    """Last (the push may end the walk): 50 N toward the left until 3 s of sim time from now (the command takes
+    wall seconds to arrive: at R = 0.25 a slow machine's are many sim periods); the bag shows the trunk thrown left
+    (the trial stops on a fall, or here, and finalises the bag)."""
     from quadruped_recorder.bag import decoded
     p, bag = walking
     clock = yaml.safe_load(ros2("topic", "echo", "--once", "/clock").stdout.split("---")[0])["clock"]
     now = clock["sec"] + clock["nanosec"] * 1e-9
-    end = now + 0.1
+    end = now + 3.0
     wrench = (f"{{header: {{stamp: {{sec: {int(end)}, nanosec: {round((end % 1) * 1e9)}}}}}, "
-              "wrench: {force: {y: 100.0}}}")
+              "wrench: {force: {y: 50.0}}}")
     ros2("topic", "pub", "--once", "/trunk_wrench", "geometry_msgs/msg/WrenchStamped", wrench)
     stop(p, after=30)
     ys = [(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, msg.pose.pose.position.y)

@@ -230,6 +230,15 @@ def cmd_experiment(a):
     return 0
 
 
+@_refusing("league", ValueError)
+def cmd_league(a):
+    from quadruped_studies.league import league
+
+    rows = league(Path(a.out), a.quick, a.jobs or os.cpu_count() or 1, a.entrant or (), a.dask)
+    print(f"{len(rows)} entrants: {Path(a.out) / 'league.md'}, league.csv, league.png")
+    return 0
+
+
 def cmd_soak(a):
     from quadruped_runners.soak import FAULTS, Soak, run_soak, verdict
 
@@ -383,6 +392,14 @@ def _study_parsers(sub):
     """quadruped experiment, video, sweep"""
     patterns = sorted(controllers.get(controllers.DEFAULT).patterns)
     known = ", ".join(controllers.registry())
+    lg = sub.add_parser("league", help="every registered leg controller scored on the thesis's trials (docs/league.md)")
+    lg.add_argument("--out", default="results", help="where league.csv, .md, .png go (default results)")
+    lg.add_argument("--quick", action="store_true", help="the quick tier (fewer forces and magnitudes; CI)")
+    lg.add_argument("--entrant", action="append", help="only this entrant (repeatable; default: all)")
+    lg.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")
+    lg.add_argument("--dask", nargs="?", const="", default=None, metavar="ADDRESS",
+                    help="run on Dask: a scheduler's address, or none for a LocalCluster on 127.0.0.1")
+    lg.set_defaults(fn=cmd_league)
     k = sub.add_parser("soak", help="walk free-running for a long time with a fault every EVERY s (docs/benchmark.md)")
     k.add_argument("--out", required=True, help="output directory (new): the bags, soak.json, soak.png, logs/")
     k.add_argument("--duration", type=float, default=3600.0, help="wall seconds (default 3600)")

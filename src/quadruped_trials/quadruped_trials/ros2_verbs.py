@@ -20,8 +20,13 @@ from pathlib import Path
 
 import yaml
 
-SETTLE = 1.0            # s: the graph unchanged this long counts as discovered
-SPIN_TIME = 10.0        # s: at most this long to discover it (ros2cli's --spin-time)
+# s: the graph unchanged this long counts as discovered: longer than Fast DDS's participant announcement period
+# (3 s), so that a participant the first exchange missed has announced itself once (measured: 1.8 s of quiet
+# before the last four nodes of a trial appeared)
+SETTLE = 3.5
+SPIN_TIME = 15.0        # s: at most this long to discover it (ros2cli's --spin-time)
+MATCH_GRACE = 1.0       # s: after a publisher matched its subscribers, before its first sample, and after its last
+RESEND = 3.0            # s: a query not answered by then is sent again (a request sent before the match is lost)
 UNKNOWN = "_NODE_NAME_UNKNOWN_"     # rmw's node name of an endpoint whose node it has not heard of yet
 
 
@@ -127,23 +132,28 @@ class Graph:
             elif until is None and time.monotonic() - since >= SETTLE and len(v[0]) > 1:
                 return
 
-    def call(self, srv_type, name: str, request, timeout: float = 10.0):
+    def call(self, srv_type, name: str, request, timeout: float = 10.0, repeatable: bool = True):
+        """The service's answer. service_is_ready() compares the counts of its request readers and response
+        writers, which a same-named node that left lately can keep apart: after a while the request is sent
+        anyway; a ``repeatable`` request (a query) is sent again every RESEND s until answered."""
         cli = self.node.create_client(srv_type, name)
         end = time.monotonic() + timeout
-        # service_is_ready() compares the counts of the service's request readers and response writers: a
-        # same-named node that left lately can keep them apart; after a while the request is sent anyway
-        ready_by = time.monotonic() + min(3.0, timeout / 2)
+        ready_by = time.monotonic() + (min(3.0, timeout / 2) if repeatable else timeout)
         while not cli.service_is_ready() and time.monotonic() < ready_by:
             self.spin(0.05)
-        if not cli.service_is_ready() and not any(n == name.rsplit("/", 1)[0].strip("/").rsplit("/", 1)[-1]
-                                                  for n, _ in self.node.get_node_names_and_namespaces()):
+        node = name.rsplit("/", 1)[0].rsplit("/", 1)[-1]
+        if not cli.service_is_ready() and not any(n == node for n, _ in self.node.get_node_names_and_namespaces()):
             raise LookupError(f"{name}: no such service (is the node running?)")
-        fut = cli.call_async(request)
-        while not fut.done():
-            if time.monotonic() > end:
+        while True:
+            fut = cli.call_async(request)
+            again = time.monotonic() + RESEND
+            while not fut.done() and time.monotonic() < min(end, again if repeatable else end):
+                self.spin(0.02)
+            if fut.done():
+                return fut.result()
+            cli.remove_pending_request(fut)
+            if time.monotonic() >= end:
                 raise TimeoutError(f"{name}: no answer within {timeout:g} s")
-            self.spin(0.02)
-        return fut.result()
 
 
 def _node_name(name: str) -> str:
@@ -244,12 +254,14 @@ def topic_pub(a, g: Graph):
     msg = fill(cls(), yaml.safe_load(a.values) if a.values else {})
     from rclpy.qos import QoSProfile
     pub = g.node.create_publisher(cls, a.topic, QoSProfile(depth=10))
-    # wait for the subscribers to match (ros2topic waits likewise before a --once publish)
+    # wait for the subscribers to match (ros2topic waits likewise before a --once publish), then a little more:
+    # discovery runs at each end on its own, and a reader drops a sample from a writer it does not know yet
     g.settle(a.spin_time, until=lambda: pub.get_subscription_count() > 0)
+    g.spin(MATCH_GRACE)
     print(f"publisher: beginning loop\npublishing #1: {msg}\n", flush=True)
     pub.publish(msg)
     if a.once:
-        g.spin(0.5)       # let reliable delivery complete before the process leaves
+        g.spin(MATCH_GRACE)       # let reliable delivery complete before the process leaves
         return
     k = 1
     while True:
@@ -298,7 +310,8 @@ def param_set(a, g: Graph):
         print(f"Setting parameter failed: {a.value!r} is not a parameter value ({e})")
         return 1
     result = g.call(SetParameters, f"{_node_name(a.node)}/set_parameters",
-                    SetParameters.Request(parameters=[ParameterMsg(name=a.name, value=value)]), a.spin_time * 2).results[0]
+                    SetParameters.Request(parameters=[ParameterMsg(name=a.name, value=value)]), a.spin_time * 2,
+                    repeatable=False).results[0]
     if result.successful:
         print("Set parameter successful")
         return 0
@@ -333,7 +346,8 @@ def lifecycle_set(a, g: Graph):
         return 1
     from lifecycle_msgs.msg import Transition
     ok = g.call(ChangeState, f"{node}/change_state",
-                ChangeState.Request(transition=Transition(id=by_label[a.transition])), a.spin_time * 2).success
+                ChangeState.Request(transition=Transition(id=by_label[a.transition])), a.spin_time * 2,
+                repeatable=False).success
     print("Transitioning successful" if ok else "Transitioning failed")
     return 0 if ok else 1
 

@@ -1,0 +1,141 @@
+"""`quadruped league`: every registered leg controller scored on a fixed set of the thesis's trials.
+
+The scenarios (LEAGUE_VERSION; their definitions and units: docs/league.md), each run for every controller of the
+``quadruped.controllers`` entry points (the thesis's, the thesis's with the ascending coordination, Tegotae, and
+any plug-in installed) at its own REF pattern (its parameter files for ``ref``):
+
+* flat: the steady walk (20 s): speed, T_tot, gamma, mean beta, I_r, cost of transport;
+* push: 0.1 s toward the left at the first swing onset of each leg after 5 s (Fig 5.4's protocol): per leg, the
+  largest force below the first that makes it fall (whatever gait it walks: a controller's gait is its own);
+* terrain: Table 5.2's foreleg and hind-leg steps and up and down slopes: the largest below the first fall;
+* freeze: each leg's controller frozen for 0.5 s at t = 5 s (a stalled process): the legs whose freeze it
+  survives (the simulator stands the lost leg, App. D).
+
+Every trial is an in-process `quadruped sweep` row, cached by its specification's record (same inputs, same
+numbers); `--dask ADDRESS` runs them on a cluster. Not yet in the league (docs/league.md): the speed range, a
+killed-and-restarted controller and free-running on time, which need a graph or a per-controller speed knob.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from quadruped_analysis.survival import JUDGE, SETTLE
+from quadruped_description.model import LEGS
+from quadruped_experiments.chapter5 import TERRAINS
+from quadruped_experiments.common import _fmt, _write, largest_below_first_failure
+
+LEAGUE_VERSION = 1
+FLAT_S = 20.0
+PUSH_S = 5.0 + 1.0 + SETTLE + JUDGE        # LateralPush's default 'after' (5 s), a cycle, then the judgement
+FORCES = {True: [2.0, 6.0, 12.0], False: [float(f) for f in np.arange(2.0, 24.0 + 1e-9, 2.0)]}
+TERRAIN_N = {True: 3, False: 10}           # magnitudes per terrain, evenly up to Table 5.2's bounds
+LEAGUE_TERRAINS = ("Foreleg", "Hind leg", "Up slope", "Down slope")
+FREEZE = {"freeze.start": 5.0, "freeze.duration": 0.5}
+FREEZE_S = 9.0
+
+
+def entrants(names=()) -> list:
+    """[(entry name, controller, coordination)]: every registered controller, and the thesis's with the
+    ascending coordination (the coordination is the thesis's, for its own controller)."""
+    from quadruped_runtime.controllers import DEFAULT, registry
+    known = registry()
+    rows = [(name, name, False) for name in known] + [(f"{DEFAULT} + coordination", DEFAULT, True)]
+    if names:
+        unknown = sorted(set(names) - {r[0] for r in rows})
+        if unknown:
+            raise ValueError(f"unknown league entrant(s) {', '.join(unknown)}: choose from "
+                             f"{', '.join(r[0] for r in rows)}")
+        rows = [r for r in rows if r[0] in names]
+    return rows
+
+
+def _rows(out: Path, name: str, axes, duration: float, controller: str, coordination: bool, workers: int, dask):
+    from quadruped_runners.sweep import run_sweep
+    return run_sweep(axes, out / ".cache" / f"league_{name}", duration=duration, coordination=coordination,
+                     workers=workers, dask=dask, plot=False, controllers=[controller])
+
+
+def score(out: Path, controller: str, coordination: bool, quick: bool, workers: int, dask=None) -> dict:
+    """One entrant's scores (LEAGUE_VERSION's scenarios)."""
+    tag = f"{controller}_{int(coordination)}"
+    flat, = _rows(out, f"flat_{tag}", [], FLAT_S, controller, coordination, workers, dask)
+    beta = [flat[f"beta_{leg}"] for leg in LEGS if flat.get(f"beta_{leg}") is not None]
+    row = {"fell_flat": flat.get("fell"), "gait": flat.get("gait"), "speed_mps": flat.get("speed_mps"),
+           "T_tot_s": flat.get("T_tot_s"), "gamma": flat.get("gamma"), "beta_mean": float(np.mean(beta)) if beta else None,
+           "regularity_index": flat.get("regularity_index"), "cost_of_transport": flat.get("cost_of_transport")}
+    pushes = _rows(out, f"push_{tag}", [("push.leg", list(LEGS)), ("push.force", FORCES[quick])], PUSH_S, controller,
+                   coordination, workers, dask)
+    for leg in LEGS:
+        row[f"push_{leg}_N"] = largest_below_first_failure(       # survived: no fall (any gait may be a controller's)
+            [(r["push.force"], not r["fell"]) for r in pushes if r["push.leg"] == leg])
+    for name in LEAGUE_TERRAINS:
+        ttype, key, top, unit, dur, *_ = TERRAINS[name]
+        magnitudes = [float(v) for v in np.linspace(top / TERRAIN_N[quick], top, TERRAIN_N[quick])]
+        trials = _rows(out, f"terrain_{name.replace(' ', '_')}_{tag}", [("terrain.type", [ttype]),
+                                                                       (f"terrain.{key}", magnitudes)],
+                       dur, controller, coordination, workers, dask)
+        best = largest_below_first_failure([(abs(r[f"terrain.{key}"]), not r["fell"]) for r in trials])
+        row[f"terrain_{name.lower().replace(' ', '_')}_{unit}"] = best * (1000.0 if unit == "mm" else 1.0) * (
+            -1.0 if top < 0 else 1.0)
+    frozen = _rows(out, f"freeze_{tag}", [("freeze.leg", list(LEGS) if not quick else ["FL", "HR"])] +
+                   [(k, [v]) for k, v in FREEZE.items()], FREEZE_S, controller, coordination, workers, dask)
+    row["freeze_survived"] = f"{sum(not r['fell'] for r in frozen)} / {len(frozen)}"
+    return row
+
+
+COLUMNS = [("gait", "gait", "s"), ("speed_mps", "speed (m/s)", ".3f"), ("T_tot_s", "T_tot (s)", ".3f"), ("gamma", "γ", ".3f"),
+           ("beta_mean", "β̄", ".3f"), ("regularity_index", "I_r", ".1f"), ("cost_of_transport", "CoT", ".2f")] + [
+    (f"push_{leg}_N", f"push {leg} (N)", "g") for leg in LEGS] + [
+    ("terrain_foreleg_mm", "fore step (mm)", ".0f"), ("terrain_hind_leg_mm", "hind step (mm)", ".0f"),
+    ("terrain_up_slope_deg", "up slope (°)", ".0f"), ("terrain_down_slope_deg", "down slope (°)", ".0f"),
+    ("freeze_survived", "0.5 s freeze survived", "s")]
+
+
+def league(out: Path, quick: bool, workers: int, names=(), dask=None) -> list[dict]:
+    """Score every entrant; write OUT/league.csv, league.md, league.png; the rows."""
+    out = Path(out)
+    rows = []
+    for name, controller, coordination in entrants(names):
+        rows.append({"entrant": name, **score(out, controller, coordination, quick, workers, dask)})
+    keys = ["entrant", "fell_flat"] + [k for k, _, _ in COLUMNS]
+    tier = "quick" if quick else "full"
+    md = [f"# The league, version {LEAGUE_VERSION} ({tier} tier)\n",
+          "Every registered leg controller on the thesis's trials (docs/league.md: each score's definition, units "
+          f"and what counts as survived). `quadruped league{' --quick' if quick else ''}`.\n",
+          "| entrant | " + " | ".join(h for _, h, _ in COLUMNS) + " |", "|---|" + "---|" * len(COLUMNS)]
+    for r in rows:
+        cells = [r[k] if f == "s" and r[k] is not None else _fmt(r[k], f) if r[k] is not None and not (
+            isinstance(r[k], float) and math.isnan(r[k])) else "–" for k, _, f in COLUMNS]
+        md.append(f"| {r['entrant']} | " + " | ".join(str(c) for c in cells) + " |")
+    _write(out, "league", keys, [[r[k] for k in keys] for r in rows], "\n".join(md) + "\n")
+    _plot(out / "league.png", rows)
+    return rows
+
+
+def _plot(path: Path, rows):
+    """One panel per score group, an entrant per bar colour: what a reader takes in at a glance."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from quadruped_analysis.figures import save
+    groups = [("speed (m/s)", ["speed_mps"]), ("cost of transport", ["cost_of_transport"]),
+              ("push survived (N)", [f"push_{leg}_N" for leg in LEGS]),
+              ("step (mm)", ["terrain_foreleg_mm", "terrain_hind_leg_mm"]),
+              ("slope (°)", ["terrain_up_slope_deg", "terrain_down_slope_deg"])]
+    fig, axes = plt.subplots(1, len(groups), figsize=(3.2 * len(groups), 3.2))
+    width = 0.8 / max(1, len(rows))
+    for ax, (title, keys) in zip(axes, groups):
+        for i, r in enumerate(rows):
+            vals = [abs(r[k]) if isinstance(r[k], (int, float)) and r[k] is not None else 0.0 for k in keys]
+            ax.bar(np.arange(len(keys)) + i * width, vals, width, label=r["entrant"])
+        ax.set_xticks(np.arange(len(keys)) + width * (len(rows) - 1) / 2)
+        ax.set_xticklabels([k.replace("terrain_", "").replace("push_", "").replace("_N", "").replace("_mm", "")
+                            .replace("_deg", "").replace("_mps", "").replace("cost_of_transport", "CoT")
+                            for k in keys], rotation=30, fontsize=7)
+        ax.set_title(title, fontsize=9)
+    axes[0].legend(fontsize=6)
+    fig.suptitle(f"quadruped league v{LEAGUE_VERSION}")
+    save(fig, path, dpi=110)
