@@ -67,11 +67,11 @@ def test_package_xml_declares_exactly_the_ros_packages_it_imports(package):
 
 # The packages' layers, lowest first (README, "Layout"): a package imports only from layers below its own.
 LAYERS = (("quadruped_msgs", "quadruped_description"),
-          ("quadruped_runtime",),
+          ("quadruped_runtime", "quadruped_ros2cli"),
           ("quadruped_sim", "leg_controller", "coordination", "perturbation", "quadruped_recorder", "quadruped_analysis"),
           ("tegotae_controller", "quadruped_view"),
           ("quadruped_runners",),
-          ("quadruped_testing", "quadruped_experiments"),
+          ("quadruped_testing", "quadruped_experiments", "quadruped_bench"),
           ("quadruped_studies",),
           ("quadruped_trials",))
 

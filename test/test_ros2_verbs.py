@@ -1,6 +1,6 @@
 """A ROS user's first commands at a running graph: `ros2 node list`, `topic list -t`, `topic echo --once`, `topic hz`,
 `param get/set`, `lifecycle get/set`, `interface show`, `topic pub --once` (tools/ros2cli/ros2 ->
-quadruped_trials.ros2_verbs; on a stock Jazzy the real ros2cli answers the same commands)."""
+quadruped_ros2cli.verbs; on a stock Jazzy the real ros2cli answers the same commands)."""
 import os
 import signal
 import subprocess

@@ -14,19 +14,16 @@
   <exec_depend>perturbation</exec_depend>
   <exec_depend>quadruped_recorder</exec_depend>
   <exec_depend>quadruped_view</exec_depend>
-  <exec_depend>sensor_msgs</exec_depend>
-  <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>quadruped_analysis</exec_depend>
   <!-- From PyPI, not from rosdep (requirements.txt pins them): pip install tqdm mcap-ros2-support -->
   <exec_depend>ament_index_python</exec_depend>
-  <exec_depend>lifecycle_msgs</exec_depend>
-  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>quadruped_runners</exec_depend>
   <exec_depend>quadruped_experiments</exec_depend>
   <exec_depend>quadruped_studies</exec_depend>
+  <exec_depend>quadruped_bench</exec_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

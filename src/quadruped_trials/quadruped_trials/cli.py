@@ -240,7 +240,7 @@ def cmd_league(a):
 
 
 def cmd_soak(a):
-    from quadruped_runners.soak import FAULTS, Soak, run_soak, verdict
+    from quadruped_bench.soak import FAULTS, Soak, run_soak, verdict
 
     kinds = tuple(a.faults.split(",")) if a.faults else tuple(FAULTS)
     bad = [k for k in kinds if k not in FAULTS]
@@ -324,7 +324,7 @@ def cmd_swap(a):
 
 
 def cmd_bench(a):
-    from .bench import executor, main as bench, pace_main
+    from quadruped_bench.bench import executor, main as bench, pace_main
     if a.pace:
         with executor(a.executor or os.environ.get("QUADRUPED_EXECUTOR", "events")):
             pace_main(a.out if a.out != "bench.json" else "bench_pace.json", a.free_seconds, a.pace)

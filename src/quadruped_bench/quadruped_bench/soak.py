@@ -22,9 +22,9 @@ from pathlib import Path
 from quadruped_description import interface
 from quadruped_description.model import CONTROL_PERIOD, LEGS
 
-from .bringup import ProcessGraph, bring_up, ros_value
-from .monitor import Monitor
-from .spec import build
+from quadruped_runners.bringup import ProcessGraph, bring_up, ros_value
+from quadruped_runners.monitor import Monitor
+from quadruped_runners.spec import build
 from quadruped_analysis.figures import save
 
 # the faults, and whether the robot may fall after one (a fall after any other is a failure of the soak)
@@ -118,7 +118,7 @@ def run_soak(soak: Soak, progress=print) -> dict:
     from lifecycle_msgs.msg import Transition
     from std_srvs.srv import Trigger
 
-    from .swap import Switcher
+    from quadruped_runners.swap import Switcher
 
     out = Path(soak.out)
     spec = build("ref", ["sim.mode=free"], duration=1e6, layout="nodes")
@@ -199,7 +199,7 @@ def run_soak(soak: Soak, progress=print) -> dict:
             wrench.publish(m)
             return "2 N"
         if kind == "bad_commands":
-            helpers.append(subprocess.Popen([sys.executable, "-m", "quadruped_runners.soak", "attacker", "3"],
+            helpers.append(subprocess.Popen([sys.executable, "-m", "quadruped_bench.soak", "attacker", "3"],
                                             env=graph.env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                             start_new_session=True))
             return "3 s"

@@ -370,7 +370,7 @@ def interface_show(a, _g=None):
 # ---------------------------------------------------------------------- the command line
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="ros2", description="ros2's graph verbs for an environment without ros2cli "
-                                "(quadruped_trials.ros2_verbs); on a stock Jazzy install the real ros2cli runs")
+                                "(quadruped_ros2cli.verbs); on a stock Jazzy install the real ros2cli runs")
     verbs = p.add_subparsers(dest="command", required=True)
 
     def add(group, name, func, help, *args, graph=True):

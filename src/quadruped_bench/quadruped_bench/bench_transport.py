@@ -105,7 +105,7 @@ def ping_main(n: int):
 
 def _round_trips(n: int, env: dict) -> tuple[list, int]:
     """n round trips (s) between two processes started with ``env``, and the data-sharing segments seen."""
-    me = [sys.executable, "-m", "quadruped_trials.bench_transport"]
+    me = [sys.executable, "-m", "quadruped_bench.bench_transport"]
     echo = subprocess.Popen(me + ["--echo"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
     try:

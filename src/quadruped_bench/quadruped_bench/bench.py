@@ -11,7 +11,7 @@
     executor, delivering in-process (quadruped_runtime.intra_process); (e0) the same through DDS
 (f) the bare pattern of (e), in one process, in-process; (f0) through DDS
 (g) Fast DDS data sharing against the default transport, a bounded message between two processes
-    (quadruped_trials.bench_transport)
+    (quadruped_bench.bench_transport)
 free-running: the REF walk against the wall clock at the default pace (adaptive, R <= 1), in the
     three layouts: achieved real-time factor, the pace, answer latency, on-time / late / missing
     periods, the gait against lock-step's
@@ -176,7 +176,7 @@ def bench_bare(steps: int, composed: bool):
             intra = for_nodes(ex, [pinger.node] + nodes)     # like (e): in-process unless QUADRUPED_INTRA_PROCESS=0
         else:
             for leg in LEGS:
-                procs.append(subprocess.Popen([sys.executable, "-m", "quadruped_trials.bench", "--echo", leg],
+                procs.append(subprocess.Popen([sys.executable, "-m", "quadruped_bench.bench", "--echo", leg],
                                               env=loopback_env(os.environ)))
 
         def ready():

@@ -1,0 +1,28 @@
+"""quadruped soak's schedule and verdict (quadruped_bench.soak), on synthetic runs; CI runs the real one (.ci/run)."""
+from pathlib import Path
+
+from quadruped_bench.soak import FAULTS, Soak, summarize, verdict
+
+
+def test_the_schedule_gives_every_kind_once_first_and_is_seeded():
+    a, b = Soak(Path("x"), 300, 20, seed=1), Soak(Path("x"), 300, 20, seed=1)
+    plan = a.schedule()
+    assert plan == b.schedule() and len(plan) == 14 and set(plan[:len(FAULTS)]) == set(FAULTS)
+    assert Soak(Path("x"), 300, 20, seed=2).schedule() != plan
+
+
+def test_the_verdict_names_what_must_not_happen(tmp_path):
+    s = Soak(tmp_path, 100, 20)
+    s.faults = [(20.0, "push", "2 N"), (40.0, "bad_commands", "3 s")]
+    s.falls = [(25.0, 3.0, s.faults[0]), (45.0, 9.0, s.faults[1])]          # after a push: allowed; after bad commands: not
+    s.deaths = [(50.0, "recorder", -9)]
+    s.samples = [(t, {"simulator (1)": 120.0 + (60.0 if t >= 90 else 0.0)}, 99.0, 1.0) for t in (0, 60, 90)]
+    s.refused = {}
+    report = summarize(s, {}, interrupted=False)
+    assert [f["allowed"] for f in report["falls"]] == [True, False]
+    failures = verdict(report, max_growth_mb=50.0)
+    assert any("recorder exited with code -9" in f for f in failures)
+    assert any("a fall at 45.0 s after" in f for f in failures)
+    assert any("simulator (1): resident memory grew 60.0 MB" in f for f in failures)
+    assert any("none refused from /soak_attacker" in f for f in failures)
+    assert not any("push" in f for f in failures)
