@@ -78,8 +78,8 @@ def score(out: Path, controller: str, coordination: bool, quick: bool, workers: 
                                                                        (f"terrain.{key}", magnitudes)],
                        dur, controller, coordination, workers, dask)
         best = largest_below_first_failure([(abs(r[f"terrain.{key}"]), not r["fell"]) for r in trials])
-        row[f"terrain_{name.lower().replace(' ', '_')}_{unit}"] = best * (1000.0 if unit == "mm" else 1.0) * (
-            -1.0 if top < 0 else 1.0)
+        value = best * (1000.0 if unit == "mm" else 1.0)
+        row[f"terrain_{name.lower().replace(' ', '_')}_{unit}"] = -value if top < 0 and value else value
     frozen = _rows(out, f"freeze_{tag}", [("freeze.leg", list(LEGS) if not quick else ["FL", "HR"])] +
                    [(k, [v]) for k, v in FREEZE.items()], FREEZE_S, controller, coordination, workers, dask)
     row["freeze_survived"] = f"{sum(not r['fell'] for r in frozen)} / {len(frozen)}"
