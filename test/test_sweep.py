@@ -102,3 +102,49 @@ def test_dask_gives_the_local_pools_rows(tmp_path):
                               dask="")
     assert on_dask == local and len(local) == 4
     assert sweep.loopback_addresses and all(a.startswith("tcp://127.0.0.1:") for a in sweep.loopback_addresses)
+
+
+@pytest.mark.graph
+def test_a_cluster_of_separate_processes_runs_a_sweep(tmp_path):
+    """A user's own cluster: `dask scheduler` and two `dask worker` processes on 127.0.0.1, as the README's two
+    commands start them; `quadruped sweep --dask ADDRESS` (and so `quadruped league --dask`, the same run_sweep) gives
+    the local pool's rows through it."""
+    import json
+    import os
+    import signal
+    import subprocess
+    import time
+
+    from distributed import Client
+
+    info = tmp_path / "scheduler.json"
+    procs = [subprocess.Popen(["dask", "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                               "--scheduler-file", str(info)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                              start_new_session=True)]
+    try:
+        end = time.monotonic() + 120
+        while not info.exists():
+            assert time.monotonic() < end and procs[0].poll() is None, "the scheduler did not start"
+            time.sleep(0.2)
+        address = json.loads(info.read_text())["address"]
+        assert address.startswith("tcp://127.0.0.1:")
+        for _ in range(2):
+            procs.append(subprocess.Popen(["dask", "worker", address, "--host", "127.0.0.1", "--nthreads", "1",
+                                           "--no-dashboard", "--no-nanny"], stdout=subprocess.DEVNULL,
+                                          stderr=subprocess.DEVNULL, start_new_session=True))
+        with Client(address, timeout=120) as client:
+            client.wait_for_workers(2, timeout=240)
+            assert all(w.startswith("tcp://127.0.0.1:") for w in client.scheduler_info()["workers"])
+        axes = [sweep.parse_axis("c=0.9,1.1")]
+        local = sweep.run_sweep(axes, tmp_path / "local", duration=1.0, workers=2, progress=False, plot=False)
+        remote = sweep.run_sweep(axes, tmp_path / "remote", duration=1.0, progress=False, plot=False, dask=address)
+        assert remote == local and len(local) == 2
+    finally:
+        for p in reversed(procs):
+            if p.poll() is None:
+                os.killpg(p.pid, signal.SIGTERM)
+                try:
+                    p.wait(20)
+                except subprocess.TimeoutExpired:
+                    os.killpg(p.pid, signal.SIGKILL)
+                    p.wait(5)
