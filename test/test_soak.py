@@ -17,6 +17,7 @@ def test_the_verdict_names_what_must_not_happen(tmp_path):
     s.falls = [(25.0, 3.0, s.faults[0]), (45.0, 9.0, s.faults[1])]          # after a push: allowed; after bad commands: not
     s.deaths = [(50.0, "recorder", -9)]
     s.samples = [(t, {"simulator (1)": 120.0 + (60.0 if t >= 90 else 0.0)}, 99.0, 1.0) for t in (0, 60, 90)]
+    s.samples += [(t, {"recorder (2)": 40.0 + t - 70}, 99.0, 1.0) for t in (70, 90)]   # started late: start-up only
     s.refused = {}
     report = summarize(s, {}, interrupted=False)
     assert [f["allowed"] for f in report["falls"]] == [True, False]
@@ -25,4 +26,5 @@ def test_the_verdict_names_what_must_not_happen(tmp_path):
     assert any("a fall at 45.0 s after" in f for f in failures)
     assert any("simulator (1): resident memory grew 60.0 MB" in f for f in failures)
     assert any("none refused from /soak_attacker" in f for f in failures)
-    assert not any("push" in f for f in failures)
+    assert not any("push" in f for f in failures) and not any("recorder (2)" in f for f in failures)
+    assert "recorder (2)" not in report["memory"]          # no minute of its own yet: no growth measured

@@ -40,6 +40,7 @@ FAULTS = {
 }
 MAY_FALL_WITHIN = 10.0      # wall s after a fault that may make it fall
 SAMPLE_EVERY = 5.0          # wall s between measurements
+FIRST_MINUTE = 60.0         # wall s of a process's start-up, left out of its memory growth
 
 
 @dataclass
@@ -292,7 +293,9 @@ def summarize(soak: Soak, cpu: dict, interrupted: bool) -> dict:
     growth = {}
     for name in {n for _, rss, _, _ in soak.samples for n in rss}:
         pts = [(t, rss[name]) for t, rss, _, _ in soak.samples if rss.get(name) is not None]
-        pts = [p for p in pts if p[0] >= 60.0] or pts          # after its first minute (start-up allocations)
+        # after the instance's own first minute: its start-up allocations are no leak (a recorder started again at
+        # 220 s grew 42.8 -> 88.3 MB in its first 80 s under a 0.5-CPU quota, and then held)
+        pts = [p for p in pts if p[0] >= pts[0][0] + FIRST_MINUTE]
         if len(pts) >= 2 and pts[-1][0] > pts[0][0]:
             growth[name] = {"first_MB": round(pts[0][1], 1), "last_MB": round(pts[-1][1], 1),
                             "MB_per_hour": round((pts[-1][1] - pts[0][1]) / (pts[-1][0] - pts[0][0]) * 3600, 1)}
