@@ -16,7 +16,6 @@
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>quadruped_msgs</exec_depend>
   <exec_depend>quadruped_analysis</exec_depend>
-  <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>

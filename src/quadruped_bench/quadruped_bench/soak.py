@@ -116,7 +116,6 @@ class _Diagnostics:
 def run_soak(soak: Soak, progress=print) -> dict:
     """Run the soak; its report (also written to OUT/soak.json)."""
     from geometry_msgs.msg import WrenchStamped
-    from lifecycle_msgs.msg import Transition
     from std_srvs.srv import Trigger
 
     from quadruped_runners.swap import Switcher
@@ -165,13 +164,10 @@ def run_soak(soak: Soak, progress=print) -> dict:
             monitor.spin(0.02)
         return fut.result() if fut.done() else None
 
-    def leg_node(leg):
-        return spec.leg_node(leg)
-
     def fault(kind, rng):
         leg = rng.choice(LEGS)
         if kind == "kill_leg":
-            name = leg_node(leg)
+            name = spec.leg_node(leg)
             killed.add(name)
             os.killpg(graph.procs[name].pid, signal.SIGKILL)
             graph.procs[name].wait(10)
@@ -180,13 +176,13 @@ def run_soak(soak: Soak, progress=print) -> dict:
             killed.discard(name)
             return name
         if kind == "stop_leg":
-            pid = graph.procs[leg_node(leg)].pid
+            pid = graph.procs[spec.leg_node(leg)].pid
             os.killpg(pid, signal.SIGSTOP)
             watch(1.0)
             os.killpg(pid, signal.SIGCONT)
-            return leg_node(leg)
+            return spec.leg_node(leg)
         if kind == "swap":
-            to = [(leg_node(x), f"tegotae_controller_{x}") for x in LEGS]
+            to = [(spec.leg_node(x), f"tegotae_controller_{x}") for x in LEGS]
             ok, msg = switch.switch(to, timeout=10.0)
             if ok:
                 watch(5.0)
@@ -225,7 +221,7 @@ def run_soak(soak: Soak, progress=print) -> dict:
         bring_up(spec, graph, monitor, out / "bag", 120.0)
         t_start = time.monotonic()
         plan = soak.schedule()
-        cpu0, sim0, next_sample = graph.cpu_seconds(), 0.0, 0.0
+        cpu0, next_sample = graph.cpu_seconds(), 0.0
         for k in range(len(plan) + 1):
             until = (k + 1) * soak.every if k < len(plan) else soak.duration
             while now() < until:

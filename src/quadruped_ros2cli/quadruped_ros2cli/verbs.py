@@ -341,7 +341,7 @@ def lifecycle_set(a, g: Graph):
                        GetAvailableTransitions.Request(), a.spin_time * 2).available_transitions
     by_label = {t.transition.label: t.transition.id for t in available}
     if a.transition not in by_label:
-        print(f"Unknown transition requested, available ones are:\n"
+        print("Unknown transition requested, available ones are:\n"
               + "".join(f"- {label} [{tid}]\n" for label, tid in by_label.items()), end="")
         return 1
     from lifecycle_msgs.msg import Transition

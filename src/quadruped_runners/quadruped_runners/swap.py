@@ -30,6 +30,7 @@ class Switcher:
         the simulator node's name."""
         self.node, self.spin, self.simulator = node, spin, simulator.strip("/")
         self._clients = {}
+        self.tried = []          # what the last bring_to's attempts met
 
     def _call(self, name, srv, request, timeout):
         name = name.strip("/")
@@ -79,7 +80,7 @@ class Switcher:
         client); such a call is made again after ``attempt`` s, the state checked first (get_state is safe to
         repeat), until ``timeout``."""
         end = time.monotonic() + timeout
-        self.tried = []          # what each attempt met, for the error that follows a False
+        self.tried = []
         while time.monotonic() < end:
             left = min(attempt, end - time.monotonic())
             try:
@@ -94,7 +95,7 @@ class Switcher:
     def attempts(self) -> str:
         """What the last ``bring_to``'s attempts met, counted: '3 x no lifecycle service ..., 1 x refused ...'."""
         counts = {}
-        for t in getattr(self, "tried", []):
+        for t in self.tried:
             counts[t] = counts.get(t, 0) + 1
         return ", ".join(f"{n} x {t}" for t, n in counts.items()) or "no attempt"
 
