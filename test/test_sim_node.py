@@ -28,7 +28,7 @@ class Commander(Node):
     def __init__(self, legs=model.LEGS, script=None, **kw):
         super().__init__("commander", **kw)
         self.legs = legs
-        self.script = script or (lambda k, leg: (STAND, (0, 0, 0), (40, 20, 10), (0.56, 0.4, 0.28)))
+        self.script = script or (lambda k, leg: (STAND, (0, 0, 0), model.STANCE_KP, model.STANCE_KD))
         self.pubs = {leg: self.create_publisher(LegCommand, interface.command_topic(leg), qos.COMMAND)
                      for leg in legs}
         self.states = []
@@ -237,7 +237,7 @@ def _lockstep_run(n, ctx_graph):
     rng = np.random.default_rng(7)
     seq = [STAND + rng.normal(0, 0.08, 3) for _ in range(n + 5)]
     ctx_graph.add(Simulator)
-    cmd = ctx_graph.add(Commander, script=lambda k, leg: (seq[k], (0, 0, 0), (40, 20, 10), (0.56, 0.4, 0.28)))
+    cmd = ctx_graph.add(Commander, script=lambda k, leg: (seq[k], (0, 0, 0), model.STANCE_KP, model.STANCE_KD))
     ctx_graph.spin_until(lambda: len(cmd.states) >= n, 60, f"{n} states")
     return np.array([s[1] for s in cmd.states[:n]])
 

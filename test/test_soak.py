@@ -1,6 +1,9 @@
 """quadruped soak's schedule and verdict (quadruped_bench.soak), on synthetic runs; CI runs the real one (.ci/run)."""
 from pathlib import Path
 
+import pytest
+
+from quadruped_bench import soak
 from quadruped_bench.soak import FAULTS, Soak, summarize, verdict
 
 
@@ -28,3 +31,9 @@ def test_the_verdict_names_what_must_not_happen(tmp_path):
     assert any("none refused from /soak_attacker" in f for f in failures)
     assert not any("push" in f for f in failures) and not any("recorder (2)" in f for f in failures)
     assert "recorder (2)" not in report["memory"]          # no minute of its own yet: no growth measured
+
+
+def test_every_fault_kind_has_its_fault_and_an_unknown_kind_is_refused(tmp_path):
+    assert all(callable(getattr(soak._Run, kind, None)) for kind in soak.FAULTS)
+    with pytest.raises(ValueError, match="'sleep'.*choose from kill_leg"):
+        soak.Soak(tmp_path, 60, 30, kinds=("push", "sleep"))

@@ -19,7 +19,7 @@ def world():
 
 def stand(w, seconds):
     for leg in range(4):
-        w.set_command(leg, STAND, (0, 0, 0), (40, 20, 10), (0.56, 0.40, 0.28))
+        w.set_command(leg, STAND, (0, 0, 0), model.STANCE_KP, model.STANCE_KD)
     for _ in range(int(seconds / 0.002)):
         w.step()
     return w.state()
@@ -62,7 +62,7 @@ def test_same_commands_give_bit_identical_states():
             out = []
             for q in seq:
                 for leg in range(4):
-                    w.set_command(leg, q, (0, 0, 0), (40, 20, 10), (0.56, 0.4, 0.28))
+                    w.set_command(leg, q, (0, 0, 0), model.STANCE_KP, model.STANCE_KD)
                 w.step()
                 s = w.state()
                 out.append(np.r_[s.position, s.velocity, s.foot_force, s.base_position])

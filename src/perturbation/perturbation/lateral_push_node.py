@@ -10,6 +10,7 @@ from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
 from quadruped_msgs.msg import PhaseState
 
+from quadruped_description.timebase import nanoseconds, seconds
 from quadruped_description import frames, interface
 from quadruped_runtime import qos
 from quadruped_runtime.node_main import default_sim_time, run
@@ -34,16 +35,16 @@ class LateralPushNode(Node):
 
     def _on_phase(self, msg: PhaseState):
         ns = to_ns(msg.stamp)
-        if not self.core.due(ns * 1e-9, msg.liftoff):
+        if not self.core.due(seconds(ns), msg.liftoff):
             return
         w = WrenchStamped()
         w.header.frame_id = frames.ODOM      # the world-fixed frame (REP-105)
         w.wrench.force.y = float(self.core.force)
-        w.header.stamp = to_msg(ns + round(self.core.duration * 1e9))   # the sim time it ends
+        w.header.stamp = to_msg(ns + nanoseconds(self.core.duration))   # the sim time it ends
         self.pub.publish(w)
         w.header.stamp = msg.stamp                                     # the sim time it starts
         self.pub_applied.publish(w)
-        self.get_logger().info(f"pushed {self.core.force} N left at t = {ns * 1e-9:.3f} s "
+        self.get_logger().info(f"pushed {self.core.force} N left at t = {seconds(ns):.3f} s "
                                f"({self.core.leg} swing onset) for {self.core.duration} s")
 
 

@@ -5,6 +5,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from quadruped_description.timebase import seconds
 from . import gait_metrics
 from quadruped_description import interface
 from quadruped_description.interface import PHASE_STATE_FIELDS, leg_state_topic, phase_state_topic
@@ -113,7 +114,7 @@ class SeriesBuilder:
                 continue
             x, y, z, vx = row["odom"]
             roll, pitch, yaw = row["rpy"]
-            s.t.append(ns * 1e-9)
+            s.t.append(seconds(ns))
             s.stance.append([row[leg]["stance"] > 0.5 for leg in self.LEGS])
             s.phi.append([row[leg]["phi"] for leg in self.LEGS])
             s.f_n.append([row[leg]["f_n"] for leg in self.LEGS])

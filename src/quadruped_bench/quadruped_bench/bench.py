@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from quadruped_description import interface
-from quadruped_description.model import CONTROL_PERIOD, CONTROL_PERIOD_NS, LEGS
+from quadruped_description.model import CONTROL_PERIOD, CONTROL_PERIOD_NS, LEGS, STANCE_KD, STANCE_KP
 from quadruped_runtime.stamps import to_msg, to_ns
 
 BENCH_STATE = "/bench/state"     # the bare pattern's state topic (rows d, f)
@@ -49,7 +49,7 @@ def bench_world(seconds: float) -> float:
     try:
         q, _ = inverse((0.0, 0.18), (0.0, 0.0))
         for i in range(4):
-            w.set_command(i, q, (0, 0, 0), (40, 20, 10), (0.56, 0.4, 0.28))
+            w.set_command(i, q, (0, 0, 0), STANCE_KP, STANCE_KD)
         n = int(seconds / CONTROL_PERIOD)
         t0 = time.perf_counter()
         for _ in range(n):

@@ -19,9 +19,12 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from quadruped_description.timebase import nanoseconds, seconds
 from quadruped_description import interface
 from quadruped_description.model import CONTROL_PERIOD, LEGS
 
+from quadruped_runtime.stamps import to_msg
+from quadruped_runtime.waiting import spin_for, spin_until
 from quadruped_runners.bringup import ProcessGraph, bring_up, ros_value
 from quadruped_runners.monitor import Monitor
 from quadruped_runners.spec import build
@@ -56,6 +59,11 @@ class Soak:
     deaths: list = field(default_factory=list)     # (wall s, process, return code): not killed on purpose
     bags: list = field(default_factory=list)       # bag directories, in order
     refused: dict = field(default_factory=dict)    # the simulator's refused-command counts at the end
+
+    def __post_init__(self):
+        unknown = [k for k in self.kinds if k not in FAULTS]
+        if unknown or not self.kinds:
+            raise ValueError(f"soak faults {unknown or '(none)'}: choose from {', '.join(FAULTS)}")
 
     def schedule(self) -> list:
         """The faults' kinds in order: every kind once in a seeded order, then seeded draws."""
@@ -115,145 +123,158 @@ class _Diagnostics:
 
 def run_soak(soak: Soak, progress=print) -> dict:
     """Run the soak; its report (also written to OUT/soak.json)."""
-    from geometry_msgs.msg import WrenchStamped
-    from std_srvs.srv import Trigger
+    return _Run(soak, progress).run()
 
-    from quadruped_runners.swap import Switcher
 
-    out = Path(soak.out)
-    spec = build("ref", ["sim.mode=free"], duration=1e6, layout="nodes")
-    graph = ProcessGraph(spec, out, extra_nodes=_tegotae_standby())
-    monitor = Monitor()
-    diag = _Diagnostics(monitor.node)
-    wrench = monitor.node.create_publisher(WrenchStamped, interface.TRUNK_WRENCH, 10)
-    reset = monitor.node.create_client(Trigger, interface.SIMULATOR_RESET)
-    switch = Switcher(monitor.node, monitor.spin)
-    killed = set()                 # processes ended on purpose (their exit is no failure)
-    helpers = []                   # attacker and load processes
-    interrupted = False
-    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
-    t_start = time.monotonic()
+class _Run:
+    """One soak: the graph, the monitor beside it, and the faults, each a method named after its kind."""
 
-    def now():
-        return time.monotonic() - t_start
+    def __init__(self, soak: Soak, progress):
+        from geometry_msgs.msg import WrenchStamped
+        from std_srvs.srv import Trigger
 
-    def last_fault():
-        return soak.faults[-1] if soak.faults else None
+        from quadruped_runners.swap import Switcher
 
-    def watch(seconds: float):
+        self.soak, self.progress, self.out = soak, progress, Path(soak.out)
+        self.spec = build("ref", ["sim.mode=free"], duration=1e6, layout="nodes")
+        self.graph = ProcessGraph(self.spec, self.out, extra_nodes=_tegotae_standby())
+        self.monitor = Monitor()
+        self.diag = _Diagnostics(self.monitor.node)
+        self.wrench = self.monitor.node.create_publisher(WrenchStamped, interface.TRUNK_WRENCH, 10)
+        self.reset = self.monitor.node.create_client(Trigger, interface.SIMULATOR_RESET)
+        self.switch = Switcher(self.monitor.node, self.monitor.spin)
+        self.killed = set()          # processes ended on purpose (their exit is no failure)
+        self.helpers = []            # attacker and load processes
+        self.t_start = time.monotonic()
+
+    def now(self) -> float:
+        return time.monotonic() - self.t_start
+
+    def watch(self, seconds: float):
         """Spin, noticing falls (reset and go on) and processes that died without being killed."""
+        from std_srvs.srv import Trigger
+        soak, monitor = self.soak, self.monitor
         end = time.monotonic() + seconds
         while time.monotonic() < end:
             monitor.spin(0.1)
-            for name, p in graph.procs.items():
-                if p.poll() is not None and name not in killed:
-                    soak.deaths.append((now(), name, p.returncode))
-                    killed.add(name)        # reported once
+            for name, p in self.graph.procs.items():
+                if p.poll() is not None and name not in self.killed:
+                    soak.deaths.append((self.now(), name, p.returncode))
+                    self.killed.add(name)        # reported once
             if monitor.fallen:
-                soak.falls.append((now(), monitor.sim_time, last_fault()))
-                progress(f"soak: fell at {now():.0f} s (sim {monitor.sim_time:.1f} s) after {last_fault()}")
-                _call(reset, Trigger.Request())
+                before = soak.faults[-1] if soak.faults else None
+                soak.falls.append((self.now(), monitor.sim_time, before))
+                self.progress(f"soak: fell at {self.now():.0f} s (sim {monitor.sim_time:.1f} s) after {before}")
+                fut = self.reset.call_async(Trigger.Request())
+                spin_until(monitor.spin, fut.done, 10.0, step=0.02)
                 monitor.spin(1.0)                   # the states from before the reset are through
                 monitor.fallen = False
                 monitor.sim_time = 0.0
 
-    def _call(client, request, timeout=10.0):
-        fut = client.call_async(request)
-        end = time.monotonic() + timeout
-        while not fut.done() and time.monotonic() < end:
-            monitor.spin(0.02)
-        return fut.result() if fut.done() else None
+    def run(self) -> dict:
+        soak, graph = self.soak, self.graph
+        rng = random.Random(soak.seed + 1)
+        interrupted, cpu = False, {}
+        previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+        try:
+            soak.bags.append(self.out / "bag")
+            bring_up(self.spec, graph, self.monitor, self.out / "bag", 120.0)
+            self.t_start = time.monotonic()
+            plan = soak.schedule()
+            cpu0, next_sample = graph.cpu_seconds(), 0.0
+            for k in range(len(plan) + 1):
+                until = (k + 1) * soak.every if k < len(plan) else soak.duration
+                while self.now() < until:
+                    self.watch(min(1.0, until - self.now()))
+                    if self.now() >= next_sample:
+                        self.sample()
+                        next_sample = self.now() + SAMPLE_EVERY
+                if k < len(plan):
+                    detail = getattr(self, plan[k])(rng.choice(LEGS))
+                    soak.faults.append((round(self.now(), 1), plan[k], detail))
+                    self.progress(f"soak: {self.now():6.0f} s  {plan[k]}: {detail}")
+            cpu = {n: v - cpu0.get(n, 0.0) for n, v in graph.cpu_seconds().items()}
+            soak.refused = dict(self.diag.refused)
+        except KeyboardInterrupt:
+            interrupted = True
+        finally:
+            signal.signal(signal.SIGINT, previous)
+            self.stop()
+        report = summarize(soak, cpu, interrupted)
+        (self.out / "soak.json").write_text(json.dumps(report, indent=1, default=str) + "\n")
+        plot(soak, self.out / "soak.png")
+        return report
 
-    def fault(kind, rng):
-        leg = rng.choice(LEGS)
-        if kind == "kill_leg":
-            name = spec.leg_node(leg)
-            killed.add(name)
-            os.killpg(graph.procs[name].pid, signal.SIGKILL)
-            graph.procs[name].wait(10)
-            watch(1.0)
-            graph.restart(name, "-p", "configure_at_start:=true")
-            killed.discard(name)
-            return name
-        if kind == "stop_leg":
-            pid = graph.procs[spec.leg_node(leg)].pid
-            os.killpg(pid, signal.SIGSTOP)
-            watch(1.0)
-            os.killpg(pid, signal.SIGCONT)
-            return spec.leg_node(leg)
-        if kind == "swap":
-            to = [(spec.leg_node(x), f"tegotae_controller_{x}") for x in LEGS]
-            ok, msg = switch.switch(to, timeout=10.0)
-            if ok:
-                watch(5.0)
-                ok, msg = switch.switch([(b, a) for a, b in to], timeout=10.0)
-            return msg
-        if kind == "push":
-            end_ns = round((monitor.sim_time + 0.1) * 1e9)
-            m = WrenchStamped()
-            m.header.stamp.sec, m.header.stamp.nanosec = divmod(end_ns, 1_000_000_000)
-            m.wrench.force.y = 2.0
-            wrench.publish(m)
-            return "2 N"
-        if kind == "bad_commands":
-            helpers.append(subprocess.Popen([sys.executable, "-m", "quadruped_bench.soak", "attacker", "3"],
-                                            env=graph.env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                            start_new_session=True))
-            return "3 s"
-        if kind == "kill_recorder":
-            killed.add("recorder")
-            os.killpg(graph.procs["recorder"].pid, signal.SIGKILL)
-            graph.procs["recorder"].wait(10)
-            bag = out / f"bag_{len(soak.bags)}"
-            soak.bags.append(bag)
-            graph.restart("recorder", "-p", f"out:={bag}")
-            killed.discard("recorder")
-            return str(bag.name)
-        if kind == "cpu_burst":
-            helpers.append(subprocess.Popen([sys.executable, "-c", "import time\nend = time.time() + 5\n"
-                                             "while time.time() < end: pass"], start_new_session=True))
-            return "5 s"
-        raise ValueError(kind)
+    def sample(self):
+        rss = {f"{n} ({p.pid})": _rss_mb(p.pid) for n, p in self.graph.procs.items() if p.poll() is None}
+        self.soak.samples.append((self.now(), rss, self.diag.timing.get("on_time_pct"),
+                                  self.diag.timing.get("realtime_factor_achieved")))
 
-    rng = random.Random(soak.seed + 1)
-    try:
-        soak.bags.append(out / "bag")
-        bring_up(spec, graph, monitor, out / "bag", 120.0)
-        t_start = time.monotonic()
-        plan = soak.schedule()
-        cpu0, next_sample = graph.cpu_seconds(), 0.0
-        for k in range(len(plan) + 1):
-            until = (k + 1) * soak.every if k < len(plan) else soak.duration
-            while now() < until:
-                watch(min(1.0, until - now()))
-                if now() >= next_sample:
-                    rss = {f"{n} ({p.pid})": _rss_mb(p.pid) for n, p in graph.procs.items() if p.poll() is None}
-                    soak.samples.append((now(), rss, diag.timing.get("on_time_pct"),
-                                         diag.timing.get("realtime_factor_achieved")))
-                    next_sample = now() + SAMPLE_EVERY
-            if k < len(plan):
-                detail = fault(plan[k], rng)
-                soak.faults.append((round(now(), 1), plan[k], detail))
-                progress(f"soak: {now():6.0f} s  {plan[k]}: {detail}")
-        cpu = {n: v - cpu0.get(n, 0.0) for n, v in graph.cpu_seconds().items()}
-        soak.refused = dict(diag.refused)
-    except KeyboardInterrupt:
-        interrupted = True
-        cpu = {}
-    finally:
-        signal.signal(signal.SIGINT, previous)
-        for h in helpers:
+    def stop(self):
+        for h in self.helpers:
             if h.poll() is None:
                 h.kill()
             h.wait(10)
         try:
-            graph.stop()
+            self.graph.stop()
         finally:
-            monitor.close()
-    report = summarize(soak, cpu, interrupted)
-    (out / "soak.json").write_text(json.dumps(report, indent=1, default=str) + "\n")
-    plot(soak, out / "soak.png")
-    return report
+            self.monitor.close()
+
+    # the faults (FAULTS): each takes the leg drawn for it and returns what it did
+
+    def kill_leg(self, leg):
+        name = self.spec.leg_node(leg)
+        self.killed.add(name)
+        os.killpg(self.graph.procs[name].pid, signal.SIGKILL)
+        self.graph.procs[name].wait(10)
+        self.watch(1.0)
+        self.graph.restart(name, "-p", "configure_at_start:=true")
+        self.killed.discard(name)
+        return name
+
+    def stop_leg(self, leg):
+        pid = self.graph.procs[self.spec.leg_node(leg)].pid
+        os.killpg(pid, signal.SIGSTOP)
+        self.watch(1.0)
+        os.killpg(pid, signal.SIGCONT)
+        return self.spec.leg_node(leg)
+
+    def swap(self, _leg):
+        to = [(self.spec.leg_node(x), f"tegotae_controller_{x}") for x in LEGS]
+        ok, msg = self.switch.switch(to, timeout=10.0)
+        if ok:
+            self.watch(5.0)
+            ok, msg = self.switch.switch([(b, a) for a, b in to], timeout=10.0)
+        return msg
+
+    def push(self, _leg):
+        from geometry_msgs.msg import WrenchStamped
+        m = WrenchStamped()
+        m.header.stamp = to_msg(nanoseconds(self.monitor.sim_time + 0.1))      # the sim time it ends
+        m.wrench.force.y = 2.0
+        self.wrench.publish(m)
+        return "2 N"
+
+    def bad_commands(self, _leg):
+        self.helpers.append(subprocess.Popen([sys.executable, "-m", "quadruped_bench.soak", "attacker", "3"],
+                                             env=self.graph.env, stdout=subprocess.DEVNULL,
+                                             stderr=subprocess.DEVNULL, start_new_session=True))
+        return "3 s"
+
+    def kill_recorder(self, _leg):
+        self.killed.add("recorder")
+        os.killpg(self.graph.procs["recorder"].pid, signal.SIGKILL)
+        self.graph.procs["recorder"].wait(10)
+        bag = self.out / f"bag_{len(self.soak.bags)}"
+        self.soak.bags.append(bag)
+        self.graph.restart("recorder", "-p", f"out:={bag}")
+        self.killed.discard("recorder")
+        return str(bag.name)
+
+    def cpu_burst(self, _leg):
+        self.helpers.append(subprocess.Popen([sys.executable, "-c", "import time\nend = time.time() + 5\n"
+                                              "while time.time() < end: pass"], start_new_session=True))
+        return "5 s"
 
 
 def read_bags(bags) -> list:
@@ -269,11 +290,11 @@ def read_bags(bags) -> list:
             for topic, _, t, _ in read_messages(bag):
                 row["messages"] += 1
                 if topic == interface.ODOM:
-                    if last is not None and t > last and (t - last) * 1e-9 > 10 * CONTROL_PERIOD:
-                        row["gaps"].append((last * 1e-9, t * 1e-9))
+                    if last is not None and t > last and seconds(t - last) > 10 * CONTROL_PERIOD:
+                        row["gaps"].append((seconds(last), seconds(t)))
                     last = t
-                    row["first_odom_s"] = row["first_odom_s"] if row["first_odom_s"] is not None else t * 1e-9
-                    row["last_odom_s"] = t * 1e-9
+                    row["first_odom_s"] = row["first_odom_s"] if row["first_odom_s"] is not None else seconds(t)
+                    row["last_odom_s"] = seconds(t)
         except Exception as e:        # noqa: BLE001 - what a reader meets is the finding
             row.update(readable=False, error=f"{type(e).__name__}: {e}")
         out.append(row)
@@ -364,9 +385,7 @@ def _attacker(seconds: float) -> None:
             joints = [JointCommand(**{k: value for k in COMMAND_INTERFACES}) for _ in range(3)]
             pubs[leg].publish(LegCommand(stamp=msg.stamp, leg=leg, joints=joints))
     node.create_subscription(LegState, interface.leg_state_topic("FL"), on_state, qos.STATE)
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        rclpy.spin_once(node, timeout_sec=0.05)
+    spin_for(lambda t: rclpy.spin_once(node, timeout_sec=t), seconds)
     node.destroy_node()
     rclpy.try_shutdown()
 

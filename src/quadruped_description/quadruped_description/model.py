@@ -17,6 +17,7 @@ the sphere centre. Run ``python -m quadruped_description.model`` to print the UR
 from __future__ import annotations
 
 import math
+from .timebase import nanoseconds
 
 LEGS = ("HL", "FL", "HR", "FR")
 JOINTS = ("hip", "knee", "ankle")
@@ -45,7 +46,7 @@ GRAVITY = 9.81
 # is evaluated at every physics step h_p (the simulator's parameters default to these).
 PHYSICS_STEP = 0.0005       # h_p (s)
 CONTROL_PERIOD = 0.002      # h_c (s)
-CONTROL_PERIOD_NS = round(CONTROL_PERIOD * 1e9)
+CONTROL_PERIOD_NS = nanoseconds(CONTROL_PERIOD)
 
 # Table 4.3's stance gains (hip, knee, ankle), defined once: the leg controller's defaults, and
 # what the simulator holds a lost leg's App. D posture with.

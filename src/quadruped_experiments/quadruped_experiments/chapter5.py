@@ -10,6 +10,7 @@ from quadruped_analysis.gait_metrics import WALK_BAND
 from quadruped_description.model import LEGS
 
 from quadruped_runners.spec import build
+from quadruped_runners.sweep import inclusive_range
 from quadruped_analysis.survival import JUDGE, SETTLE
 from perturbation.push import LateralPush
 
@@ -35,7 +36,7 @@ def push_controllers(phi_tr: dict) -> dict:
 def fig5_4(out: Path, quick: bool, workers: int):
     phi_tr = trial_row(build("ref", duration=12.0), with_phase_at_liftoff=True)["phi_tr"]
     res = 4.0 if quick else 2.0
-    forces = [float(f) for f in np.arange(res, 40.0 + 1e-9, res)]
+    forces = inclusive_range(res, 40.0, res)
     table = {}
     for cname, (extra, coord) in push_controllers(phi_tr).items():
         trials = _trials(out, f"fig5_4_{_slug(cname)}", [("push.leg", list(LEGS)), ("push.force", forces)] + extra,
@@ -240,7 +241,7 @@ def fig5_11(out: Path, quick: bool, workers: int):
     text does not say). The thesis gives no number: "the performances decreased in both cases" (LNG: larger roll;
     FST: the longitudinal load transfer interferes)."""
     res = 4.0 if quick else 2.0
-    forces = [float(f) for f in np.arange(res, 40.0 + 1e-9, res)]
+    forces = inclusive_range(res, 40.0, res)
     rows = []
     for pattern, label in PATTERNS.items():
         name = "fig5_4_load_exit_coordination" if pattern == "ref" else f"fig5_11_{pattern}"   # REF: fig5_4's own
@@ -294,7 +295,7 @@ def sec5_2_3(out: Path, quick: bool, workers: int):
     from collections import Counter
     phi_tr = trial_row(build("ref", duration=12.0), with_phase_at_liftoff=True)["phi_tr"]     # as fig5_4
     extra, _ = push_controllers(phi_tr)["phase exit"]
-    forces = [float(f) for f in np.arange(4.0 if quick else 2.0, 40.0 + 1e-9, 4.0 if quick else 2.0)]
+    forces = inclusive_range(4.0 if quick else 2.0, 40.0, 4.0 if quick else 2.0)
     pushed = _trials(out, "fig5_4_phase_exit", [("push.leg", list(LEGS)), ("push.force", forces)] + extra,
                      LateralPush.after + 1.0 + SETTLE + JUDGE, workers)
     lost = Counter(r["gait"] for r in pushed if not r["walk"])

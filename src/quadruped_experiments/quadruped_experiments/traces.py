@@ -9,12 +9,14 @@ unpushed walk, and when it lifted off (its load below chi) after the push.
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 
 from quadruped_analysis.gait_metrics import WALK_BAND, is_walk
 from quadruped_runners.spec import build, parse_sets
+from quadruped_runners.sweep import inclusive_range
 from quadruped_description.model import LEGS
 
 from .common import _fmt, _trials, _write, largest_below_first_failure
@@ -88,7 +90,7 @@ def unloading(out: Path, quick: bool, workers: int):
 CANDIDATES = (("as implemented (Table 4.3, c = 1)", ()),
               ("legs half as stiff (c = 0.5: the thesis's duty ratios)", ("c=0.5",)),
               ("the stance foot held at r^_PEP once phi = 2 pi (Eq 4.8)", ("after_pep=hold",)))
-HL_FORCES = [float(f) for f in np.arange(2.0, 40.0 + 1e-9, 2.0)]
+HL_FORCES = inclusive_range(2.0, 40.0, 2.0)
 
 
 def _candidate(item):
@@ -98,7 +100,7 @@ def _candidate(item):
 def _four_legs_loaded(r) -> float:
     """Time (s) between the push and the watched leg's lift-off with all four feet in stance."""
     a = r["_a"]
-    end = r["push_at_s"] + (r["liftoff_after_push_s"] if r["liftoff_after_push_s"] is not None else 1e9)
+    end = r["push_at_s"] + (r["liftoff_after_push_s"] if r["liftoff_after_push_s"] is not None else math.inf)
     sel = (a["t"] >= r["push_at_s"]) & (a["t"] < end)
     return float(np.sum(np.all(a["stance"][sel].astype(bool), axis=1)) * np.median(np.diff(a["t"])))
 

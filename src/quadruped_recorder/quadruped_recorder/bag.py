@@ -21,6 +21,7 @@ from mcap.exceptions import McapError
 from mcap.stream_reader import StreamReader
 from mcap.records import Channel, Message, Schema
 from mcap.writer import CompressionType, Writer
+from quadruped_description.timebase import NS, seconds
 
 SEPARATOR = "=" * 80
 PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32",
@@ -152,7 +153,7 @@ def stamp_of(data: bytes, offset: int = 4) -> int | None:
     if len(data) < offset + 8 or data[1] != 0x01 or (offset == 8 and struct.unpack_from("<I", data, 4)[0] == 0):
         return None
     sec, nsec = struct.unpack_from("<iI", data, offset)
-    return sec * 1_000_000_000 + nsec
+    return sec * NS + nsec
 
 
 class _FlushedFile:
@@ -398,4 +399,4 @@ def info(bag) -> dict:
     for topic, (type_name, _) in channels.items():      # topics recorded but never published on
         topics.setdefault(topic, {"type": type_name, "count": 0})
     return {"path": str(mcap_path(bag)), "topics": topics, "message_count": sum(d["count"] for d in topics.values()),
-            "start_s": (first or 0) * 1e-9, "duration_s": ((last - first) if first is not None else 0) * 1e-9}
+            "start_s": seconds(first or 0), "duration_s": seconds((last - first) if first is not None else 0)}

@@ -9,6 +9,7 @@ metadata.yaml counts what the file holds.
 """
 from __future__ import annotations
 
+import math
 import sys
 import time
 
@@ -17,6 +18,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from quadruped_description.timebase import nanoseconds
 from quadruped_description import interface
 from quadruped_runtime.parameters import Param
 from quadruped_runtime.qos import LEAN_SUB
@@ -98,7 +100,7 @@ class Recorder(Node):
         self.problems = {}            # topic -> what is wrong with it (on /diagnostics)
         self.pub_diag = self.create_publisher(DiagnosticArray, interface.DIAGNOSTICS, 10)
         self.bag = BagWriter(v["out"], v["compression"], int(v["chunk_size_kib"] * 1024),
-                             chunk_period_ns=round(v["chunk_period"] * 1e9))
+                             chunk_period_ns=nanoseconds(v["chunk_period"]))
         self._subs = {}
         self._types = {}              # topic -> the type it is recorded as
         steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -171,7 +173,7 @@ class Recorder(Node):
 
     def _write_from(self, topic: str, stamped: int | None, data: bytes, gid: bytes):
         node = self._senders.get(gid)
-        if node is None and time.monotonic() - self._asked.get(topic, -1e9) >= ASK_GRAPH_EVERY:
+        if node is None and time.monotonic() - self._asked.get(topic, -math.inf) >= ASK_GRAPH_EVERY:
             self._asked[topic] = time.monotonic()           # a publisher not named yet: ask the graph
             for p in self.get_publishers_info_by_topic(topic):
                 name = sender_node(p)

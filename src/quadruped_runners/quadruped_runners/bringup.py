@@ -26,6 +26,8 @@ import yaml
 
 from coordination.ascending import FORELEGS
 from quadruped_runtime.node_main import loopback_env
+from quadruped_runtime.waiting import spin_until
+from quadruped_description.timebase import nanoseconds, seconds
 from quadruped_description import interface
 from quadruped_description.model import LEGS
 
@@ -36,6 +38,12 @@ from quadruped_sim.params import sim_file
 
 from .monitor import MONITOR_NODE, Monitor, first_state_topics, topics_ready, wait_recorded, wait_registered
 from .swap import Switcher
+
+def stuck_after(duration: float) -> float:
+    """Wall seconds after which a trial of ``duration`` sim seconds has made no progress: start-up, and 20x
+    slower than real time (lock-step on a slow machine under a CPU quota runs at 0.3-0.5x)."""
+    return 60 + 20 * duration
+
 
 def ros_value(v) -> str:
     """A Python value as a `-p name:=value` literal (rcl reads it as YAML: a string YAML would read as
@@ -320,30 +328,27 @@ def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: f
             if stop_on_fall and monitor.fallen:
                 monitor.set_paused(True)   # the recorder and this monitor then hold the same messages
                 break
-            if time.monotonic() - t0 > 60 + 20 * duration:
+            if time.monotonic() - t0 > stuck_after(duration):
                 raise RuntimeError(f"the trial made no progress (sim time {monitor.sim_time:.2f} s)")
         wall = time.monotonic() - t0
         cpu = {k: v - cpu0.get(k, 0.0) for k, v in graph.cpu_seconds().items()}
         # the simulator holds at `duration` (or was paused on a fall): let the last messages arrive
-        end = time.monotonic() + 10.0
-        while not monitor.fallen and monitor.odom_ns < round(duration * 1e9) and time.monotonic() < end:
-            monitor.spin(0.05)
+        spin_until(monitor.spin, lambda: monitor.fallen or monitor.odom_ns >= nanoseconds(duration), 10.0)
         # and stop the publishers only once the recorder has the last state on every state topic, and in lock-step
         # every answer to it (a sample that DDS still repairs would be lost with its writer: seen, the last 0.3 s
         # of one leg's phase states); the recorder says how far each topic has come on /diagnostics, once a second.
         # Every topic has the last state (the simulator publishes all of them at stop_at); free-running, a
         # controller may never answer it. /joint_states is among them: the video's last frame comes from it.
-        last, end = monitor.odom_ns, time.monotonic() + 6.0
+        last = monitor.odom_ns
         # Stopped on a fall (paused between overview periods), only the per-period topics have it.
         overview = (interface.CLOCK, interface.JOINT_STATES, interface.IMU, interface.TRUNK_RPY, interface.TF)
         tail = [t for t in first_state_topics(spec)
                 if (spec.is_lockstep or t == interface.ODOM or t in overview or t in {interface.leg_state_topic(leg) for leg in LEGS})
                 and not (monitor.fallen and t in overview)]
-        while time.monotonic() < end and any(monitor.recorder_newest.get(t, -1) < last for t in tail):
-            monitor.spin(0.05)
+        spin_until(monitor.spin, lambda: all(monitor.recorder_newest.get(t, -1) >= last for t in tail), 6.0)
         behind = [t for t in tail if monitor.recorder_newest.get(t, -1) < last]
         if behind:
-            print(f"trial: the recorder had not received the last state ({last * 1e-9:.3f} s) on "
+            print(f"trial: the recorder had not received the last state ({seconds(last):.3f} s) on "
                   f"{', '.join(behind)} after 6 s; the bag ends earlier there", file=sys.stderr)
         monitor.spin(0.2)
     finally:
@@ -401,7 +406,7 @@ def run_composed(spec: TrialSpec, out_dir: Path) -> Run:
         t0 = time.monotonic()
         while sim.world.time < duration - 1e-9:
             ex.spin_once(timeout_sec=0.5)
-            if time.monotonic() - t0 > 60 + 20 * duration:
+            if time.monotonic() - t0 > stuck_after(duration):
                 raise RuntimeError("composed graph made no progress")
         wall = time.monotonic() - t0
         monitor.spin(0.5)

@@ -11,7 +11,10 @@ from __future__ import annotations
 
 import collections
 
-from coordination.ascending import FORELEGS
+from coordination.ascending import FORELEGS, AscendingCoordination
+from coordination.params import core_arguments
+from perturbation.push import LateralPush
+from quadruped_description.timebase import nanoseconds, seconds
 from quadruped_description import frames
 from quadruped_description.model import LEGS
 from quadruped_runtime.lockstep import DEFAULT_STEP_LIMIT, Action, Answerer, Stepper
@@ -38,10 +41,6 @@ def simulate(spec: TrialSpec, stop_on_fall=True) -> Series:
 
     The Series carries when the push began (push_applied_at) and when the freeze held (frozen).
     """
-    from coordination.ascending import AscendingCoordination
-    from coordination.params import core_arguments
-    from perturbation.push import LateralPush
-
     spec.refuse_for("inprocess")
     leg_params, duration = spec.legs, spec.duration
     sim = spec.sim_values()
@@ -53,13 +52,13 @@ def simulate(spec: TrialSpec, stop_on_fall=True) -> Series:
     world = World(spec.world_config())
     try:
         ctrls = [make_core(leg_params[leg]) for leg in LEGS]
-        h_ns = round(world.config.control_period * 1e9)
+        h_ns = nanoseconds(world.config.control_period)
         n = round(duration / world.config.control_period)
         stepper = Stepper(LEGS, LEGS)
         sent = [collections.deque(maxlen=actuation_delay + 1) for _ in LEGS]   # the last d + 1 commands
         answerers = [Answerer(h_ns, coordination is not None and leg in FORELEGS, max_step_ns) for leg in LEGS]
-        frozen = (LEGS.index(freeze["leg"]), round(freeze["start"] * 1e9),
-                  round((freeze["start"] + freeze["duration"]) * 1e9)) if freeze else None
+        frozen = (LEGS.index(freeze["leg"]), nanoseconds(freeze["start"]),
+                  nanoseconds(freeze["start"] + freeze["duration"])) if freeze else None
         series = Series(frozen=(freeze["leg"], freeze["start"], freeze["start"] + freeze["duration"]) if freeze
                         else None)
         mods = {leg: (0.0, 0.0) for leg in LEGS}
@@ -75,33 +74,10 @@ def simulate(spec: TrialSpec, stop_on_fall=True) -> Series:
                     outs.append(outs_last[i])
                     stepper.lose([leg])                  # the simulator steps on without it
                     continue
-                d = answerer.decide(now, active=True)
-                if d.action is not Action.ANSWER:
-                    raise RuntimeError(f"{leg}: lock-step protocol says {d.action.value} in the in-process runner")
-                o = c.step(d.dt, state.position[3 * i:3 * i + 3], float(state.foot_force[i]), *mods[leg])
-                sent[i].append(o)
-                a = sent[i][0]               # the command answering the state d periods ago
-                world.set_command(i, a.q_hat, a.qd_hat, a.kp, a.kd)
+                outs.append(_answer(i, c, answerer, state, mods[leg], sent[i], world))
                 stepper.command(leg, now, now)
-                outs.append(o)
             outs_last = outs
-            roll, pitch, yaw = roll_pitch_yaw(state.base_orientation)
-            q = state.base_orientation                    # what /odom carries, as the Series reads it
-            bp = frames.base_link_position(state.base_position, q)
-            vx = frames.world_velocity(q, frames.base_link_twist(q, state.base_linear_velocity,
-                                                                 state.base_angular_velocity)[0])[0]
-            series.t.append(state.time_ns * 1e-9)
-            series.stance.append([o.stance for o in outs])
-            series.phi.append([o.phi for o in outs])
-            series.f_n.append(list(state.foot_force))
-            series.chi.append([o.chi for o in outs])
-            series.base.append([bp[0], bp[1], bp[2], roll, pitch, yaw, vx])
-            series.joints.append(list(state.position))
-            series.power.append(float(sum(leg_power(state.effort[3 * i:3 * i + 3], state.velocity[3 * i:3 * i + 3])
-                                          for i in range(len(LEGS)))))
-            ground = world.ground.height_at(bp[0])
-            series.ground.append(ground)
-            if stop_on_fall and fallen(bp[2] - ground, roll, pitch):
+            if _record(series, state, outs, world) and stop_on_fall:
                 break
             if coordination is not None:
                 mods = coordination.update(dict(zip(LEGS, outs)))
@@ -109,7 +85,7 @@ def simulate(spec: TrialSpec, stop_on_fall=True) -> Series:
                     if answerer.modulation_ns is not None:
                         answerer.on_modulation(now)      # the modulation computed from this period
             if push is not None:
-                push.update(state.time_ns * 1e-9, dict(zip(LEGS, outs)), world)
+                push.update(seconds(state.time_ns), dict(zip(LEGS, outs)), world)
                 series.push_applied_at = push.applied_at
             if k < n:
                 if not stepper.ready(now):
@@ -119,3 +95,37 @@ def simulate(spec: TrialSpec, stop_on_fall=True) -> Series:
         return series
     finally:
         world.close()
+
+
+def _answer(i: int, core, answerer: Answerer, state, mods, sent: collections.deque, world: World):
+    """Leg i's controller answers the state as its node would; the world gets the command answering the state
+    len(sent) - 1 periods ago (the actuation delay)."""
+    d = answerer.decide(state.time_ns, active=True)
+    if d.action is not Action.ANSWER:
+        raise RuntimeError(f"{LEGS[i]}: lock-step protocol says {d.action.value} in the in-process runner")
+    o = core.step(d.dt, state.position[3 * i:3 * i + 3], float(state.foot_force[i]), *mods)
+    sent.append(o)
+    a = sent[0]
+    world.set_command(i, a.q_hat, a.qd_hat, a.kp, a.kd)
+    return o
+
+
+def _record(series: Series, state, outs, world: World) -> bool:
+    """Append one control period to the series, as the graph's topics carry it; True if the robot has fallen."""
+    roll, pitch, yaw = roll_pitch_yaw(state.base_orientation)
+    q = state.base_orientation                    # what /odom carries, as the Series reads it
+    bp = frames.base_link_position(state.base_position, q)
+    vx = frames.world_velocity(q, frames.base_link_twist(q, state.base_linear_velocity,
+                                                         state.base_angular_velocity)[0])[0]
+    series.t.append(seconds(state.time_ns))
+    series.stance.append([o.stance for o in outs])
+    series.phi.append([o.phi for o in outs])
+    series.f_n.append(list(state.foot_force))
+    series.chi.append([o.chi for o in outs])
+    series.base.append([bp[0], bp[1], bp[2], roll, pitch, yaw, vx])
+    series.joints.append(list(state.position))
+    series.power.append(float(sum(leg_power(state.effort[3 * i:3 * i + 3], state.velocity[3 * i:3 * i + 3])
+                                  for i in range(len(LEGS)))))
+    ground = world.ground.height_at(bp[0])
+    series.ground.append(ground)
+    return fallen(bp[2] - ground, roll, pitch)

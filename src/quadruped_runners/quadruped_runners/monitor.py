@@ -7,10 +7,12 @@ import time
 from coordination.ascending import FORELEGS
 from quadruped_analysis.gait_metrics import fallen
 from quadruped_runners.spec import TrialSpec
+from quadruped_description.timebase import seconds
 from quadruped_description import interface
 from quadruped_description.model import LEGS
 from quadruped_description.orientation import roll_pitch_yaw
 from quadruped_runtime.stamps import to_ns
+from quadruped_runtime.waiting import spin_for
 
 
 MONITOR_NODE = "trial_monitor"
@@ -54,7 +56,7 @@ class Monitor:
         roll, pitch, _ = roll_pitch_yaw((q.x, q.y, q.z, q.w))
         self.fallen = self.fallen or bool(fallen(msg.pose.pose.position.z, roll, pitch))
         self.odom_ns = to_ns(msg.header.stamp)
-        self.sim_time = max(self.sim_time, self.odom_ns * 1e-9)
+        self.sim_time = max(self.sim_time, seconds(self.odom_ns))
 
     def _on_diagnostics(self, msg):
         for st in msg.status:
@@ -79,16 +81,14 @@ class Monitor:
                                           qos.COMMAND, event_callbacks=qos.LEAN_SUB) for leg in FORELEGS]
 
     def _on_clock(self, msg):
-        self.sim_time = max(self.sim_time, to_ns(msg.clock) * 1e-9)
+        self.sim_time = max(self.sim_time, seconds(to_ns(msg.clock)))
 
     def spin(self, seconds: float):
         from quadruped_runtime.executor import make_executor
         if not hasattr(self, "_ex"):
             self._ex = make_executor(self.context, batch=0.005)   # off the lock-step path
             self._ex.add_node(self.node)
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self._ex.spin_once(timeout_sec=0.01)
+        spin_for(lambda t: self._ex.spin_once(timeout_sec=t), seconds, step=0.01)
 
     def subscribed_by(self, node_name: str, topics) -> bool:
         for t in topics:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from quadruped_analysis.series import Series, SeriesBuilder
 from quadruped_analysis.survival import SETTLE, walk_persists
+from quadruped_description.timebase import seconds
 from quadruped_description import interface
 from quadruped_description.model import CONTROL_PERIOD
 from quadruped_recorder.bag import decoded
@@ -50,7 +51,7 @@ def push_outcome(series, bag, push: dict) -> dict:
     experiments judge Fig 5.4 (Sec 5.2.3: no fall, and the walk persists SETTLE s after the push on)."""
     applied = None
     for _, _, msg in decoded(bag, {interface.PUSH_APPLIED}):
-        applied = to_ns(msg.header.stamp) * 1e-9
+        applied = seconds(to_ns(msg.header.stamp))
     fell = series.summary()["fell"]
     survived = applied is not None and not fell and walk_persists(series, applied + SETTLE)
     return {"leg": push["leg"], "force": push["force"], "cycle": push["cycle"], "applied_at_s": applied,

@@ -17,6 +17,8 @@ from lifecycle_msgs.srv import ChangeState, GetState
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
 
+from quadruped_runtime.waiting import spin_until
+
 
 READY_WAIT = 1.0       # s: how long a call waits for the service to look ready before it is sent anyway
 
@@ -42,16 +44,12 @@ class Switcher:
         # service_is_ready() compares the counts of the service's request readers and response writers in the
         # graph (rmw_fastrtps): a same-named node of an earlier graph still listed makes them differ for a while.
         # After READY_WAIT the request is sent anyway: a server that is there answers it.
-        ready_by = time.monotonic() + min(READY_WAIT, timeout / 2)
-        while not cli.service_is_ready() and time.monotonic() < ready_by:
-            self.spin(0.02)
+        spin_until(self.spin, cli.service_is_ready, min(READY_WAIT, timeout / 2), step=0.02)
         fut = cli.call_async(request)
-        while not fut.done():
-            if time.monotonic() > end:
-                cli.remove_pending_request(fut)
-                raise RuntimeError(f"{name}: no answer (is the node running?)" if not cli.service_is_ready()
-                                   else f"{name}: the call timed out")
-            self.spin(0.005)
+        if not spin_until(self.spin, fut.done, end - time.monotonic(), step=0.005):
+            cli.remove_pending_request(fut)
+            raise RuntimeError(f"{name}: no answer (is the node running?)" if not cli.service_is_ready()
+                               else f"{name}: the call timed out")
         return fut.result()
 
     def state(self, name, timeout=5.0) -> str:

@@ -39,6 +39,12 @@ METRICS = ("fell", "walk", "T_tot_s", "gamma", "beta_hind", "beta_fore", "roll_a
     f"phase_{leg}" for leg in LEGS[1:])
 
 
+def inclusive_range(start: float, stop: float, step: float) -> list[float]:
+    """start, start + step, ... up to stop inclusive (a float's rounding never drops the last value)."""
+    n = int(math.floor((stop - start) / step + 1e-9)) + 1
+    return [round(start + k * step, 12) for k in range(n)]
+
+
 def parse_axis(item: str):
     """``KEY=V1,V2`` or ``KEY=START:STOP:STEP`` -> (KEY, [values])."""
     if "=" not in item:
@@ -51,8 +57,7 @@ def parse_axis(item: str):
             raise ValueError(f"--set {item!r}: START:STOP:STEP must be numbers") from None
         if step <= 0 or stop < start:
             raise ValueError(f"--set {item!r}: STEP must be > 0 and STOP >= START")
-        n = int(math.floor((stop - start) / step + 1e-9)) + 1
-        return key, [round(start + k * step, 12) for k in range(n)]
+        return key, inclusive_range(start, stop, step)
     values = [yaml.safe_load(v) for v in raw.split(",")]
     if not values or any(v is None for v in values):
         raise ValueError(f"--set {item!r}: empty value")

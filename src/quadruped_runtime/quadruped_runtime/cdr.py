@@ -19,6 +19,8 @@ import struct
 from rosidl_parser.definition import (AbstractNestedType, AbstractSequence, AbstractString, AbstractWString, Array,
                                       BasicType, NamespacedType)
 
+from quadruped_description.timebase import NS
+
 _SIZE = {"boolean": 1, "octet": 1, "char": 1, "int8": 1, "uint8": 1, "int16": 2, "uint16": 2, "int32": 4,
          "uint32": 4, "int64": 8, "uint64": 8, "float": 4, "double": 8, "long double": 8}
 _FIELDS: dict[type, list] = {}
@@ -126,7 +128,7 @@ class Template:
         struct.pack_into("<" + fmt, self._buf, 4 + self.offsets[path], *values)
 
     def stamp(self, ns: int, path: str = "header.stamp.sec"):
-        self.pack(path, "iI", ns // 1_000_000_000, ns % 1_000_000_000)
+        self.pack(path, "iI", *divmod(ns, NS))
 
     def data(self) -> bytes:
         return bytes(self._buf)

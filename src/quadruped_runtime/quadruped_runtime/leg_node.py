@@ -28,6 +28,7 @@ from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message
 from quadruped_msgs.msg import LegCommand, LegState, Modulation, PhaseState
 
+from quadruped_description.timebase import seconds
 from quadruped_description import interface
 from quadruped_description.model import CONTROL_PERIOD_NS
 
@@ -222,7 +223,7 @@ class LegNode(LifecycleNode):
         self._answer()
 
     def _check_modulation(self):
-        if self.answerer.modulation_overdue(self._steady.now().nanoseconds * 1e-9, MODULATION_TIMEOUT):
+        if self.answerer.modulation_overdue(seconds(self._steady.now().nanoseconds), MODULATION_TIMEOUT):
             self.get_logger().warning("no modulation for the last period: coordination stopped; inputs back to zero")
             self.omega_mod = self.chi_mod = 0.0
             self.answerer.modulation_stopped()
@@ -233,7 +234,7 @@ class LegNode(LifecycleNode):
         ns = self._js_ns
         if ns is None:
             return
-        d = self.answerer.decide(ns, self.active, self._steady.now().nanoseconds * 1e-9)
+        d = self.answerer.decide(ns, self.active, seconds(self._steady.now().nanoseconds))
         if d.action is Action.RESEND:
             # the simulator re-published a state it is still waiting on: our answer may have been
             # sent before its (or the coordination's) subscription matched ours, so send it again

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from enum import Enum
 from typing import NamedTuple
+from quadruped_description.timebase import seconds
 
 
 # ------------------------------------------------------------------ the simulator's half
@@ -131,7 +132,7 @@ class Answerer:
         gap = self.period_ns if last is None or reset else stamp_ns - last
         if self.max_step_ns is not None and gap > self.max_step_ns:
             gap = self.max_step_ns
-        dt = gap / 1e9
+        dt = seconds(gap)
         self.last_ns = stamp_ns
         return Decision(Action.ANSWER, dt, reset)
 

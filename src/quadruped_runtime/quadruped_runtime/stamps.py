@@ -1,7 +1,6 @@
 """builtin_interfaces/Time <-> integer nanoseconds: sim time is exact in ns (whole physics steps)."""
 from builtin_interfaces.msg import Time
-
-NS = 1_000_000_000
+from quadruped_description.timebase import NS
 
 
 def to_ns(t) -> int:

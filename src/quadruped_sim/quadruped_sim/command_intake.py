@@ -5,6 +5,7 @@ bookkeeping, the world and the trajectory never see it). docs/interfaces.md, "Ba
 """
 from __future__ import annotations
 
+import math
 import time
 
 from diagnostic_msgs.msg import KeyValue
@@ -44,7 +45,7 @@ class CommandIntake:
     # ------------------------------------------------------------------ the graph
     def _look(self, topic: str, force: bool = False) -> None:
         now = time.monotonic()
-        if not force and now - self._looked.get(topic, -1e9) < GRAPH_REFRESH:
+        if not force and now - self._looked.get(topic, -math.inf) < GRAPH_REFRESH:
             return
         self._looked[topic] = now
         present = set()

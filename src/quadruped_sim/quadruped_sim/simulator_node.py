@@ -20,6 +20,7 @@ from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Header, String
 from std_srvs.srv import SetBool, Trigger
 
+from quadruped_description.timebase import NS, nanoseconds, seconds
 from quadruped_description import frames, interface, model
 from quadruped_runtime import qos
 from quadruped_runtime.stamps import to_msg as stamp, to_ns as stamp_ns
@@ -53,12 +54,12 @@ class Simulator(Node):
         self.paused = self.values["start_paused"]
         self.stepper = Stepper(model.LEGS, self.values["wait_for_legs"])   # who has answered what
         self.silent_for = {leg: 0.0 for leg in model.LEGS}  # wall seconds without an answer when last declared lost
-        self._heard = {leg: -1e9 for leg in model.LEGS}     # wall s of each owner's last valid command
+        self._heard = {leg: -math.inf for leg in model.LEGS}   # wall s of each owner's last valid command
         self.steps_published = 0
         self._last_state_ns = None
         self.round_trips = collections.deque(maxlen=200_000)   # wall s from a state to its last answer
         self.timing = PeriodStats(model.LEGS)
-        self._h_ns = round(self.world.config.control_period * 1e9)
+        self._h_ns = nanoseconds(self.world.config.control_period)
         self.delayed = DelayedCommands(model.LEGS, round(self.values["actuation_delay"]) * self._h_ns)
 
         self.pub_clock = self.create_publisher(ClockMsg, interface.CLOCK, STATE_QOS, event_callbacks=qos.LEAN_PUB)
@@ -147,7 +148,7 @@ class Simulator(Node):
         self.timing.running(not self.paused, self._wall())
 
     def _wall(self) -> float:
-        return self._steady.now().nanoseconds * 1e-9
+        return seconds(self._steady.now().nanoseconds)
 
     def _paced(self) -> bool:
         """Lock-step with a real-time cap: the next state may go out now (never ahead of R x wall)."""
@@ -175,10 +176,10 @@ class Simulator(Node):
         if receipt.back:
             self.get_logger().info(f"{leg} controller is back; lock-step waits for it again")
         if receipt.verdict is Verdict.FUTURE:
-            self.intake.reject(leg, receipt.verdict.value, f"stamp {ns * 1e-9:.4f} s is ahead of sim time {now * 1e-9:.4f} s")
+            self.intake.reject(leg, receipt.verdict.value, f"stamp {seconds(ns):.4f} s is ahead of sim time {seconds(now):.4f} s")
             return
         if receipt.verdict is Verdict.STALE:
-            self.intake.reject(leg, receipt.verdict.value, f"answers state {ns * 1e-9:.4f} s, current is {now * 1e-9:.4f} s")
+            self.intake.reject(leg, receipt.verdict.value, f"answers state {seconds(ns):.4f} s, current is {seconds(now):.4f} s")
         elif self.values["mode"] == "lockstep":
             self.world.set_command(i, q_hat, qd_hat, kp, kd, ff)
             self.timing.answered(leg, ns, self._wall())
@@ -198,7 +199,7 @@ class Simulator(Node):
             self.get_logger().warning(f"rejected /trunk_wrench {vals}: force must be finite and within 1000 N")
             return
         end = stamp_ns(msg.header.stamp)
-        duration = (end - self.world.time_ns) * 1e-9 if end > 0 else math.inf
+        duration = seconds(end - self.world.time_ns) if end > 0 else math.inf
         self.world.push(vals, max(duration, 0.0))
 
     def _on_reset(self, request, response):
@@ -243,7 +244,7 @@ class Simulator(Node):
             self.get_logger().info(changed, throttle_duration_sec=2.0)
         self.pacer.ticked(now)
         if self._pace_timer is not None:          # the next period's due time: never early, never bunched
-            self._pace_timer.timer_period_ns = max(10_000, round(self.pacer.wait(self._wall()) * 1e9))
+            self._pace_timer.timer_period_ns = max(10_000, nanoseconds(self.pacer.wait(self._wall())))
             self._pace_timer.reset()
 
     def _free_period(self) -> set:
@@ -259,7 +260,7 @@ class Simulator(Node):
     def _holds(self) -> bool:
         """The world holds at stop_at (its timing stops running there)."""
         stop = self.values["stop_at"]
-        if stop > 0 and self.world.time_ns >= round(stop * 1e9):
+        if stop > 0 and self.world.time_ns >= nanoseconds(stop):
             self.timing.running(False, self._wall())
             return True
         return False
@@ -271,7 +272,7 @@ class Simulator(Node):
         self.timing.stepped(self._h_ns)
         self._publish_state()
         self._stepped_at = self._published_at
-        if self.world.time_ns % 1_000_000_000 == 0:      # 1 Hz of sim time, as every other rate here
+        if self.world.time_ns % NS == 0:      # 1 Hz of sim time, as every other rate here
             self._publish_diagnostics()
 
     def _idle_diagnostics(self):
@@ -283,11 +284,11 @@ class Simulator(Node):
         now_ns = self._steady.now().nanoseconds
         if self.values["mode"] != "lockstep" and not self.paused:
             return
-        if (now_ns - self._published_at) * 1e-9 >= self.values["republish_period"]:
+        if seconds(now_ns - self._published_at) >= self.values["republish_period"]:
             self._publish_state()  # same stamp again, while the world waits: for controllers that joined late
         if self.values["mode"] != "lockstep":
             return
-        waited = (now_ns - self._stepped_at) * 1e-9
+        waited = seconds(now_ns - self._stepped_at)
         if self.paused or waited < self.values["lockstep_timeout"]:
             return
         late = self.stepper.late(self.world.time_ns)
@@ -347,15 +348,15 @@ class Simulator(Node):
             self.pub_clock.publish(self._tpl_clock.data())
         self._last_state_ns = s.time_ns
         self._published_at = self._steady.now().nanoseconds
-        self.timing.published(s.time_ns, self._published_at * 1e-9)
+        self.timing.published(s.time_ns, seconds(self._published_at))
         self.steps_published += 1
 
     def _due(self, ns: int, period: str) -> bool:
         """Every ``period`` (a parameter), and whenever a state is re-published (the world holds) or at stop_at."""
-        h = round(self.world.config.control_period * 1e9)
+        h = nanoseconds(self.world.config.control_period)
         k = max(1, round(self.values[period] / self.world.config.control_period))
         stop = self.values["stop_at"]
-        return ns % (k * h) == 0 or ns == self._last_state_ns or (stop > 0 and ns >= round(stop * 1e9))
+        return ns % (k * h) == 0 or ns == self._last_state_ns or (stop > 0 and ns >= nanoseconds(stop))
 
     def _publish_diagnostics(self):
         arr = DiagnosticArray()

@@ -20,6 +20,7 @@ from __future__ import annotations
 import collections
 
 import numpy as np
+from quadruped_description.timebase import seconds
 
 
 class DelayedCommands:
@@ -104,7 +105,7 @@ class PeriodStats:
     # ------------------------------------------------------------------ figures
     def realtime_factor(self, wall: float) -> float:
         spent = self.run_wall + (wall - self._running_since if self._running_since is not None else 0.0)
-        return self.run_sim_ns * 1e-9 / spent if spent > 0 else float("nan")
+        return seconds(self.run_sim_ns) / spent if spent > 0 else float("nan")
 
     def summary(self, wall: float) -> dict:
         lat = np.asarray(self.latency) * 1e3

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pybullet as pb
 
+from quadruped_description.timebase import nanoseconds, seconds
 from quadruped_description import model
 from quadruped_description.kinematics import inverse  # the one IK (App. C.3)
 
@@ -134,11 +135,11 @@ class World:
     @property
     def time_ns(self) -> int:
         """Sim time in integer nanoseconds (exact: a whole number of physics steps)."""
-        return self.steps * round(self.config.physics_step * 1e9)
+        return self.steps * nanoseconds(self.config.physics_step)
 
     @property
     def time(self) -> float:
-        return self.time_ns * 1e-9
+        return seconds(self.time_ns)
 
     # ----------------------------------------------------------------- set-up
     def reset(self, joint_angles=None):

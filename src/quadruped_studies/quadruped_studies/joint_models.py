@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from quadruped_runners.spec import build, parse_sets
+from quadruped_runners.sweep import inclusive_range
 from quadruped_description import model
 from quadruped_description.kinematics import forward
 from quadruped_description.model import LEGS
@@ -41,7 +42,7 @@ CHOICES = (("rigid joints (PyBullet's exact joints)", RIGID),
 SEARCHED = (0, 1)                       # the rows whose Fig 4.11 search runs (about 150 trials each)
 CS = (0.75, 1.0, 1.25)
 CORNER = ((0.6, 1.2), (0.6, 1.6), (0.8, 1.2), (0.8, 1.6))     # (c fore, c hind)
-HL_FORCES = [float(f) for f in np.arange(2.0, 40.0 + 1e-9, 2.0)]
+HL_FORCES = inclusive_range(2.0, 40.0, 2.0)
 THESIS = {"beta": "0.686", "stance_s": "0.272 / 0.268 (derived)", "swing_s": "~0.128 (derived)", "tau_td": "~0.84",
           "gamma": "0.216", "T_tot_s": "0.40", "theta": "rises", "corner": "falls forward", "fl_3n": "stays loaded",
           "hl_limit_N": "~2-3 (derived)", "hl_limit_acm_N": ">= 20", "fig5_10": "rolls less", "c_fig4_11": "~1.02"}

@@ -24,13 +24,14 @@ import numpy as np
 
 from quadruped_analysis.survival import JUDGE, SETTLE
 from quadruped_description.model import LEGS
+from quadruped_runners.sweep import inclusive_range
 from quadruped_experiments.chapter5 import TERRAINS
 from quadruped_experiments.common import _fmt, _write, largest_below_first_failure
 
 LEAGUE_VERSION = 1
 FLAT_S = 20.0
 PUSH_S = 5.0 + 1.0 + SETTLE + JUDGE        # LateralPush's default 'after' (5 s), a cycle, then the judgement
-FORCES = {True: [2.0, 6.0, 12.0], False: [float(f) for f in np.arange(2.0, 24.0 + 1e-9, 2.0)]}
+FORCES = {True: [2.0, 6.0, 12.0], False: inclusive_range(2.0, 24.0, 2.0)}
 TERRAIN_N = {True: 3, False: 10}           # magnitudes per terrain, evenly up to Table 5.2's bounds
 LEAGUE_TERRAINS = ("Foreleg", "Hind leg", "Up slope", "Down slope")
 FREEZE = {"freeze.start": 5.0, "freeze.duration": 0.5}

@@ -25,13 +25,6 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
     gait judged from 5 s), classified from the touchdown phases (gait_metrics.GAITS: each of FL, HR, FR within
     0.1 cycle of a template and consistent over the cycles, else irregular); a gait diagram per regime; speed and
     mechanical cost of transport beside the thesis controller's at matched speeds."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from quadruped_analysis import figures
-    from quadruped_runners import inprocess
-
     omegas = [8.0, 12.5, 15.7, 20.0, 30.0] if quick else [6.0, 8.0, 10.0, 12.5, 15.7, 20.0, 25.0, 30.0, 35.0, 40.0, 50.0,
                                                            60.0]
     sigmas = [1.0, 3.0] if quick else [0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0]
@@ -59,6 +52,14 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
     found = {}
     for r in run:
         found.setdefault(r["gait"], []).append((r["omega"], r["sigma"]))
+    _write(out, "tegotae_gaits", header, rows, _gaits_markdown(run, rows, found, sets, thesis))
+    _gaits_figure(run, thesis, found, out / "tegotae_gaits.png")
+    _gait_diagrams(found, out, judge)
+    return rows
+
+
+def _gaits_markdown(run, rows, found, sets, thesis) -> str:
+    """tegotae_gaits.md: the gaits found, every row, and the runs at matched speeds."""
     md = ["# Tegotae controller: the gaits over omega and sigma (ours, the thesis's model)\n",
           (tegotae_gaits.__doc__ or "").split("\n\n")[0].replace("\n    ", " ").strip()
           + " Touchdown here is the start of the stance half of the Tegotae phase (phi = pi). Relative phases: touchdown "
@@ -89,8 +90,15 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
                   + ", ".join(f"{k}={v:.3g}" for k, v in x.items() if "." not in k) + " |")
     if not matched:
         md.append("| - | - | - | - | - | - | no Tegotae run within 15 % of a thesis speed |")
-    _write(out, "tegotae_gaits", header, rows, "\n".join(md) + "\n")
-    # the gait map
+    return "\n".join(md) + "\n"
+
+
+def _gaits_figure(run, thesis, found, path: Path):
+    """The gait map over (omega, sigma) beside the cost of transport against speed."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
     fig, axs = plt.subplots(1, 2, figsize=(13, 4), gridspec_kw={"wspace": 0.45})
     for r in run:
         axs[0].scatter(r["omega"], r["sigma"], s=70, color=GAIT_COLOURS.get(r["gait"], "k"), marker="s")
@@ -111,8 +119,14 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
     axs[1].set_title("mechanical cost of transport")
     axs[1].grid(alpha=0.3)
     axs[1].legend(fontsize=8)
-    save(fig, out / "tegotae_gaits.png", dpi=110)
-    # a gait diagram per regime (the first point of each)
+    save(fig, path, dpi=110)
+
+
+def _gait_diagrams(found, out: Path, judge: float):
+    """A gait diagram per regime found (the middle point of each)."""
+    from quadruped_analysis import figures
+    from quadruped_runners import inprocess
+
     for g, points in found.items():
         if g in ("fell", "no stepping"):
             continue
@@ -120,7 +134,6 @@ def tegotae_gaits(out: Path, quick: bool, workers: int):
         series = inprocess.simulate(build("ref", {"omega": o, "sigma": sg}, ["tegotae"], duration=20.0))
         summ = {**series.summary(t_start=judge), "label": f"Tegotae, omega {o:g} rad/s, sigma {sg:g} rad/(N s)"}
         figures.gait_diagram(series, summ, out / f"tegotae_gait_{g}.png")
-    return rows
 
 
 def tegotae_push(out: Path, quick: bool, workers: int):

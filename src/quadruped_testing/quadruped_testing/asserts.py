@@ -4,6 +4,7 @@ from __future__ import annotations
 import math
 
 from quadruped_analysis import gait_metrics
+from quadruped_description.timebase import seconds
 
 
 def walks(series, t_start: float = gait_metrics.STEADY_FROM, min_regularity: float = 1.8) -> dict:
@@ -31,7 +32,7 @@ def rate(stamps_ns, hz: float, rel: float = 0.05):
     """Assert messages with these header stamps (ns of sim time) came at ``hz`` (within ``rel``)."""
     stamps = sorted(stamps_ns)
     assert len(stamps) >= 3, f"only {len(stamps)} messages"
-    got = (len(stamps) - 1) / ((stamps[-1] - stamps[0]) * 1e-9)
+    got = (len(stamps) - 1) / (seconds(stamps[-1] - stamps[0]))
     assert abs(got - hz) <= rel * hz, f"published at {got:.2f} Hz, expected {hz} Hz"
 
 

@@ -10,9 +10,11 @@ from __future__ import annotations
 from nav_msgs.msg import Odometry
 from quadruped_msgs.msg import PhaseState
 
+from quadruped_description.timebase import NS, seconds
 from quadruped_description import interface
 from quadruped_description.model import CONTROL_PERIOD_NS, LEGS
 from quadruped_runtime import qos
+from quadruped_runtime.stamps import to_ns
 
 
 class LockstepSim:
@@ -47,7 +49,7 @@ class LockstepSim:
         from quadruped_description.orientation import roll_pitch_yaw
         q = msg.pose.pose.orientation
         roll, pitch, _ = roll_pitch_yaw((q.x, q.y, q.z, q.w))
-        self.trunk.append((msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, msg.pose.pose.position.z,
+        self.trunk.append((seconds(to_ns(msg.header.stamp)), msg.pose.pose.position.z,
                            roll, pitch))
         self._series.add(interface.ODOM, msg)
 
@@ -83,19 +85,19 @@ class LockstepSim:
         from rclpy.parameter import Parameter
 
         target = self.sim.world.time_ns + n * CONTROL_PERIOD_NS
-        self.sim.set_parameters([Parameter("stop_at", value=target * 1e-9)])   # the world holds there
+        self.sim.set_parameters([Parameter("stop_at", value=seconds(target))])   # the world holds there
         self.graph.spin_until(lambda: self.sim.world.time_ns >= target, timeout,
                               f"{n} lock-step periods (are the controllers answering?)")
         self.graph.spin_for(0.05)                 # the last state's answers and phase states arrive
 
     def run_for(self, seconds: float, timeout: float = 300.0):
-        self.step(round(seconds * 1e9 / CONTROL_PERIOD_NS), timeout)
+        self.step(round(seconds * NS / CONTROL_PERIOD_NS), timeout)
 
     def state(self) -> dict:
         """Trunk pose (base_link position, orientation), foot forces per leg, phase states per leg."""
         from quadruped_description.frames import base_link_position
         s = self.sim.world.state()
-        return {"time": s.time_ns * 1e-9,
+        return {"time": seconds(s.time_ns),
                 "base_position": base_link_position(s.base_position, s.base_orientation),
                 "base_orientation": s.base_orientation,
                 "foot_force": dict(zip(LEGS, map(float, s.foot_force))),

@@ -26,6 +26,7 @@ import time
 import pytest
 
 from quadruped_runtime.node_main import loopback_env  # noqa: E402
+from quadruped_runtime.waiting import spin_for  # noqa: E402
 
 os.environ.update(loopback_env(os.environ))        # tests never leave this machine (before any rclpy.init)
 DOMAIN_ID = int(os.environ.get("QUADRUPED_TEST_DOMAIN_ID", 1 + os.getpid() % 200))
@@ -60,9 +61,7 @@ class Graph:
             self.executor.spin_once(timeout_sec=0.05)
 
     def spin_for(self, seconds):
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            self.executor.spin_once(timeout_sec=0.02)
+        spin_for(lambda t: self.executor.spin_once(timeout_sec=t), seconds, step=0.02)
 
     def close(self):
         for node in reversed(self.nodes):

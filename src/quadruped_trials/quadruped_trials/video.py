@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from quadruped_description.timebase import nanoseconds, NS, seconds
 from quadruped_description import interface
 from quadruped_description import model
 from quadruped_description.model import LEGS
@@ -30,7 +31,7 @@ def _read(bag, start: float, end: float):
 
     topics = {interface.ODOM, interface.JOINT_STATES} | {interface.phase_state_topic(leg) for leg in model.LEGS}
     poses, joints, stance = {}, {}, {}
-    lo, hi = round((start - 1.0) * 1e9), round(end * 1e9)
+    lo, hi = nanoseconds(start - 1.0), nanoseconds(end)
     for topic, _, msg in decoded(bag, topics):
         ns = to_ns(msg.header.stamp if hasattr(msg, "header") else msg.stamp)
         if not lo <= ns <= hi:
@@ -127,8 +128,8 @@ def render(bag, out, start: float | None = None, end: float | None = None, fps: 
         raise ValueError(f"nothing to render between {start:.3f} s and {end:.3f} s (the bag spans "
                          f"{t0:.3f}-{t1:.3f} s)")
     poses, joints, stance = _read(bag, start, end)
-    step = round(1e9 / fps)
-    times = [ns for ns in sorted(joints) if ns in poses and start * 1e9 <= ns <= end * 1e9]
+    step = round(NS / fps)
+    times = [ns for ns in sorted(joints) if ns in poses and nanoseconds(start) <= ns <= nanoseconds(end)]
     chosen, nxt = [], None
     for ns in times:                       # one frame every 1/fps of sim time
         if nxt is None or ns >= nxt:
@@ -141,8 +142,8 @@ def render(bag, out, start: float | None = None, end: float | None = None, fps: 
     frames = []
     try:
         for ns in tqdm(chosen, desc="rendering", unit="frame", disable=not progress):
-            t = ns * 1e-9
-            hist = [(s * 1e-9, stance[s]) for s in stance_times if ns - 1_000_000_000 <= s <= ns]
+            t = seconds(ns)
+            hist = [(seconds(s), stance[s]) for s in stance_times if ns - NS <= s <= ns]
             frames.append(_overlay(r.frame(*poses[ns], joints[ns]), t, hist))
     finally:
         r.close()
