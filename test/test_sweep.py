@@ -105,10 +105,12 @@ def test_dask_gives_the_local_pools_rows(tmp_path):
 
 
 @pytest.mark.graph
-def test_a_cluster_of_separate_processes_runs_a_sweep(tmp_path):
+def test_a_cluster_of_separate_processes_runs_a_sweep_and_a_study(tmp_path, monkeypatch):
     """A user's own cluster: `dask scheduler` and two `dask worker` processes on 127.0.0.1, as the README's two
     commands start them; `quadruped sweep --dask ADDRESS` (and so `quadruped league --dask`, the same run_sweep) gives
-    the local pool's rows through it."""
+    the local pool's rows through it, and `quadruped optimize --dask ADDRESS` the local pool's study (shortened
+    trials: the driver builds them)."""
+    from quadruped_studies import optimize
     import json
     import os
     import signal
@@ -139,6 +141,13 @@ def test_a_cluster_of_separate_processes_runs_a_sweep(tmp_path):
         local = sweep.run_sweep(axes, tmp_path / "local", duration=1.0, workers=2, progress=False, plot=False)
         remote = sweep.run_sweep(axes, tmp_path / "remote", duration=1.0, progress=False, plot=False, dask=address)
         assert remote == local and len(local) == 2
+        monkeypatch.setattr(optimize, "QUICK", {"flat_s": 3.0, "push_legs": ("HL",)})
+        monkeypatch.setattr(optimize, "PUSH_S", 3.0)
+        here = optimize.run_study(optimize.Study(tmp_path / "s_local", trials=2, popsize=4, quick=True, workers=2),
+                                  progress=False)
+        there = optimize.run_study(optimize.Study(tmp_path / "s_remote", trials=2, popsize=4, quick=True, dask=address),
+                                   progress=False)
+        assert there["complete"] == 2 and (there["best"], there["value"]) == (here["best"], here["value"])
     finally:
         for p in reversed(procs):
             if p.poll() is None:

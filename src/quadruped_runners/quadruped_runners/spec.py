@@ -307,6 +307,8 @@ def _legs(pattern: str, configs, leg_sets: dict, choice: dict):
                              f"{' or '.join(sorted({choice[leg]} if leg else tables))} controller")
         for n in names:
             per[n][key] = value
+    if pattern.endswith((".yaml", ".yml")):
+        _pattern_names_a_chosen_controller(pattern, chosen)
     legs, files = {}, {}
     for name, c in chosen.items():
         mine = c.config_files(pattern) + extra
@@ -318,6 +320,20 @@ def _legs(pattern: str, configs, leg_sets: dict, choice: dict):
             legs[leg] = p if name == ctl.DEFAULT else {**p, "controller": name}
         files[name] = mine
     return {leg: legs[leg] for leg in LEGS}, files
+
+
+def _pattern_names_a_chosen_controller(pattern: str, chosen: dict):
+    """A pattern file whose sections are all another controller's would be ignored: say which to choose."""
+    try:
+        sections = {str(s).lstrip("/") for s in (yaml.safe_load(Path(pattern).read_text()) or {})}
+    except (OSError, yaml.YAMLError, TypeError) as e:
+        raise ValueError(f"--pattern {pattern}: cannot read it as a parameter file ({e})") from None
+    mine = {"**"} | {f"{c.prefix}_{leg}" for c in chosen.values() for leg in LEGS}
+    if not sections & mine:
+        owners = sorted({n for n, c in ctl.registry().items() if any(s.startswith(c.prefix + "_") for s in sections)})
+        raise ValueError(f"--pattern {pattern}: its sections are for " + (
+            f"the {', '.join(owners)} controller: add --controller {owners[0]}" if owners else
+            f"no controller of this trial ({', '.join(sorted(sections)) or 'none'})"))
 
 
 def legs_for(pattern: str = "ref", sets: dict | None = None, controllers=(), **per_leg) -> dict:

@@ -194,18 +194,28 @@ def process_pool(workers: int):
     return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("forkserver"))
 
 
-def _local(configs, workers):
+def _result(future, keep_errors: bool):
+    """A finished trial's row, or (keep_errors) the exception it raised, for the caller to record."""
+    try:
+        return future.result()
+    except Exception as e:            # noqa: BLE001 - a crashed trial is the caller's to record, never lost
+        if not keep_errors:
+            raise
+        return e
+
+
+def _local(configs, workers, keep_errors=False):
     from concurrent.futures import as_completed
     with process_pool(workers) as ex:
         futures = {ex.submit(run_one, c): i for i, c in enumerate(configs)}
         for f in as_completed(futures):
-            yield futures[f], f.result()
+            yield futures[f], _result(f, keep_errors)
 
 
 loopback_addresses: list[str] = []     # where the last local clusters listened (the tests look)
 
 
-def _dask(configs, address, workers):
+def _dask(configs, address, workers, keep_errors=False):
     from dask.distributed import Client, LocalCluster, as_completed
     cluster = None
     if address:
@@ -223,43 +233,52 @@ def _dask(configs, address, workers):
     try:
         futures = {client.submit(run_one, c, pure=False): i for i, c in enumerate(configs)}
         for f in as_completed(futures):
-            yield futures[f], f.result()
+            yield futures[f], _result(f, keep_errors)
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
 
 
-def run_sweep(axes, out: Path, pattern="ref", duration=10.0, coordination=False, zipped=False, workers=None,
-              dask=None, cache_dir=None, metrics=("gamma", "beta_hind", "roll_amplitude_rad"), progress=True,
-              plot=True, controllers=()) -> list[dict]:
-    """Run (or take from the cache) every trial of the grid; write OUT.csv (and OUT.png); the rows."""
+def run_specs(specs, cache: Cache, workers=None, dask=None, progress=True, label="sweep", keep_errors=False,
+              desc="sweep") -> list:
+    """Every spec's row, from the cache or run (Dask or the local pool) and cached as each finishes (a kill
+    loses only what runs); with keep_errors, a trial that raised gives its exception (never cached)."""
     import os
 
     from tqdm import tqdm
 
-    out = Path(out)
-    points = grid(axes, zipped)
-    specs = [trial_spec(p, pattern, duration, coordination, controllers) for p in points]
     configs = [cache_record(s) for s in specs]
     keys = [key_of(c) for c in configs]
-    cache = Cache(cache_dir or out.parent / f"{out.name}.cache")
     rows = [cache.get(k) for k in keys]
     todo = [i for i, r in enumerate(rows) if r is None]
     workers = workers or os.cpu_count() or 1
     if cache.stale and progress:
-        tqdm.write(f"{out.name}: {cache.stale} cached rows were made by other code (code_version "
+        tqdm.write(f"{label}: {cache.stale} cached rows were made by other code (code_version "
                    f"{cache.code} now): running them again")
     if todo:
-        backend = _dask([specs[i] for i in todo], dask, workers) if dask is not None else \
-            _local([specs[i] for i in todo], workers)
-        with tqdm(total=len(points), initial=len(points) - len(todo), desc="sweep", unit="trial",
+        backend = _dask([specs[i] for i in todo], dask, workers, keep_errors) if dask is not None else \
+            _local([specs[i] for i in todo], workers, keep_errors)
+        with tqdm(total=len(specs), initial=len(specs) - len(todo), desc=desc, unit="trial",
                   disable=not progress) as bar:
             for j, metrics_row in backend:
                 i = todo[j]
-                cache.put(keys[i], configs[i], metrics_row)      # as each finishes: a kill loses only what runs
+                if not isinstance(metrics_row, Exception):
+                    cache.put(keys[i], configs[i], metrics_row)
                 rows[i] = metrics_row
                 bar.update(1)
+    return rows
+
+
+def run_sweep(axes, out: Path, pattern="ref", duration=10.0, coordination=False, zipped=False, workers=None,
+              dask=None, cache_dir=None, metrics=("gamma", "beta_hind", "roll_amplitude_rad"), progress=True,
+              plot=True, controllers=()) -> list[dict]:
+    """Run (or take from the cache) every trial of the grid; write OUT.csv (and OUT.png); the rows."""
+    out = Path(out)
+    points = grid(axes, zipped)
+    specs = [trial_spec(p, pattern, duration, coordination, controllers) for p in points]
+    rows = run_specs(specs, Cache(cache_dir or out.parent / f"{out.name}.cache"), workers, dask, progress,
+                     label=out.name)
     table = [{**p, **r} for p, r in zip(points, rows)]
     out.parent.mkdir(parents=True, exist_ok=True)
     with open(out.with_suffix(".csv"), "w", newline="") as f:

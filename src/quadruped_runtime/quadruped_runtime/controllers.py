@@ -25,6 +25,7 @@ from __future__ import annotations
 import importlib
 from dataclasses import dataclass, field
 from importlib.metadata import entry_points
+from pathlib import Path
 from typing import Protocol, runtime_checkable
 
 from quadruped_description.model import LEGS
@@ -110,9 +111,14 @@ class Controller:
         return {p.name for p in self.table().PARAMETERS}
 
     def config_files(self, pattern: str | None = None) -> list:
-        """Its parameter files for a walking pattern (only a controller with ``patterns`` has several)."""
+        """Its parameter files for a walking pattern (only a controller with ``patterns`` has several); a
+        pattern that is a YAML file (``quadruped optimize``'s best.yaml) goes on top of the REF pattern."""
         from .share import config_file
 
+        if pattern is not None and pattern.endswith((".yaml", ".yml")):
+            if not Path(pattern).is_file():
+                raise ValueError(f"--pattern {pattern}: no such file")
+            return self.config_files("ref") + [str(Path(pattern).resolve())]
         if self.patterns:
             if pattern not in self.patterns:
                 raise ValueError(f"--pattern {pattern!r}: expected one of {', '.join(self.patterns)}")

@@ -1,6 +1,6 @@
 """`quadruped`: walking trials, reports, bag info, experiments and the benchmark.
 
-    quadruped trial --out DIR [--duration S] [--pattern ref|lng|fst] [--config FILE ...] [--set KEY=VALUE ...]
+    quadruped trial --out DIR [--duration S] [--pattern ref|lng|fst|FILE.yaml] [--config FILE ...] [--set KEY=VALUE ...]
                     [--layout composed|nodes|roles] [--mode lockstep|free] [--realtime-factor R] [--push LEG:F]
     quadruped report BAG [--out DIR]
     quadruped bag info BAG
@@ -9,6 +9,9 @@
     quadruped video BAG [--out FILE.gif|FILE.mp4] [--from S] [--to S]
     quadruped sweep ...                 (a grid of in-process trials, cached; --dask)
     quadruped swap OLD:NEW ...          (swap leg controllers on a live graph)
+    quadruped league [--quick] [--entrant NAME] [--dask [ADDRESS]]
+    quadruped optimize --out DIR [--controller NAME] [--speed V] [--push F] [--trials N] [--dask [ADDRESS]]
+    quadruped soak --out DIR [--duration S] [--every S] [--check]
 """
 from __future__ import annotations
 
@@ -126,6 +129,19 @@ def _refusing(name: str, *errors):
     return wrap
 
 
+def _pattern(names):
+    """--pattern: a walking pattern's name, or an existing YAML parameter file."""
+    def check(value: str) -> str:
+        if value in names:
+            return value
+        if value.endswith((".yaml", ".yml")):
+            if not Path(value).is_file():
+                raise argparse.ArgumentTypeError(f"{value}: no such file")
+            return value
+        raise argparse.ArgumentTypeError(f"{value!r}: choose from {', '.join(names)} or give a FILE.yaml")
+    return check
+
+
 def push_sets(text) -> list:
     """--push LEG:FORCE[:CYCLE] -> the --set items of that push (none without --push)."""
     if not text:
@@ -239,13 +255,29 @@ def cmd_league(a):
     return 0
 
 
+@_refusing("optimize", ValueError)
+def cmd_optimize(a):
+    from quadruped_studies.optimize import Study, parse_range, run_study
+
+    study = Study(Path(a.out), a.controller, a.speed, a.push, a.trials, dict(parse_range(r) for r in a.range or ()),
+                  a.seed, a.quick, a.popsize, a.jobs, a.dask)
+    r = run_study(study)
+    print(f"{r['complete']} complete, {r['failed']} failed trials in {Path(a.out) / 'study.db'} ({r['study']})")
+    if "best" in r:
+        got = {k: "-" if r[k] is None else f"{r[k]:.3f}" for k in ("speed_mps", "cost_of_transport")}
+        print(f"best: value {r['value']:.4f} (speed {got['speed_mps']} m/s, CoT {got['cost_of_transport']}, "
+              f"{r['gait']}): " + ", ".join(f"{k}={v:.4g}" for k, v in r["best"].items()))
+        print(f"pattern: {Path(a.out) / 'best.yaml'}; trials.csv, study.png")
+    return 0
+
+
 def cmd_soak(a):
     from quadruped_bench.soak import FAULTS, Soak, run_soak, verdict
 
     kinds = tuple(a.faults.split(",")) if a.faults else tuple(FAULTS)
     bad = [k for k in kinds if k not in FAULTS]
     if bad or a.duration <= 0 or a.every <= 0:
-        print(f"quadruped soak: " + (f"--faults {','.join(bad)}: choose from {', '.join(FAULTS)}" if bad
+        print("quadruped soak: " + (f"--faults {','.join(bad)}: choose from {', '.join(FAULTS)}" if bad
                                      else "--duration and --every are positive wall seconds"), file=sys.stderr)
         return 2
     out = Path(a.out)
@@ -340,7 +372,8 @@ def _trial_parser(sub):
     t = sub.add_parser("trial", help="run a walking trial through the ROS graph")
     t.add_argument("--out", required=True, help="output directory (bag/, summary.json, figures)")
     t.add_argument("--duration", type=float, default=20.0, help="sim seconds (default 20)")
-    t.add_argument("--pattern", default="ref", choices=patterns, help="walking pattern (Sec 5.4)")
+    t.add_argument("--pattern", default="ref", type=_pattern(patterns), metavar="|".join(patterns) + "|FILE.yaml",
+                   help="walking pattern (Sec 5.4), or a parameter file on top of REF (quadruped optimize's best.yaml)")
     t.add_argument("--config", action="append", help="extra leg-controller parameter file(s), applied last")
     t.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="KEY (all legs), LEG.KEY (one leg), sim.KEY, terrain.KEY, push.KEY, controller, coordination "
@@ -400,6 +433,22 @@ def _study_parsers(sub):
     lg.add_argument("--dask", nargs="?", const="", default=None, metavar="ADDRESS",
                     help="run on Dask: a scheduler's address, or none for a LocalCluster on 127.0.0.1")
     lg.set_defaults(fn=cmd_league)
+    o = sub.add_parser("optimize", help="the gait that costs least at a target speed, surviving the league's push "
+                                        "(Optuna CMA-ES; docs/league.md)")
+    o.add_argument("--out", required=True, help="the study's folder: study.db (resumable), best.yaml, trials.csv, study.png")
+    o.add_argument("--controller", default="thesis", help=f"whose parameters ({known}; default thesis)")
+    o.add_argument("--speed", type=float, default=0.2, help="target speed v* (m/s, default 0.2)")
+    o.add_argument("--push", type=float, default=4.0, help="N survived at each leg's swing onset (default 4)")
+    o.add_argument("--trials", type=int, default=32, help="complete trials in the study (default 32)")
+    o.add_argument("--range", action="append", metavar="KEY=LO:HI",
+                   help="search KEY within LO..HI (inside its table's range; default: the controller's box)")
+    o.add_argument("--seed", type=int, default=1)
+    o.add_argument("--popsize", type=int, default=None, help="CMA-ES population (default 4 + 3 ln n)")
+    o.add_argument("--quick", action="store_true", help="8 s flat walks, pushes at HL and FL only (CI)")
+    o.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")
+    o.add_argument("--dask", nargs="?", const="", default=None, metavar="ADDRESS",
+                   help="run on Dask: a scheduler's address, or none for a LocalCluster on 127.0.0.1")
+    o.set_defaults(fn=cmd_optimize)
     k = sub.add_parser("soak", help="walk free-running for a long time with a fault every EVERY s (docs/benchmark.md)")
     k.add_argument("--out", required=True, help="output directory (new): the bags, soak.json, soak.png, logs/")
     k.add_argument("--duration", type=float, default=3600.0, help="wall seconds (default 3600)")
@@ -431,7 +480,7 @@ def _study_parsers(sub):
                          "terrain.height, model.hip_x, controller, coordination)")
     sp.add_argument("--out", default="results/sweep", help="OUT.csv, OUT.png and the cache OUT.cache/")
     sp.add_argument("--duration", type=float, default=10.0, help="sim seconds per trial (default 10)")
-    sp.add_argument("--pattern", default="ref", choices=patterns)
+    sp.add_argument("--pattern", default="ref", type=_pattern(patterns), metavar="|".join(patterns) + "|FILE.yaml")
     sp.add_argument("--coordination", action="store_true")
     sp.add_argument("--controller", action="append", metavar="NAME|LEG=NAME", default=None,
                     help=f"leg controller(s) ({known}), as quadruped trial's (an axis: --set controller=thesis,tegotae)")
