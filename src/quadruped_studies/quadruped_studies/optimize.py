@@ -262,3 +262,70 @@ def _plot(path: Path, study: Study, done):
     b.legend(fontsize=8)
     b.grid(alpha=0.3)
     save(fig, path, dpi=110)
+
+
+FRONT_SPEEDS = (0.15, 0.3, 0.45, 0.6)          # m/s: across Fig 4.15's 0.08-0.72
+FRONT_TRIALS = {True: 12, False: 32}
+
+
+def optimize_front(out: Path, quick: bool, workers: int):
+    """`quadruped experiment optimize_front`: the speed-cost front, a study per controller and target speed
+    (quadruped optimize's value, 4 N pushes), beside the thesis's adjusted patterns of Fig 4.15
+    (OUT/fig4_15_adjusted.csv's settings, each walked 20 s for its cost of transport)."""
+    import csv as csv_mod
+
+    from quadruped_experiments.common import _fmt as fmt, _write
+    out = Path(out)
+    rows = []
+    for controller in ("thesis", "tegotae"):
+        for v in FRONT_SPEEDS:
+            s = Study(out / ".optimize" / f"{controller}_{v:g}{'_quick' if quick else ''}", controller, v, 4.0,
+                      FRONT_TRIALS[quick], quick=quick, workers=workers)
+            r = run_study(s)
+            rows.append([controller, v, r.get("value"), r.get("speed_mps"), r.get("cost_of_transport"), r.get("gait"),
+                         r.get("fell_after_push") or "", "; ".join(f"{k}={x:.4g}" for k, x in r.get("best", {}).items())])
+    adjusted = out / "fig4_15_adjusted.csv"
+    if not adjusted.exists():
+        raise ValueError(f"{adjusted}: run quadruped experiment fig4_15_adjusted first (its settings are compared)")
+    with open(adjusted) as f:
+        points = [r for r in csv_mod.DictReader(f) if r["reached"] == "True"]
+    sets = [{"T_sw": float(p["T_sw"]), "beta": float(p["beta"]), "FL.c": float(p["c_fore"]),
+             "FR.c": float(p["c_fore"]), "HL.c": float(p["c_hind"]), "HR.c": float(p["c_hind"]),
+             "FL.dy_aep": float(p["dy_aep_fore"]), "FR.dy_aep": float(p["dy_aep_fore"])} for p in points]
+    walks = run_specs([build("ref", x, duration=FLAT_S) for x in sets], Cache(out / ".cache" / "optimize_front"),
+                      workers, label="optimize_front")
+    for x, w in zip(sets, walks):
+        rows.append(["thesis, Fig 4.15 adjusted", None, None, w["speed_mps"], w["cost_of_transport"], w["gait"],
+                     "", "; ".join(f"{k}={x[k]:.4g}" for k in ("T_sw", "beta", "FL.c", "HL.c", "FL.dy_aep"))])
+    header = ["source", "target_speed_mps", "value", "speed_mps", "cost_of_transport", "gait", "fell_after_push",
+              "parameters"]
+    md = ["# optimize_front: the speed-cost front (quadruped optimize) beside the thesis's adjusted patterns\n",
+          (optimize_front.__doc__ or "").split("\n\n")[0].split(": ", 1)[1].replace("\n    ", " ").strip()
+          + f" {FRONT_TRIALS[quick]} complete trials per study ({'quick' if quick else 'full'} tier: "
+          + ("8 s flat walks, pushes at HL and FL" if quick else "20 s flat walks, pushes at every leg") + ").\n",
+          "| source | target (m/s) | value | speed (m/s) | CoT | gait | parameters |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        md.append(f"| {r[0]} | {fmt(r[1], 'g')} | {fmt(r[2])} | {fmt(r[3])} | {fmt(r[4])} | {r[5]} | {r[7]} |")
+    _write(out, "optimize_front", header, rows, "\n".join(md) + "\n")
+    _plot_front(out / "optimize_front.png", rows)
+    return rows
+
+
+def _plot_front(path: Path, rows):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from quadruped_analysis.figures import save
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    for source, style in (("thesis", "o-"), ("tegotae", "s-"), ("thesis, Fig 4.15 adjusted", "k^")):
+        pts = sorted((r[3], r[4]) for r in rows if r[0] == source and r[3] is not None and r[4] is not None)
+        if pts:
+            ax.plot(*zip(*pts), style, ms=6, label=source + (" (optimized)" if "adjusted" not in source else ""))
+    for v in FRONT_SPEEDS:
+        ax.axvline(v, color="grey", lw=0.6, ls=":")
+    ax.set_xlabel("speed (m/s)")
+    ax.set_ylabel("cost of transport")
+    ax.set_title("least cost of transport at each target speed (dotted), 4 N pushes survived")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, path, dpi=110)

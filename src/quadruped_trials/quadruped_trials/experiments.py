@@ -17,6 +17,7 @@ from quadruped_experiments.chapter5 import fig5_4, fig5_11, push_survival, sec5_
 from quadruped_studies.model_choices import ablation, freeze
 from quadruped_studies.stiffness import leg_stiffness
 from quadruped_experiments.traces import fig4_13, fig5_10, transient, unloading, unloading_candidates
+from quadruped_studies.optimize import optimize_front
 from quadruped_studies.tegotae import tegotae_gaits, tegotae_push
 
 EXPERIMENTS = {"patterns": patterns, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_10": fig4_10, "fig4_10_adjusted": fig4_10_adjusted,
@@ -25,7 +26,8 @@ EXPERIMENTS = {"patterns": patterns, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_1
                "table5_2": table5_2, "terrain_survival": terrain_survival, "ablation": ablation, "freeze": freeze,
                "tegotae_gaits": tegotae_gaits, "tegotae_push": tegotae_push, "leg_stiffness": leg_stiffness,
                "unloading": unloading, "transient": transient, "fig4_13": fig4_13,
-               "fig5_10": fig5_10, "unloading_candidates": unloading_candidates, "joint_models": joint_models}
+               "fig5_10": fig5_10, "unloading_candidates": unloading_candidates, "joint_models": joint_models,
+               "optimize_front": optimize_front}
 
 
 def run_experiment(name: str, out: Path, quick: bool = False, workers: int | None = None) -> list[str]:
