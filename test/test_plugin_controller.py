@@ -140,4 +140,5 @@ def test_a_plug_in_controller_is_scored_in_the_league_without_an_edit(outside, t
     row = rows[0]
     assert row["gait"] == "no stepping" and row["fell_flat"] == "False"       # it stands, as it says
     assert all(row[f"push_{leg}_N"] != "" for leg in ("HL", "FL", "HR", "FR")) and row["freeze_survived"] == "2 / 2"
+    assert row["speed_range_walked"] == "no knob declared" and row["speed_max_mps"] == ""
     assert "| stand | no stepping |" in (tmp_path / "league.md").read_text()

@@ -97,6 +97,7 @@ class Controller:
     container: str | None = None   # several in one process (--layout roles)
     files: tuple = ()              # its parameter files (share/PACKAGE/config), applied in order
     patterns: dict = field(default_factory=dict)   # walking pattern -> files instead (the thesis's: --pattern)
+    speed_knob: tuple = ()         # (KEY, (values...)): the parameter that sets its speed (the league's speed range)
 
     @property
     def prefix(self) -> str:

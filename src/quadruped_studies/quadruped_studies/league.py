@@ -5,6 +5,9 @@ The scenarios (LEAGUE_VERSION; their definitions and units: docs/league.md), eac
 any plug-in installed) at its own REF pattern (its parameter files for ``ref``):
 
 * flat: the steady walk (20 s): speed, T_tot, gamma, mean beta, I_r, cost of transport;
+* speed range: the flat walk at each value of the controller's declared speed knob (``Controller.speed_knob``: the
+  thesis's beta^ at T_sw 0.15 s as Fig 4.15, Tegotae's omega), 20 s each: the slowest and fastest speeds among the
+  walks that did not fall, and how many did not;
 * push: 0.1 s toward the left at the first swing onset of each leg after 5 s (Fig 5.4's protocol): per leg, the
   largest force below the first that makes it fall (whatever gait it walks: a controller's gait is its own);
 * terrain: Table 5.2's foreleg and hind-leg steps and up and down slopes: the largest below the first fall;
@@ -12,8 +15,8 @@ any plug-in installed) at its own REF pattern (its parameter files for ``ref``):
   survives (the simulator stands the lost leg, App. D).
 
 Every trial is an in-process `quadruped sweep` row, cached by its specification's record (same inputs, same
-numbers); `--dask ADDRESS` runs them on a cluster. Not yet in the league (docs/league.md): the speed range, a
-killed-and-restarted controller and free-running on time, which need a graph or a per-controller speed knob.
+numbers); `--dask ADDRESS` runs them on a cluster. Not yet in the league (docs/league.md): a killed-and-restarted
+controller and free-running on time, which need a graph.
 """
 from __future__ import annotations
 
@@ -28,7 +31,7 @@ from quadruped_runners.sweep import inclusive_range
 from quadruped_experiments.chapter5 import TERRAINS
 from quadruped_experiments.common import _fmt, _write, largest_below_first_failure
 
-LEAGUE_VERSION = 1
+LEAGUE_VERSION = 2          # 2: the speed range
 FLAT_S = 20.0
 PUSH_S = 5.0 + 1.0 + SETTLE + JUDGE        # LateralPush's default 'after' (5 s), a cycle, then the judgement
 FORCES = {True: [2.0, 6.0, 12.0], False: inclusive_range(2.0, 24.0, 2.0)}
@@ -67,6 +70,7 @@ def score(out: Path, controller: str, coordination: bool, quick: bool, workers: 
     row = {"fell_flat": flat.get("fell"), "gait": flat.get("gait"), "speed_mps": flat.get("speed_mps"),
            "T_tot_s": flat.get("T_tot_s"), "gamma": flat.get("gamma"), "beta_mean": float(np.mean(beta)) if beta else None,
            "regularity_index": flat.get("regularity_index"), "cost_of_transport": flat.get("cost_of_transport")}
+    row.update(speed_range(out, controller, coordination, quick, workers, dask))
     pushes = _rows(out, f"push_{tag}", [("push.leg", list(LEGS)), ("push.force", FORCES[quick])], PUSH_S, controller,
                    coordination, workers, dask)
     for leg in LEGS:
@@ -87,8 +91,26 @@ def score(out: Path, controller: str, coordination: bool, quick: bool, workers: 
     return row
 
 
+def speed_range(out: Path, controller: str, coordination: bool, quick: bool, workers: int, dask=None) -> dict:
+    """The slowest and fastest flat walks (m/s) over the controller's speed knob, and how many did not fall."""
+    from quadruped_runtime.controllers import registry
+    knob = registry()[controller].speed_knob
+    if not knob:
+        return {"speed_min_mps": None, "speed_max_mps": None, "speed_range_walked": "no knob declared"}
+    key, values = knob[0], list(knob[1])
+    if quick:
+        values = [values[0], values[len(values) // 2], values[-1]]
+    walks = _rows(out, f"speed_{controller}_{int(coordination)}", [(key, values)], FLAT_S, controller, coordination,
+                  workers, dask)
+    speeds = [r["speed_mps"] for r in walks if not r["fell"] and r.get("speed_mps") is not None]
+    return {"speed_min_mps": min(speeds) if speeds else None, "speed_max_mps": max(speeds) if speeds else None,
+            "speed_range_walked": f"{len(speeds)} / {len(walks)} ({key})"}
+
+
 COLUMNS = [("gait", "gait", "s"), ("speed_mps", "speed (m/s)", ".3f"), ("T_tot_s", "T_tot (s)", ".3f"), ("gamma", "γ", ".3f"),
-           ("beta_mean", "β̄", ".3f"), ("regularity_index", "I_r", ".1f"), ("cost_of_transport", "CoT", ".2f")] + [
+           ("beta_mean", "β̄", ".3f"), ("regularity_index", "I_r", ".1f"), ("cost_of_transport", "CoT", ".2f"),
+           ("speed_min_mps", "slowest (m/s)", ".3f"), ("speed_max_mps", "fastest (m/s)", ".3f"),
+           ("speed_range_walked", "speed knob: walked", "s")] + [
     (f"push_{leg}_N", f"push {leg} (N)", "g") for leg in LEGS] + [
     ("terrain_foreleg_mm", "fore step (mm)", ".0f"), ("terrain_hind_leg_mm", "hind step (mm)", ".0f"),
     ("terrain_up_slope_deg", "up slope (°)", ".0f"), ("terrain_down_slope_deg", "down slope (°)", ".0f"),
@@ -122,7 +144,7 @@ def _plot(path: Path, rows):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from quadruped_analysis.figures import save
-    groups = [("speed (m/s)", ["speed_mps"]), ("cost of transport", ["cost_of_transport"]),
+    groups = [("speed (m/s): REF, slowest, fastest", ["speed_mps", "speed_min_mps", "speed_max_mps"]), ("cost of transport", ["cost_of_transport"]),
               ("push survived (N)", [f"push_{leg}_N" for leg in LEGS]),
               ("step (mm)", ["terrain_foreleg_mm", "terrain_hind_leg_mm"]),
               ("slope (°)", ["terrain_up_slope_deg", "terrain_down_slope_deg"])]
@@ -135,6 +157,7 @@ def _plot(path: Path, rows):
         ax.set_xticks(np.arange(len(keys)) + width * (len(rows) - 1) / 2)
         ax.set_xticklabels([k.replace("terrain_", "").replace("push_", "").replace("_N", "").replace("_mm", "")
                             .replace("_deg", "").replace("_mps", "").replace("cost_of_transport", "CoT")
+                            .replace("speed_min", "slowest").replace("speed_max", "fastest").replace("speed", "REF")
                             for k in keys], rotation=30, fontsize=7)
         ax.set_title(title, fontsize=9)
     axes[0].legend(fontsize=6)
