@@ -175,6 +175,28 @@ def test_lockstep_advances_one_period_per_answer(graph):
     assert sim.world.state().base_position[2] > 0.17
 
 
+def test_no_stamp_repeats_on_tf_clock_or_odom_while_the_world_waits(graph):
+    """While nobody answers, the held t = 0 goes out again on the per-leg topics only (for controllers that start
+    late); /tf, /clock and /odom get each stamp once, t = 0 at the first step (tf2 warns on a repeated stamp)."""
+    from tf2_msgs.msg import TFMessage
+    graph.add(Simulator, parameter_overrides=[Parameter("republish_period", value=0.05),
+                                              Parameter("overview_period", value=0.002)])
+    probe = graph.add(Node, "probe")
+    seen = {"/FL/leg_state": [], "/tf": [], "/clock": [], "/odom": []}
+    probe.create_subscription(LegState, "/FL/leg_state", lambda m: seen["/FL/leg_state"].append(to_ns(m.stamp)), qos.STATE)
+    probe.create_subscription(TFMessage, "/tf", lambda m: seen["/tf"].append(to_ns(m.transforms[0].header.stamp)),
+                              qos.STATE)
+    probe.create_subscription(Clock, "/clock", lambda m: seen["/clock"].append(to_ns(m.clock)), qos.STATE)
+    probe.create_subscription(Odometry, "/odom", lambda m: seen["/odom"].append(to_ns(m.header.stamp)), qos.STATE)
+    graph.spin_until(lambda: seen["/FL/leg_state"].count(0) >= 3, 30, "t = 0 re-sent on /FL/leg_state")
+    assert seen["/tf"] == seen["/clock"] == seen["/odom"] == []          # the world has not stepped
+    cmd = graph.add(Commander)
+    graph.spin_until(lambda: len(seen["/tf"]) >= 20 and len(cmd.states) >= 20, 30, "20 lock-step periods")
+    for topic in ("/tf", "/odom"):
+        assert seen[topic][0] == 0 and all(b > a for a, b in zip(seen[topic], seen[topic][1:])), topic
+    assert seen["/clock"][0] == 0 and len(set(seen["/clock"])) == len(seen["/clock"])
+
+
 def test_lockstep_waits_for_every_registered_leg(graph):
     sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["FL"]),
                                                     Parameter("lockstep_timeout", value=30.0)])

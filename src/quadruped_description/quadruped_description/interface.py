@@ -184,6 +184,10 @@ def graph_topics(modulated=()) -> dict:
     return t
 
 
+# what the simulator publishes once per stamp (the rest of the state beside the per-leg states, which the lock-step
+# protocol re-sends while the world waits): never a stamp twice on these
+ONCE_PER_STAMP = (ODOM, TF, JOINT_STATES, IMU, TRUNK_RPY, CLOCK)
+
 PUSH_TOPICS = {TRUNK_WRENCH: "geometry_msgs/msg/WrenchStamped", PUSH_APPLIED: "geometry_msgs/msg/WrenchStamped"}
 
 

@@ -36,7 +36,7 @@ from quadruped_runners.spec import TrialSpec
 from quadruped_runtime.controllers import import_object
 from quadruped_sim.params import sim_file
 
-from .monitor import MONITOR_NODE, Monitor, first_state_topics, topics_ready, wait_recorded, wait_registered
+from .monitor import MONITOR_NODE, Monitor, state_topics, topics_ready, wait_recorded, wait_registered
 from .swap import Switcher
 
 def stuck_after(duration: float) -> float:
@@ -342,7 +342,7 @@ def run_graph(spec: TrialSpec, out_dir: Path, progress=None, bring_up_timeout: f
         last = monitor.odom_ns
         # Stopped on a fall (paused between overview periods), only the per-period topics have it.
         overview = (interface.CLOCK, interface.JOINT_STATES, interface.IMU, interface.TRUNK_RPY, interface.TF)
-        tail = [t for t in first_state_topics(spec)
+        tail = [t for t in state_topics(spec)
                 if (spec.is_lockstep or t == interface.ODOM or t in overview or t in {interface.leg_state_topic(leg) for leg in LEGS})
                 and not (monitor.fallen and t in overview)]
         spin_until(monitor.spin, lambda: all(monitor.recorder_newest.get(t, -1) >= last for t in tail), 6.0)

@@ -138,10 +138,17 @@ def wait_registered(monitor, spec: TrialSpec, timeout: float, check_alive=lambda
         monitor.watch_modulation(False)
 
 
+def state_topics(spec: TrialSpec) -> list[str]:
+    """Every topic that carries the simulated state or an answer to it (the graph's, /diagnostics aside)."""
+    return [t for t in interface.graph_topics(FORELEGS if spec.coordination else ()) if t != interface.DIAGNOSTICS]
+
+
 def first_state_topics(spec: TrialSpec) -> list[str]:
     """The topics that carry the held first state (t = 0) and its answers while the bring-up waits: the
-    simulator re-publishes that state, and the controllers and the coordination re-send their answers."""
-    return [t for t in interface.graph_topics(FORELEGS if spec.coordination else ()) if t != interface.DIAGNOSTICS]
+    simulator re-publishes the legs' states, and the controllers and the coordination re-send their answers.
+    The rest of t = 0 (interface.ONCE_PER_STAMP) goes out once, at the first step, after the simulator's
+    writers have matched every subscription the graph shows (simulator_node._rest_due)."""
+    return [t for t in state_topics(spec) if t not in interface.ONCE_PER_STAMP]
 
 
 def wait_recorded(monitor, spec: TrialSpec, timeout: float, check_alive=lambda: None, log_dir=None):

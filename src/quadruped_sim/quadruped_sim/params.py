@@ -23,7 +23,7 @@ PARAMETERS = (
     Param("lost_leg", "stand", "lock-step: what a lost controller's leg gets: 'stand', the App. D posture with "
           "Table 4.3's stance gains (fewest falls over frozen controllers: docs/interfaces.md), or 'hold', its last "
           "command", choices=("stand", "hold")),
-    Param("republish_period", 0.5, "lock-step: while waiting, re-publish the current state every this many "
+    Param("republish_period", 0.5, "lock-step: while waiting, re-publish the current per-leg states every this many "
           "wall seconds, so that a controller started later gets a state to answer", 0.01, 60.0),
     *(Param(f"owner.{leg}", "", f"the node (full name, e.g. /leg_controller_{leg}) whose publisher may take {leg} over "
             "at its next valid command: quadruped swap sets it before activating the new controller. Empty: the "

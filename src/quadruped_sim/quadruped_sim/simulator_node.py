@@ -41,6 +41,8 @@ from .pace import Pacer
 from .timing import DelayedCommands, PeriodStats
 from .world import World
 
+MATCH_WAIT = 5.0     # wall s the first step waits for this node's writers to match the graph's subscriptions
+
 STATE_QOS, COMMAND_QOS, LATCHED_QOS = qos.STATE, qos.COMMAND, qos.LATCHED
 
 
@@ -102,7 +104,10 @@ class Simulator(Node):
         self.create_timer(1.0, self._idle_diagnostics, clock=self._steady)
         self._pace_timer = None
         self._configure_mode()
-        self._publish_state()
+        self._rest_pubs = (self.pub_odom, self.pub_tf, self.pub_joints, self.pub_imu, self.pub_rpy, self.pub_clock)
+        assert {p.topic_name for p in self._rest_pubs} == set(interface.ONCE_PER_STAMP)
+        self._rest_ns, self._rest_waiting_since = None, None
+        self._publish_state(rest=False)        # the held t = 0 for the controllers; the rest at the first step
         self._stepped_at = self._published_at
         self.get_logger().info(
             f"simulator ready: mode={self.values['mode']}, h_p={self.world.config.physics_step} s, "
@@ -205,7 +210,8 @@ class Simulator(Node):
     def _on_reset(self, request, response):
         self.world.reset()
         self.stepper.reset()
-        self._publish_state()
+        self._rest_ns = None
+        self._publish_state(rest=False)
         response.success = True
         response.message = "reset to the App. D pose at t = 0; leg controllers restart from App. D when they see time go back"
         return response
@@ -227,13 +233,13 @@ class Simulator(Node):
     def _try_step(self):
         if self.paused or self.values["mode"] != "lockstep":
             return
-        if self.stepper.ready(self.world.time_ns) and self._paced():
+        if self.stepper.ready(self.world.time_ns) and self._paced() and self._rest_due():
             self.round_trips.append((self._steady.now().nanoseconds - self._published_at) * 1e-9)
             self._step()
 
     def _on_pace_tick(self):
         """Free-running: the pace timer. Start the period that is due, then re-arm for the next one."""
-        if self.paused or self._holds():
+        if self.paused or self._holds() or not self._rest_due():
             return
         now = self._wall()
         if self.pacer.wait(now) > 0:
@@ -284,8 +290,10 @@ class Simulator(Node):
         now_ns = self._steady.now().nanoseconds
         if self.values["mode"] != "lockstep" and not self.paused:
             return
+        if not self.paused and self._rest_ns != self.world.time_ns:
+            self._try_step()               # the first step waits for its writers to match (_rest_due)
         if seconds(now_ns - self._published_at) >= self.values["republish_period"]:
-            self._publish_state()  # same stamp again, while the world waits: for controllers that joined late
+            self._publish_state(rest=False)  # the legs' states again while the world waits: for late controllers
         if self.values["mode"] != "lockstep":
             return
         waited = seconds(now_ns - self._stepped_at)
@@ -309,13 +317,44 @@ class Simulator(Node):
             # (next steps come from the watchdog at its period until a controller returns)
 
     # ------------------------------------------------------------------ outputs
-    def _publish_state(self):
+    def _publish_state(self, legs: bool = True, rest: bool = True):
+        """The current state: the per-leg states (what the lock-step protocol answers; re-sent while the world
+        waits) and the rest (/odom, the overview topics, /clock), which go out once per stamp: a tf2 listener
+        never sees a stamp twice. At start-up and after a reset the rest of t = 0 waits for the first step."""
         s = self.world.state()
         # what the leg controllers wait for goes out first: they compute while the rest is published
-        for i, (pub, codec) in enumerate(zip(self.pub_legs, self._state_codecs)):
+        for i, (pub, codec) in enumerate(zip(self.pub_legs, self._state_codecs) if legs else ()):
             j = slice(3 * i, 3 * i + 3)
             pub.publish(codec.encode(s.time_ns, interface.pack_leg_state(s.position[j], s.velocity[j],
                                                                          s.effort[j], s.foot_force[i])))
+        if rest:
+            self._publish_rest(s)
+            self._rest_ns = s.time_ns
+        self._last_state_ns = s.time_ns
+        self._published_at = self._steady.now().nanoseconds
+        self.timing.published(s.time_ns, seconds(self._published_at))
+        self.steps_published += 1
+
+    def _rest_due(self) -> bool:
+        """Before the world steps from a stamp whose rest has not gone out (t = 0 held at start-up or after a
+        reset): publish it now, once every subscription the graph shows on those topics has been matched by this
+        node's writers (a reliable writer sends only to the readers it knows: the recorder would miss it), or
+        after MATCH_WAIT s without. False: not yet, the caller tries again later."""
+        if self._rest_ns == self.world.time_ns:
+            return True
+        now = self._steady.now().nanoseconds
+        self._rest_waiting_since = self._rest_waiting_since or now
+        unmatched = [p.topic_name for p in self._rest_pubs if p.get_subscription_count() < self.count_subscribers(p.topic_name)]
+        if unmatched and seconds(now - self._rest_waiting_since) < MATCH_WAIT:
+            return False
+        if unmatched:
+            self.get_logger().warning(f"starting with subscriptions not matched after {MATCH_WAIT:g} s on "
+                                      f"{', '.join(unmatched)} (incompatible QoS?): they miss the first state")
+        self._rest_waiting_since = None
+        self._publish_state(legs=False)
+        return True
+
+    def _publish_rest(self, s):
         # REP-105: base_link in odom; its twist in base_link
         position = frames.base_link_position(s.base_position, s.base_orientation)
         o = self._tpl_odom
@@ -346,17 +385,13 @@ class Simulator(Node):
         if self._due(s.time_ns, "clock_period"):
             self._tpl_clock.stamp(s.time_ns, "clock.sec")
             self.pub_clock.publish(self._tpl_clock.data())
-        self._last_state_ns = s.time_ns
-        self._published_at = self._steady.now().nanoseconds
-        self.timing.published(s.time_ns, seconds(self._published_at))
-        self.steps_published += 1
 
     def _due(self, ns: int, period: str) -> bool:
-        """Every ``period`` (a parameter), and whenever a state is re-published (the world holds) or at stop_at."""
+        """Every ``period`` (a parameter), and at stop_at."""
         h = nanoseconds(self.world.config.control_period)
         k = max(1, round(self.values[period] / self.world.config.control_period))
         stop = self.values["stop_at"]
-        return ns % (k * h) == 0 or ns == self._last_state_ns or (stop > 0 and ns >= nanoseconds(stop))
+        return ns % (k * h) == 0 or (stop > 0 and ns >= nanoseconds(stop))
 
     def _publish_diagnostics(self):
         arr = DiagnosticArray()

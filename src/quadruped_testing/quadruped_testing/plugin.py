@@ -21,12 +21,11 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
-import time
 
 import pytest
 
 from quadruped_runtime.node_main import loopback_env  # noqa: E402
-from quadruped_runtime.waiting import spin_for  # noqa: E402
+from quadruped_runtime.waiting import spin_for as wait_for, spin_until as wait_until  # noqa: E402
 
 os.environ.update(loopback_env(os.environ))        # tests never leave this machine (before any rclpy.init)
 DOMAIN_ID = int(os.environ.get("QUADRUPED_TEST_DOMAIN_ID", 1 + os.getpid() % 200))
@@ -54,14 +53,11 @@ class Graph:
         return node
 
     def spin_until(self, predicate, timeout=30.0, what="condition"):
-        end = time.monotonic() + timeout
-        while not predicate():
-            if time.monotonic() > end:
-                raise TimeoutError(f"timed out after {timeout} s waiting for {what}")
-            self.executor.spin_once(timeout_sec=0.05)
+        wait_until(lambda t: self.executor.spin_once(timeout_sec=t), predicate, timeout,
+                   message=f"timed out after {timeout} s waiting for {what}")
 
     def spin_for(self, seconds):
-        spin_for(lambda t: self.executor.spin_once(timeout_sec=t), seconds, step=0.02)
+        wait_for(lambda t: self.executor.spin_once(timeout_sec=t), seconds, step=0.02)
 
     def close(self):
         for node in reversed(self.nodes):
