@@ -28,9 +28,10 @@ def leg_command(leg: str, stamp, values, name: str | None = None):
     """A quadruped_msgs/LegCommand for ``leg`` (its ``leg`` field ``name`` if given) from 15 values in the
     order of interface.pack_command."""
     from quadruped_msgs.msg import JointCommand, LegCommand
+    from std_msgs.msg import Header
 
     from quadruped_description.interface import COMMAND_INTERFACES
 
     n = len(COMMAND_INTERFACES)
     joints = [JointCommand(**dict(zip(COMMAND_INTERFACES, map(float, values[n * j:n * j + n])))) for j in range(3)]
-    return LegCommand(stamp=stamp, leg=leg if name is None else name, joints=joints)
+    return LegCommand(header=Header(stamp=stamp), leg=leg if name is None else name, joints=joints)

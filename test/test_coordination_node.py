@@ -19,10 +19,10 @@ class Tap:
         self.phase, self.mod = {}, {}
         fields = lambda m, names: {f: getattr(m, f) for f in names}  # noqa: E731
         node.create_subscription(PhaseState, "/FL/phase_state",
-                                 lambda m: self.phase.__setitem__(to_ns(m.stamp), fields(m, PHASE_STATE_FIELDS)),
+                                 lambda m: self.phase.__setitem__(to_ns(m.header.stamp), fields(m, PHASE_STATE_FIELDS)),
                                  qos.COMMAND)
         node.create_subscription(Modulation, "/FL/modulation",
-                                 lambda m: self.mod.__setitem__(to_ns(m.stamp), fields(m, MODULATION_FIELDS)),
+                                 lambda m: self.mod.__setitem__(to_ns(m.header.stamp), fields(m, MODULATION_FIELDS)),
                                  qos.COMMAND)
 
 

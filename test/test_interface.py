@@ -55,7 +55,7 @@ def test_a_record_is_the_bytes_rclpy_and_fast_dds_carry(msg_type):
     values = [k % 2 == 0 if f in ("stance", "touchdown", "liftoff") else 0.25 * k for k, f in enumerate(r.fields)]
     data = r.encode(12_345_678_901, values)
     msg = deserialize_message(data, msg_type)
-    assert (msg.leg, msg.stamp.sec, msg.stamp.nanosec) == ("HR", 12, 345_678_901)
+    assert (msg.leg, msg.header.stamp.sec, msg.header.stamp.nanosec) == ("HR", 12, 345_678_901)
     assert r.values_of(msg) == values
     assert zero_padding(msg, serialize_message(msg)) == data
     assert r.decode(serialize_message(msg)) == (12_345_678_901, tuple(values))

@@ -82,7 +82,7 @@ def test_the_launch_file_starts_the_trials_graph(monkeypatch, tmp_path):
         if t.leg:
             expected.update(leg=t.leg, configure_at_start=True)
         if t.name == "simulator":
-            expected["start_paused"] = False
+            expected.update(start_paused=False, wait_for_subscribers=["/recorder"])
         assert params == expected, t.name
     assert {n.kwargs["name"] for n in nodes} >= {"ascending_coordination", "lateral_push", "recorder"}
 
@@ -120,11 +120,12 @@ def test_the_launched_graph_walks_and_its_bag_reads_back(monkeypatch, tmp_path):
                                            "-r", f"__node:={n.kwargs['name']}", *files, "--params-file", str(f)],
                                           stdout=log, stderr=subprocess.STDOUT, start_new_session=True))
         end = time.monotonic() + 300
-        while True:       # until the simulator holds at the duration
-            out = subprocess.run(["ros2", "topic", "echo", "--once", "/clock"], capture_output=True, text=True,
+        while True:       # until the simulator holds at the duration (/clock stops there: a stamp is never
+            # repeated on it; the held per-leg state is re-sent)
+            out = subprocess.run(["ros2", "topic", "echo", "--once", "/FL/leg_state"], capture_output=True, text=True,
                                  timeout=120).stdout
-            clock = yaml.safe_load(out.split("---")[0] or "{}") or {}
-            if clock.get("clock", {}).get("sec", 0) >= 2:
+            state = yaml.safe_load(out.split("---")[0] or "{}") or {}
+            if state.get("header", {}).get("stamp", {}).get("sec", 0) >= 2:
                 break
             assert time.monotonic() < end and all(p.poll() is None for p in procs), [
                 f.read_text()[-500:] for f in tmp_path.glob("*.log")]
@@ -141,5 +142,8 @@ def test_the_launched_graph_walks_and_its_bag_reads_back(monkeypatch, tmp_path):
     counts = {}
     for topic, _, t, _ in read_messages(bag):
         counts[topic] = counts.get(topic, 0) + 1
-    assert all(counts.get(f"/{leg}/leg_state", 0) > 500 for leg in ("HL", "FL", "HR", "FR")), counts
-    assert counts.get("/odom", 0) > 500, counts
+    # the whole trial, t = 0 to 2 s: the simulator's first step waited for the recorder (wait_for_subscribers)
+    per_period = [f"/{leg}/{kind}" for leg in ("HL", "FL", "HR", "FR") for kind in ("leg_state", "joint_command",
+                                                                                  "phase_state")] + ["/odom"]
+    assert {t: counts.get(t, 0) for t in per_period} == {t: 1001 for t in per_period}, counts
+    assert counts.get("/tf", 0) == 201, counts

@@ -294,7 +294,7 @@ def test_swap_to_tegotae_and_back_on_a_live_walk(tmp_path):
         assert len(g) >= 3 and gm.is_walk(g.mean()), (lo, hi, g)
     from quadruped_recorder.bag import decoded
     aep = [m.phi_aep for topic, _, m in decoded(bag, [interface.phase_state_topic("FL")])
-           if done[0][0] + 0.5 <= m.stamp.sec + m.stamp.nanosec * 1e-9 < done[1][0] - 0.5]
+           if done[0][0] + 0.5 <= m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 < done[1][0] - 0.5]
     assert aep and all(v == pytest.approx(np.pi) for v in aep)      # the Tegotae controller answered meanwhile
 
 

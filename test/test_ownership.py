@@ -61,7 +61,7 @@ class Spoofer(Node):
     def _on_state(self, msg):
         if self.quiet:
             return
-        self.pub.publish(leg_command("FL", msg.stamp, interface.pack_command(STAND, (0, 0, 0), (5, 5, 5), (0, 0, 0))))
+        self.pub.publish(leg_command("FL", msg.header.stamp, interface.pack_command(STAND, (0, 0, 0), (5, 5, 5), (0, 0, 0))))
         self.sent += 1
 
     def _on_diag(self, msg):
@@ -145,8 +145,8 @@ class Attacker(Node):
 
     def _on_state(self, msg):
         good = interface.pack_command(STAND, (0, 0, 0), (5, 5, 5), (0, 0, 0))
-        self.fl.publish(leg_command("FL", msg.stamp, [float("nan")] + good[1:]))
-        self.hr.publish(leg_command("HR", msg.stamp, good))
+        self.fl.publish(leg_command("FL", msg.header.stamp, [float("nan")] + good[1:]))
+        self.hr.publish(leg_command("HR", msg.header.stamp, good))
         self.hl.publish(self.String(data="not a command"))
         self.sent += 1
 

@@ -10,6 +10,7 @@ def test_a_test_file_outside_the_project_uses_the_fixtures_without_a_conftest(tm
     (pkg / "test_mine.py").write_text(textwrap.dedent('''
         from rclpy.node import Node
         from quadruped_msgs.msg import JointCommand, LegCommand, LegState
+        from std_msgs.msg import Header
 
         from quadruped_description import interface
         from quadruped_testing import asserts
@@ -28,7 +29,7 @@ def test_a_test_file_outside_the_project_uses_the_fixtures_without_a_conftest(tm
             def answer(self, leg, m):
                 joints = [JointCommand(position=q, stiffness=kp, damping=kd)
                           for q, kp, kd in zip(m.position, (40.0, 20.0, 10.0), (0.5, 0.4, 0.3))]
-                self.pubs[leg].publish(LegCommand(stamp=m.stamp, leg=leg, joints=joints))
+                self.pubs[leg].publish(LegCommand(header=Header(stamp=m.header.stamp), leg=leg, joints=joints))
 
 
         def test_stand_does_not_fall(lockstep_sim, ros_processes):

@@ -47,7 +47,7 @@ def test_an_intruder_type_does_not_take_the_topic_from_the_declared_one(graph, o
     for k in range(20):
         intruder.pub.publish(String(data=f"noise {k}"))
         m = LegCommand(leg="FL")
-        m.stamp.sec = k + 1
+        m.header.stamp.sec = k + 1
         real.pub.publish(m)
     graph.spin_until(lambda: rec.bag.received >= 20, 10, "20 commands recorded")
     graph.spin_for(0.2)

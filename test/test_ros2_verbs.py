@@ -65,7 +65,7 @@ def test_node_and_topic_lists_show_the_whole_graph(walking):
 def test_echo_prints_a_message_by_its_fields(walking):
     msg = yaml.safe_load(ros2("topic", "echo", "--once", "/FL/leg_state").stdout.split("---")[0])
     assert msg["leg"] == "FL" and len(msg["position"]) == 3 and msg["foot_force"] >= 0.0
-    assert set(msg["stamp"]) == {"sec", "nanosec"}
+    assert set(msg["header"]["stamp"]) == {"sec", "nanosec"} and msg["header"]["frame_id"] == "FL_sensor"
 
 
 def test_hz_reports_a_rate_in_sim_time(walking):
@@ -92,7 +92,7 @@ def test_lifecycle_deactivate_and_activate_a_leg_controller(walking):
 
 def test_interface_show_prints_the_definition():
     out = ros2("interface", "show", "quadruped_msgs/msg/LegState").stdout
-    assert "builtin_interfaces/Time stamp" in out and "float64 foot_force" in out
+    assert "std_msgs/Header header" in out and "float64 foot_force" in out
 
 
 def test_pub_once_pushes_the_trunk(walking):

@@ -39,7 +39,7 @@ class Commander(Node):
                                      lambda m, leg=leg: self.on_leg_state(leg, m), qos.STATE)
 
     def on_leg_state(self, leg, msg):
-        ns = to_ns(msg.stamp)
+        ns = to_ns(msg.header.stamp)
         row = self.rows.setdefault(ns, {})
         row[leg] = tuple(msg.position)
         if len(row) < len(model.LEGS) or ns in self.answered:
@@ -49,7 +49,7 @@ class Commander(Node):
         self.states.append((ns, [q for leg in model.LEGS for q in row[leg]]))   # model.JOINT_NAMES order
         k = len(self.states) - 1
         for leg in self.legs:
-            self.send(leg, msg.stamp, *self.script(k, leg))
+            self.send(leg, msg.header.stamp, *self.script(k, leg))
 
     def send(self, leg, stamp, q, qd, kp, kd, name=None, values=None):
         """A command (``name``: what its ``leg`` field says, if not ``leg``; ``values``: the 15 values, or
@@ -70,7 +70,7 @@ def test_publishes_state_topics(graph):
     for topic, T in (("/clock", Clock), ("/joint_states", JointState), ("/odom", Odometry),
                      ("/FL/leg_state", LegState), ("/imu", Imu)):
         probe.create_subscription(T, topic, lambda m, t=topic: got.setdefault(t, m), qos.STATE)
-    probe.create_subscription(LegState, "/FL/leg_state", lambda m: legs.setdefault(to_ns(m.stamp), m),
+    probe.create_subscription(LegState, "/FL/leg_state", lambda m: legs.setdefault(to_ns(m.header.stamp), m),
                               qos.STATE)
     joints = {}
     probe.create_subscription(JointState, "/joint_states", lambda m: joints.setdefault(to_ns(m.header.stamp), m),
@@ -183,7 +183,7 @@ def test_no_stamp_repeats_on_tf_clock_or_odom_while_the_world_waits(graph):
                                               Parameter("overview_period", value=0.002)])
     probe = graph.add(Node, "probe")
     seen = {"/FL/leg_state": [], "/tf": [], "/clock": [], "/odom": []}
-    probe.create_subscription(LegState, "/FL/leg_state", lambda m: seen["/FL/leg_state"].append(to_ns(m.stamp)), qos.STATE)
+    probe.create_subscription(LegState, "/FL/leg_state", lambda m: seen["/FL/leg_state"].append(to_ns(m.header.stamp)), qos.STATE)
     probe.create_subscription(TFMessage, "/tf", lambda m: seen["/tf"].append(to_ns(m.transforms[0].header.stamp)),
                               qos.STATE)
     probe.create_subscription(Clock, "/clock", lambda m: seen["/clock"].append(to_ns(m.clock)), qos.STATE)

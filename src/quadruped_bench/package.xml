@@ -13,6 +13,7 @@
   <exec_depend>quadruped_runners</exec_depend>
   <exec_depend>quadruped_recorder</exec_depend>
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>quadruped_msgs</exec_depend>
   <exec_depend>quadruped_analysis</exec_depend>

@@ -2,7 +2,7 @@
 <?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
 <package format="3">
   <name>quadruped_msgs</name>
-  <version>0.3.0</version>
+  <version>0.4.0</version>
   <description>The project's own interfaces: one leg's state, its joint command, its controller's phase state and the coordination's modulation of it (bounded, fixed-size messages; docs/interfaces.md).</description>
   <maintainer email="maintainers@quadruped-walk.invalid">quadruped-walk maintainers</maintainer>
   <license>Apache-2.0</license>
@@ -11,6 +11,7 @@
   <buildtool_depend>rosidl_default_generators</buildtool_depend>
 
   <depend>builtin_interfaces</depend>
+  <depend>std_msgs</depend>
 
   <exec_depend>rosidl_default_runtime</exec_depend>
 

@@ -68,7 +68,7 @@ class CoordinationNode(Node):
                 self.get_logger().warning(f"ignored a {interface.phase_state_topic(leg)} message that is not {leg}'s "
                                           "phase state (docs/interfaces.md)", throttle_duration_sec=5.0)
                 return
-            decoded = to_ns(msg.stamp), codec.values_of(msg)
+            decoded = to_ns(msg.header.stamp), codec.values_of(msg)
         ns, values = decoded
         if ns < self._done_ns:
             if ns != 0:

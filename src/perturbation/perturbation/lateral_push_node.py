@@ -34,7 +34,7 @@ class LateralPushNode(Node):
                                f"#{v['cycle']} after t = {v['after']} s")
 
     def _on_phase(self, msg: PhaseState):
-        ns = to_ns(msg.stamp)
+        ns = to_ns(msg.header.stamp)
         if not self.core.due(seconds(ns), msg.liftoff):
             return
         w = WrenchStamped()
@@ -42,7 +42,7 @@ class LateralPushNode(Node):
         w.wrench.force.y = float(self.core.force)
         w.header.stamp = to_msg(ns + nanoseconds(self.core.duration))   # the sim time it ends
         self.pub.publish(w)
-        w.header.stamp = msg.stamp                                     # the sim time it starts
+        w.header.stamp = msg.header.stamp                                    # the sim time it starts
         self.pub_applied.publish(w)
         self.get_logger().info(f"pushed {self.core.force} N left at t = {seconds(ns):.3f} s "
                                f"({self.core.leg} swing onset) for {self.core.duration} s")

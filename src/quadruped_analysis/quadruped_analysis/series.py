@@ -93,7 +93,7 @@ class SeriesBuilder:
         self.rows: dict[int, dict] = {}
 
     def add(self, topic: str, msg):
-        ns = to_ns(msg.header.stamp if topic == interface.ODOM else msg.stamp)    # quadruped_msgs: a stamp
+        ns = to_ns(msg.header.stamp)
         row = self.rows.setdefault(ns, {})
         if topic == interface.ODOM:
             p, q = msg.pose.pose.position, msg.pose.pose.orientation

@@ -373,6 +373,7 @@ def _attacker(seconds: float) -> None:
     """Another process: NaN commands on FL and well-formed ones on HR (current stamps), for ``seconds``."""
     import rclpy
     from quadruped_msgs.msg import JointCommand, LegCommand, LegState
+    from std_msgs.msg import Header
 
     from quadruped_description.interface import COMMAND_INTERFACES
     from quadruped_runtime import qos
@@ -383,7 +384,7 @@ def _attacker(seconds: float) -> None:
     def on_state(msg):
         for leg, value in (("FL", float("nan")), ("HR", 0.0)):
             joints = [JointCommand(**{k: value for k in COMMAND_INTERFACES}) for _ in range(3)]
-            pubs[leg].publish(LegCommand(stamp=msg.stamp, leg=leg, joints=joints))
+            pubs[leg].publish(LegCommand(header=Header(stamp=msg.header.stamp), leg=leg, joints=joints))
     node.create_subscription(LegState, interface.leg_state_topic("FL"), on_state, qos.STATE)
     spin_for(lambda t: rclpy.spin_once(node, timeout_sec=t), seconds)
     node.destroy_node()

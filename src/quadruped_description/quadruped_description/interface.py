@@ -1,7 +1,8 @@
 """Topic names and the value layouts of the project's own messages (no rclpy).
 
 The per-leg topics carry the quadruped_msgs types (src/quadruped_msgs/msg: LegState, LegCommand,
-PhaseState, Modulation), each a stamp, the leg's name and numbers; everything else is a standard type.
+PhaseState, Modulation), each a std_msgs/Header (frame_id: frame_id()), the leg's name and numbers; everything else is
+a standard type.
 The nodes exchange the per-leg messages as CDR bytes (quadruped_runtime.codec.Record); the functions
 here put a controller's numbers in each message's field order and check a command's values.
 docs/interfaces.md is the reference for every topic.
@@ -94,6 +95,12 @@ def check_leg(leg: str) -> str:
     if leg not in LEGS:
         raise ValueError(f"unknown leg {leg!r}: expected one of {', '.join(LEGS)}")
     return leg
+
+
+def frame_id(msg_type: str, leg: str) -> str:
+    """A per-leg message's header.frame_id: the leg's foot-sensor link where the message carries f_n (LegState,
+    PhaseState), empty for the joint-space command and the modulation."""
+    return f"{leg}_sensor" if msg_type in ("LegState", "PhaseState") else ""
 
 
 def pack_command(q_hat, qd_hat, kp, kd, ff=(0.0, 0.0, 0.0)) -> list[float]:

@@ -2,6 +2,6 @@
 # each LegState it answers (the lock-step protocol: docs/interfaces.md). The simulator refuses a command
 # with a value out of range or not finite, for another leg, or with a stamp it did not publish.
 
-builtin_interfaces/Time stamp   # the stamp of the LegState this command answers
+std_msgs/Header header          # stamp: the stamp of the LegState this command answers; frame_id: empty (joint space)
 string<=2 leg                   # FL, FR, HL or HR
 JointCommand[3] joints          # hip, knee, ankle

@@ -2,7 +2,8 @@
 # Published on /<LEG>/leg_state. Joints in the order hip, knee, ankle; angles as App. C defines them
 # (the URDF's joint axes: quadruped_description/model.py).
 
-builtin_interfaces/Time stamp   # simulation time of the measurement; the command that answers it carries it back
+std_msgs/Header header          # stamp: simulation time of the measurement (the command that answers it carries it
+                                # back); frame_id: the leg's foot-sensor link (<LEG>_sensor), where f_n is measured
 string<=2 leg                   # FL, FR, HL or HR
 
 float64[3] position             # joint angle theta (rad)

@@ -2,7 +2,7 @@
 # (the phase oscillator and transitions of Sec 4.4; the coordination of Sec 5.3 reads it).
 # Published by the active controller on /<LEG>/phase_state with the stamp of the LegState it answers.
 
-builtin_interfaces/Time stamp   # the stamp of the LegState this phase state answers
+std_msgs/Header header          # stamp: the stamp of the LegState this phase state answers; frame_id: <LEG>_sensor
 string<=2 leg                   # FL, FR, HL or HR
 
 bool stance                     # true in stance, false in swing

@@ -59,7 +59,8 @@ def launch_nodes(values: dict, bag_dir: Path) -> list[GraphNode]:
         params = dict(n.params)
         if n.leg is not None:
             params.update({"leg": n.leg, "configure_at_start": True})
-        if n.name == "simulator":
+        if n.name == "simulator":       # unpaused; the first step waits for the recorder (the bag holds t = 0 on)
             params["start_paused"] = False
+            params["wait_for_subscribers"] = ["/recorder"]
         out.append(GraphNode(n.name, n.package, n.executable, n.node, params, n.params_file, n.leg))
     return out

@@ -17,9 +17,11 @@ def series_from_bag(bag) -> Series:
     """The Series of a recorded trial (any bag with the project's topics)."""
     b = SeriesBuilder()
     for topic, _, msg in decoded(bag, set(SeriesBuilder.TOPICS + SeriesBuilder.POWER_TOPICS)):
-        if topic != interface.ODOM and not hasattr(msg, "stamp"):
-            raise ValueError(f"{bag}: recorded before quadruped_msgs: its {topic} is a labelled sensor_msgs/JointState "
-                             "(the layout of version 0.2, which this version does not read)")
+        if topic != interface.ODOM and not (hasattr(msg, "header") and hasattr(msg, "leg")):
+            raise ValueError(f"{bag}: recorded with an earlier layout of its {topic}, which this version does not read: "
+                             + ("quadruped_msgs 0.3's builtin_interfaces/Time stamp (0.4 carries a std_msgs/Header)"
+                                if hasattr(msg, "stamp") else "recorded before quadruped_msgs, a labelled "
+                                "sensor_msgs/JointState (version 0.2)"))
         b.add(topic, msg)
     s = b.series()
     if not s.t:

@@ -1,7 +1,8 @@
 """One leg's quadruped_msgs records as CDR bytes, without rclpy's message conversion.
 
 The high-rate topics of the graph (leg states, joint commands, phase states, modulations) are the
-fixed-size quadruped_msgs types: a stamp, the leg's name, then numbers only (docs/interfaces.md).
+fixed-size quadruped_msgs types: a std_msgs/Header (its frame_id fixed per type and leg: interface.frame_id), the
+leg's name, then numbers only (docs/interfaces.md).
 Converting such a message between Python and C costs more than the rest of a control step (publish
 13-19 us, take 26 us, against 3-5 us and 4 us as bytes, docs/benchmark.md), so the nodes publish and
 take them serialized (rclpy's ``publish(bytes)`` and ``raw=True``).
@@ -18,6 +19,8 @@ from __future__ import annotations
 
 import struct
 
+from quadruped_description.interface import frame_id
+
 from .cdr import Template
 from .stamps import NS
 
@@ -28,10 +31,11 @@ _STAMP = struct.Struct("<iI")
 
 class Record:
     def __init__(self, msg_type, leg: str):
-        tpl = Template(msg_type(leg=leg))
-        leaves = sorted((v, path) for path, v in tpl.leaves.items() if not path.startswith("stamp."))
-        if tpl.offsets.get("stamp.sec") != 0:
-            raise ValueError(f"{msg_type.__name__}: a record starts with its stamp")
+        from std_msgs.msg import Header
+        tpl = Template(msg_type(header=Header(frame_id=frame_id(msg_type.__name__, leg)), leg=leg))
+        leaves = sorted((v, path) for path, v in tpl.leaves.items() if not path.startswith("header."))
+        if tpl.offsets.get("header.stamp.sec") != 0:
+            raise ValueError(f"{msg_type.__name__}: a record starts with its header")
         self.fields, fmt, at = [], "<", leaves[0][0][0]
         self.values_at = 4 + at
         for (off, typename, count), path in leaves:
@@ -41,7 +45,10 @@ class Record:
         self._values = struct.Struct(fmt)
         self._buf = bytearray(tpl.data())
         self.size = len(self._buf)
-        self._leg = bytes(self._buf[12:12 + 4 + len(leg) + 1])     # the leg's name: its length, its bytes
+        frame = frame_id(msg_type.__name__, leg).encode()
+        self._frame = struct.pack("<I", len(frame) + 1) + frame + b"\0"     # header.frame_id: its length, its bytes
+        self._name = struct.pack("<I", len(leg) + 1) + leg.encode() + b"\0"  # the leg's name, after padding
+        self._name_at = self._buf.index(self._name, 12 + len(self._frame))
         self.type = msg_type
 
     def encode(self, stamp_ns: int, values) -> bytes:
@@ -52,7 +59,8 @@ class Record:
 
     def decode(self, data: bytes):
         """(stamp ns, values in the order of ``fields``) of a message of this leg and layout; else None."""
-        if len(data) < self.size or data[1] != 0x01 or data[12:12 + len(self._leg)] != self._leg:
+        if (len(data) < self.size or data[1] != 0x01 or data[12:12 + len(self._frame)] != self._frame
+                or data[self._name_at:self._name_at + len(self._name)] != self._name):
             return None                 # (rclpy's serialize_message can leave bytes after the last field)
         sec, nanosec = _STAMP.unpack_from(data, 4)
         return sec * NS + nanosec, self._values.unpack_from(data, self.values_at)

@@ -176,7 +176,7 @@ class LegNode(LifecycleNode):
             q, qd, _, _, _ = interface.command_of(self.leg, msg)
         except interface.CommandError:
             return
-        self._seen_cmd = (_ns(msg.stamp), q, qd)
+        self._seen_cmd = (_ns(msg.header.stamp), q, qd)
 
     def _on_other_phase(self, msg: PhaseState):
         if msg.leg == self.leg:
@@ -200,7 +200,7 @@ class LegNode(LifecycleNode):
                                         + (f"for leg {msg.leg!r}" if msg is not None else "that does not decode"),
                                         throttle_duration_sec=5.0)
                 return
-            decoded = _ns(msg.stamp), self._state_codec.values_of(msg)
+            decoded = _ns(msg.header.stamp), self._state_codec.values_of(msg)
         self._js_ns, values = decoded
         self._theta, self._f_n = interface.unpack_leg_state(values)
         self._answer(resend=True)
@@ -211,7 +211,7 @@ class LegNode(LifecycleNode):
             msg = _deserialized(data, Modulation)
             if msg is None or msg.leg != self.leg:
                 return
-            decoded = _ns(msg.stamp), self._mod_codec.values_of(msg)
+            decoded = _ns(msg.header.stamp), self._mod_codec.values_of(msg)
         ns, vals = decoded[0], dict(zip(interface.MODULATION_FIELDS, decoded[1]))
         om, cm = vals["omega_mod"], vals["chi_mod"]
         if not (math.isfinite(om) and math.isfinite(cm)):

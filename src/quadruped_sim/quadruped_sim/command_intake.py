@@ -101,7 +101,7 @@ class CommandIntake:
         try:
             if decoded is None:
                 msg = deserialize_message(data, LegCommand)
-                ns, command = stamp_ns(msg.stamp), interface.command_of(leg, msg)
+                ns, command = stamp_ns(msg.header.stamp), interface.command_of(leg, msg)
             else:
                 ns, command = decoded[0], interface.check_command(leg, decoded[1])
         except interface.CommandError as e:

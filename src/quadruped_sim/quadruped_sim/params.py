@@ -16,6 +16,9 @@ PARAMETERS = (
     Param("mode", "lockstep", "'lockstep': advance one control period when every registered leg controller "
           "has answered the latest state; 'free': pace to the wall clock with the latest commands",
           choices=("lockstep", "free")),
+    Param("wait_for_subscribers", [""], "the nodes (full names, e.g. /recorder) that must subscribe to every state "
+          "topic, and be matched by the simulator's writers, before the first step from t = 0 (a launch's recorder: "
+          "the bag then holds the whole trial); [''] = none", read_only=True),
     Param("wait_for_legs", list(LEGS), "lock-step: legs whose controller must have registered before the first "
           "step (a controller registers by publishing a command)", choices=LEGS),
     Param("lockstep_timeout", 1.0, "lock-step: wall seconds to wait for a registered controller before "

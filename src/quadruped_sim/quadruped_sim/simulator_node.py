@@ -342,6 +342,11 @@ class Simulator(Node):
         after MATCH_WAIT s without. False: not yet, the caller tries again later."""
         if self._rest_ns == self.world.time_ns:
             return True
+        absent = [n for n in self.values["wait_for_subscribers"] if n and not self._subscribed(n)]
+        if absent:
+            self.get_logger().info(f"waiting for {', '.join(absent)} to subscribe to the state topics "
+                                   "(wait_for_subscribers)", throttle_duration_sec=5.0)
+            return False
         now = self._steady.now().nanoseconds
         self._rest_waiting_since = self._rest_waiting_since or now
         unmatched = [p.topic_name for p in self._rest_pubs if p.get_subscription_count() < self.count_subscribers(p.topic_name)]
@@ -352,6 +357,15 @@ class Simulator(Node):
                                       f"{', '.join(unmatched)} (incompatible QoS?): they miss the first state")
         self._rest_waiting_since = None
         self._publish_state(legs=False)
+        return True
+
+    def _subscribed(self, node: str) -> bool:
+        """``node`` subscribes to every state topic and this node's writers have matched every subscription there."""
+        for pub in (*self.pub_legs, *self._rest_pubs):
+            subs = self.get_subscriptions_info_by_topic(pub.topic_name)
+            if not any(f"{i.node_namespace.rstrip('/')}/{i.node_name}" == node for i in subs) \
+                    or pub.get_subscription_count() < len(subs):
+                return False
         return True
 
     def _publish_rest(self, s):

@@ -33,7 +33,7 @@ def _read(bag, start: float, end: float):
     poses, joints, stance = {}, {}, {}
     lo, hi = nanoseconds(start - 1.0), nanoseconds(end)
     for topic, _, msg in decoded(bag, topics):
-        ns = to_ns(msg.header.stamp if hasattr(msg, "header") else msg.stamp)
+        ns = to_ns(msg.header.stamp)
         if not lo <= ns <= hi:
             continue
         if topic == interface.ODOM:
