@@ -130,3 +130,44 @@ def test_a_late_burst_the_recent_windows_absorb_does_not_lower_the_pace():
     for _ in range(3 * 50):
         p.counted(4, 3)                           # late for good: lowered
     assert p.r < 1.0 and p.lowerings >= 1
+
+
+def test_one_stalled_leg_is_not_the_machines_speed():
+    """A controller stopped for a while (its commands late, the three others on time) leaves R where it is."""
+    p = Pacer(H, 1.0, adaptive=True, window=50, start=0.8)
+    p._slow_start = False
+    for _ in range(200):
+        p.counted(4, 3, late={"FL"})
+    assert p.r >= 0.8 and p.lowerings == 0
+    for _ in range(50):                  # two legs late: that is the pace
+        p.counted(4, 2, late={"FL", "HR"})
+    assert p.r < 0.8 and p.lowerings == 1
+
+
+def test_a_limit_that_passes_stops_holding_the_pace_down():
+    """The machine keeps up only below R = 0.5 for 20 s (a burst of load), then at any R: the pace stays near 0.5
+    meanwhile, probing above it and failing, then comes back to its ceiling (its limits forgotten)."""
+    p = Pacer(H, 1.0, adaptive=True, window=50, start=1.0, forget=20.0)
+    p._slow_start = False
+    now, highest_meanwhile = 0.0, 0.0
+    while now < 60.0:
+        late = p.r > 0.5 and now < 20.0
+        p.counted(4, 0 if late else 4, late={"FL", "FR", "HL", "HR"} if late else ())
+        p.ticked(now)
+        now += H / p.r
+        if 5.0 < now < 20.0:
+            highest_meanwhile = max(highest_meanwhile, p.r)
+    assert 0.4 < highest_meanwhile <= 0.5 * 1.25 + 1e-9
+    assert p.r == 1.0 and p.late_at is None
+
+
+def test_a_window_at_a_low_pace_ends_within_its_wall_time():
+    p = Pacer(H, 1.0, adaptive=True, window=50, start=0.02, window_wall=0.5)
+    p._slow_start = False
+    now, periods = 0.0, 0
+    while p.achieved is None:
+        p.counted(4, 4)
+        p.ticked(now)
+        now += H / p.r                   # 0.1 s a period at R = 0.02: 50 periods would take 5 s
+        periods += 1
+    assert periods <= 7 and now <= 0.8

@@ -324,7 +324,17 @@ def summarize(soak: Soak, cpu: dict, interrupted: bool) -> dict:
     return {"recorder_restarts": restarts, "refused": dict(soak.refused), "wall_s": round(soak.samples[-1][0], 1) if soak.samples else 0.0, "interrupted": interrupted,
             "seed": soak.seed, "faults": soak.faults, "falls": falls, "deaths": soak.deaths,
             "memory": growth, "on_time_pct": {"min": min(on_time, default=None), "last": on_time[-1] if on_time else None},
-            "cpu_ms_per_period": {k: round(1e3 * v / periods, 3) for k, v in cpu.items()}, "bags": bags}
+            "cpu_ms_per_period": {k: round(1e3 * v / periods, 3) for k, v in cpu.items()}, "bags": bags,
+            "realtime_factor": _quartiles([s[3] for s in soak.samples if s[3] is not None]),
+            "pace": [(round(t, 1), s, r) for t, _, s, r in soak.samples]}      # (wall s, on time %, achieved R)
+
+
+def _quartiles(xs) -> dict:
+    """min, median, max and the last of what the simulator reported (achieved R), None without a sample."""
+    if not xs:
+        return {"min": None, "median": None, "max": None, "last": None}
+    s = sorted(xs)
+    return {"min": s[0], "median": s[len(s) // 2], "max": s[-1], "last": xs[-1]}
 
 
 def verdict(report: dict, max_growth_mb: float) -> list:
@@ -347,7 +357,7 @@ def plot(soak: Soak, path: Path) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    fig, (ax1, ax2, ax3) = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
     for name in sorted({n for _, rss, _, _ in soak.samples for n in rss}):
         pts = [(t / 60, rss[name]) for t, rss, _, _ in soak.samples if rss.get(name) is not None]
         ax1.plot(*zip(*pts), label=name, lw=1)
@@ -357,13 +367,18 @@ def plot(soak: Soak, path: Path) -> None:
     if pts:
         ax2.plot(*zip(*pts), color="k", lw=1)
     ax2.set_ylabel("commands on time (%)")
-    ax2.set_xlabel("wall time (min)")
+    pts = [(t / 60, r) for t, _, _, r in soak.samples if r is not None]
+    if pts:
+        ax3.plot(*zip(*pts), color="tab:blue", lw=1)
+    ax3.set_ylabel("real-time factor achieved")
+    ax3.set_yscale("log")
+    ax3.set_xlabel("wall time (min)")
     for t, kind, _ in soak.faults:
-        for ax in (ax1, ax2):
+        for ax in (ax1, ax2, ax3):
             ax.axvline(t / 60, color="0.8", lw=0.5)
-        ax2.annotate(kind, (t / 60, ax2.get_ylim()[0]), rotation=90, fontsize=5, va="bottom")
+        ax3.annotate(kind, (t / 60, ax3.get_ylim()[0]), rotation=90, fontsize=5, va="bottom")
     for t, _, _ in soak.falls:
-        for ax in (ax1, ax2):
+        for ax in (ax1, ax2, ax3):
             ax.axvline(t / 60, color="r", lw=1)
     fig.suptitle("quadruped soak: faults (grey), falls (red)")
     save(fig, path, dpi=120)

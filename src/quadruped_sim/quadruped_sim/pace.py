@@ -29,6 +29,16 @@ robot fell. Two rules keep that from happening silently:
   window achieved ratcheted the pace down (each window achieves a little less than it asks); the pace
   it achieved is reported (``achieved``, ``reason``). With a fixed pace R is held as asked, and the
   late and missing shares say how well the graph kept it.
+
+Three rules keep faults from ratcheting the pace down (measured: an hour of `quadruped soak` with a fault every
+30 s took R from 0.2 to 0.014 before them, docs/benchmark.md):
+
+* **One leg is not the machine.** A window whose late commands all came from one leg, the others on time, is a
+  controller's own stall (stopped, killed, taking over), not the pace: its late commands are left out.
+* **Limits are forgotten.** Where commands came late (``late_at``) and the longer holds of failed probes are
+  forgotten ``forget`` wall seconds after that window: a slowdown that passed no longer caps R.
+* **Windows are short in wall time too.** A window ends after ``window`` periods or ``window_wall`` wall seconds
+  (at least 5 periods), so that at a low R the pace still adapts within seconds.
 """
 from __future__ import annotations
 
@@ -38,7 +48,7 @@ import collections
 class Pacer:
     def __init__(self, control_period: float, realtime_factor: float, adaptive: bool, window: int = 50,
                  target: float = 0.99, grow: float = 1.25, shrink: float = 0.85, hold: int = 5, probe: float = 1.05,
-                 judge: int = 5,
+                 judge: int = 5, forget: float = 20.0, window_wall: float = 0.5,
                  r_min: float = 0.01, start: float | None = None):
         self.h = control_period
         self.r_max = realtime_factor
@@ -47,6 +57,9 @@ class Pacer:
         self._slow_start = adaptive and self.r < self.r_max
         self.window, self.target, self.grow, self.shrink, self.probe = window, target, grow, shrink, probe
         self.late_at = None          # the R of the last window whose commands came late (None: none yet)
+        self._late_wall = None       # wall s of that window
+        self.forget, self.window_wall = forget, window_wall
+        self._late_legs = collections.Counter()   # late commands per leg in the current window
         self._recent = collections.deque(maxlen=judge)     # (on time, due) of the last windows at this R
         self.hold_base = self.hold = hold
         self.r_min = min(r_min, realtime_factor)
@@ -82,20 +95,28 @@ class Pacer:
         self.due = due + period if now - due < 0.5 * period else now + period
 
     # ------------------------------------------------------------------ adaptation
-    def counted(self, due: int, on_time: int) -> str | None:
-        """One period's commands: ``due`` were due, ``on_time`` of them on time. Returns a sentence when
-        the adaptive pace changed R (for the log), else None."""
+    def counted(self, due: int, on_time: int, late=()) -> str | None:
+        """One period's commands: ``due`` were due, ``on_time`` of them on time (``late``: the legs whose command
+        was not). Returns a sentence when the adaptive pace changed R (for the log), else None."""
         if not self.adaptive or due == 0:
             return None
         self._n += due
         self._ok += on_time
-        if self._n < self.window * due:
+        self._late_legs.update(late)
+        short_in_wall = (self._window_wall is not None and self._periods >= 5
+                         and self._now - self._window_wall >= self.window_wall)
+        if self._n < self.window * due and not short_in_wall:
             return None
+        if self._one_leg_stalled(due) is not None:
+            self._n = self._ok          # one leg's stall is not the pace: its late commands are left out
+        self._late_legs.clear()
         share = self._ok / self._n
         self._recent.append((self._ok, self._n))
         recent = sum(ok for ok, _ in self._recent) / sum(n for _, n in self._recent)
         self._n = self._ok = 0
         old = self.r
+        if self.late_at is not None and self._late_wall is not None and self._now - self._late_wall > self.forget:
+            self.late_at, self.hold, self._probing = None, self.hold_base, False      # a slowdown that passed
         # the world itself may not keep R (the process cannot step that fast, every command on time
         # nonetheless): R stays asked, and what the window achieved is reported
         if self._window_wall is not None and self._periods > 1 and self._now > self._window_wall:
@@ -106,7 +127,7 @@ class Pacer:
             return None          # absorbed by the recent windows: R stays, and so does the count of good windows
         if share < self.target:
             self.lowerings += 1
-            self.late_at = old
+            self.late_at, self._late_wall = old, self._now
             self._recent.clear()
         if share < self.target and self._slow_start:
             self.r, self._slow_start = max(self.r_min, self.r / 2), False
@@ -147,3 +168,10 @@ class Pacer:
             return None
         self.changes += 1
         return self.reason
+
+    def _one_leg_stalled(self, due: int):
+        """The leg all of a window's late commands came from, if the others were on time (else None)."""
+        if len(self._late_legs) != 1 or self._ok >= self.target * self._n:
+            return None
+        (leg, late), = self._late_legs.items()
+        return leg if due > 1 and self._n - self._ok == late else None

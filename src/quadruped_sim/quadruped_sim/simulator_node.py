@@ -245,7 +245,8 @@ class Simulator(Node):
         if self.pacer.wait(now) > 0:
             return                        # ahead of its period (a timer re-armed before a change of R)
         on_time = self._free_period()
-        changed = self.pacer.counted(len(self.stepper.registered), len(on_time & self.stepper.registered))
+        registered = self.stepper.registered
+        changed = self.pacer.counted(len(registered), len(on_time & registered), registered - on_time)
         if changed:
             self.get_logger().info(changed, throttle_duration_sec=2.0)
         self.pacer.ticked(now)

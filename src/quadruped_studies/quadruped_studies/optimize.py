@@ -265,7 +265,7 @@ def _plot(path: Path, study: Study, done):
 
 
 FRONT_SPEEDS = (0.15, 0.3, 0.45, 0.6)          # m/s: across Fig 4.15's 0.08-0.72
-FRONT_TRIALS = {True: 12, False: 32}
+FRONT_TRIALS = {True: 16, False: 32}
 
 
 def optimize_front(out: Path, quick: bool, workers: int):
@@ -278,9 +278,9 @@ def optimize_front(out: Path, quick: bool, workers: int):
     out = Path(out)
     rows = []
     for controller in ("thesis", "tegotae"):
-        for v in FRONT_SPEEDS:
-            s = Study(out / ".optimize" / f"{controller}_{v:g}{'_quick' if quick else ''}", controller, v, 4.0,
-                      FRONT_TRIALS[quick], quick=quick, workers=workers)
+        for i, v in enumerate(FRONT_SPEEDS):       # a seed per target: the studies do not draw the same sets
+            s = Study(out / ".optimize" / f"{controller}_{v:g}{'_quick' if quick else ''}_s{i + 1}", controller, v,
+                      4.0, FRONT_TRIALS[quick], seed=i + 1, quick=quick, workers=workers)
             r = run_study(s)
             rows.append([controller, v, r.get("value"), r.get("speed_mps"), r.get("cost_of_transport"), r.get("gait"),
                          r.get("fell_after_push") or "", "; ".join(f"{k}={x:.4g}" for k, x in r.get("best", {}).items())])

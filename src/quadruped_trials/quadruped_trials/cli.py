@@ -292,6 +292,8 @@ def cmd_soak(a):
     for name, g in sorted(report["memory"].items()):
         print(f"  {name:28s} {g['first_MB']:7.1f} -> {g['last_MB']:7.1f} MB  ({g['MB_per_hour']:+.1f} MB/h)")
     print(f"  commands on time: min {report['on_time_pct']['min']}%, last {report['on_time_pct']['last']}%")
+    rf = report["realtime_factor"]
+    print(f"  real-time factor achieved: min {rf['min']}, median {rf['median']}, max {rf['max']}, last {rf['last']}")
     for b in report["bags"]:
         print(f"  {b['bag']}: " + (f"{b['messages']} messages, {len(b['gaps'])} /odom gaps" if b["readable"]
                                    else f"NOT READABLE: {b['error']}"))
