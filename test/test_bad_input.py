@@ -42,10 +42,10 @@ def test_leg_is_read_only_and_refused_atomically_with_the_rest(graph):
     assert leg.get_parameter("leg").value == "FL" and leg.leg == "FL"
     r = leg.set_parameters_atomically([Parameter("leg", value="HL"), Parameter("chi", value=12.0)])
     assert not r.successful
-    assert leg.get_parameter("chi").value == 10.0 and leg.controller.p["chi"] == 10.0
+    assert leg.get_parameter("chi").value == 10.0 and leg.controller.p.chi == 10.0
     results = leg.set_parameters([Parameter("leg", value="HL"), Parameter("chi", value=12.0)])
     assert [x.successful for x in results] == [False, True]          # each reported as it is
-    assert leg.controller.p["chi"] == 12.0 and leg.get_parameter("chi").value == 12.0
+    assert leg.controller.p.chi == 12.0 and leg.get_parameter("chi").value == 12.0
 
 
 def test_each_distinct_rejection_reason_is_logged_once(graph, capfd):

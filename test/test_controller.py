@@ -109,9 +109,9 @@ def test_update_validates_before_changing_anything():
     c = LegController({**DEFAULTS, "leg": "HL"})
     with pytest.raises(ValueError):
         c.update({"chi": 12.0, "beta": 2.0})
-    assert c.p["chi"] == 10.0
+    assert c.p.chi == 10.0
     c.update({"chi": 12.0, "beta": 0.7})
-    assert c.p["chi"] == 12.0 and c.p["beta"] == 0.75                  # timing waits for the next transition
+    assert c.p.chi == 12.0 and c.p.beta == 0.75                  # timing waits for the next transition
 
 
 def test_config_files_name_the_file_and_key(tmp_path):
@@ -154,3 +154,18 @@ def test_take_over_is_bumpless(steps):
     assert na.stance == nb.stance
     assert max(abs(x - y) for x, y in zip(na.q_hat, nb.q_hat)) < math.radians(1.0)
     assert max(abs(x - y) for x, y in zip(na.qd_hat, nb.qd_hat)) < 1.0     # rad/s
+
+
+def test_parameters_are_a_frozen_typed_set():
+    from dataclasses import FrozenInstanceError
+
+    from leg_controller.params import LegParams
+    p = LegParams.of({"leg": "FL", "kp_swing": [1.0, 2.0, 3.0]})
+    assert p.leg == "FL" and p.T_sw == 0.15 and p.kp_swing == (1.0, 2.0, 3.0)
+    with pytest.raises(FrozenInstanceError):
+        p.chi = 12.0
+    q = p.with_changes({"chi": 12.0})
+    assert (p.chi, q.chi) == (10.0, 12.0) and q.as_dict()["kp_swing"] == [1.0, 2.0, 3.0]
+    with pytest.raises(ValueError, match=r"leg controller parameters: beta"):
+        p.with_changes({"beta": 2.0})
+    assert LegParams.of(q.as_dict()) == q                        # as_dict is what ROS and YAML take back

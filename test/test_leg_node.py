@@ -26,7 +26,7 @@ def test_bad_parameters_are_refused_with_the_reason(graph, name, value, reason):
 def test_good_parameter_reaches_the_controller(graph):
     node = graph.add(LegControllerNode, leg="HL")
     assert node.set_parameters([Parameter("chi", value=12.5)])[0].successful
-    assert node.controller.p["chi"] == 12.5
+    assert node.controller.p.chi == 12.5
 
 
 def test_unknown_key_in_a_config_file_fails_naming_the_key(graph, tmp_path):

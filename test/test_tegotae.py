@@ -119,7 +119,7 @@ def test_the_node_has_the_leg_controllers_interfaces(graph):
                              f"{node.get_node_names_and_namespaces()}") from None
     refused = node.set_parameters([Parameter("sigma", value=-1.0)])[0]
     assert not refused.successful and "sigma" in refused.reason
-    assert node.set_parameters([Parameter("omega", value=20.0)])[0].successful and node.controller.p["omega"] == 20.0
+    assert node.set_parameters([Parameter("omega", value=20.0)])[0].successful and node.controller.p.omega == 20.0
 
 
 def test_swaps_both_ways_keep_the_commanded_foot_continuous(monkeypatch):

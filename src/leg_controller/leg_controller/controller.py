@@ -6,6 +6,7 @@ publishes what it returns. Start-up follows App. D.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 from quadruped_description.interface import Output
 from quadruped_description.kinematics import forward, inverse, reachable
@@ -13,7 +14,7 @@ from quadruped_description.kinematics import forward, inverse, reachable
 from . import transitions
 from .gains import stance_gains
 from .oscillator import Oscillator, remap_phase
-from .params import validate
+from .params import LegParams
 from .stance import StanceTrajectory
 from .swing import SwingTrajectory
 
@@ -33,25 +34,25 @@ IMMEDIATE = {"chi", "kp_stance", "kd_stance", "kp_swing", "kd_swing", "c", "stan
 
 class LegController:
     def __init__(self, params: dict):
-        p = validate(params)
+        p = LegParams.of(params)
         self.p = p
-        self.leg = p["leg"]
+        self.leg = p.leg
         self._pending = None
         self._derive(p)
         # App. D: every foot at r = (0, H^), at rest; right legs swing with phi = 0 and a
         # first-swing omega_mod = omega^, left legs stand with phi = pi.
         right = self.leg[1] == "R"
-        self.osc = Oscillator(p["T_sw"], p["beta"], stance=not right, phi=0.0 if right else math.pi)
-        self.r_cmd, self.v_cmd = (0.0, p["H"]), (0.0, 0.0)
+        self.osc = Oscillator(p.T_sw, p.beta, stance=not right, phi=0.0 if right else math.pi)
+        self.r_cmd, self.v_cmd = (0.0, p.H), (0.0, 0.0)
         self.startup_omega_mod = self.osc.omega_hat if right else 0.0
         self.f_n_lo = 0.0
         self.traj = self._swing() if right else self._stance(self.r_cmd)
 
     def _derive(self, p):
-        self.r_aep = (p["L_str"] / 2.0, p["H"] - p["dy_aep"])                  # Eq 4.5, 4.6
-        self.kp_st, self.kd_st = stance_gains(p["kp_stance"], p["kd_stance"], p["c"])
-        self.kp_sw, self.kd_sw = tuple(p["kp_swing"]), tuple(p["kd_swing"])
-        self.exit_rule = p["stance_exit"]
+        self.r_aep = (p.L_str / 2.0, p.H - p.dy_aep)                  # Eq 4.5, 4.6
+        self.kp_st, self.kd_st = stance_gains(p.kp_stance, p.kd_stance, p.c)
+        self.kp_sw, self.kd_sw = p.kp_swing, p.kd_swing
+        self.exit_rule = p.stance_exit
 
     def update(self, changes: dict):
         """Change parameters on the fly (ValueError if invalid, nothing changed then).
@@ -59,33 +60,32 @@ class LegController:
         Gains, chi, c and the stance-exit rule act at once; T_sw, beta, H, L_str,
         dy_aep and the trajectory shapes at the leg's next transition.
         """
-        p = validate({**self.params, **changes})   # on top of a change still waiting for its transition
-        now = {k: v for k, v in p.items() if k in IMMEDIATE}
-        self.p = {**self.p, **now}
+        p = (self._pending or self.p).with_changes(changes)   # on top of a change still waiting for its transition
+        self.p = replace(self.p, **{k: getattr(p, k) for k in IMMEDIATE})
         self._derive(self.p)
-        if any(self.p[k] != p[k] for k in p):
+        if self.p != p:
             self._pending = p
 
     @property
     def params(self) -> dict:
         """Every parameter as it will be after the next transition (what a restart starts from)."""
-        return dict(self._pending or self.p)
+        return (self._pending or self.p).as_dict()
 
     def _transition(self):
         if self._pending is not None:
             p, self._pending = self._pending, None
             self.p = p
             self._derive(p)
-            self.osc.retime(p["T_sw"], p["beta"])
+            self.osc.retime(p.T_sw, p.beta)
 
     def _swing(self):
         p = self.p
-        return SwingTrajectory(self.r_cmd, self.v_cmd, self.r_aep, self.osc.phi_aep, p["a1"], p["h_tc"])
+        return SwingTrajectory(self.r_cmd, self.v_cmd, self.r_aep, self.osc.phi_aep, p.a1, p.h_tc)
 
     def _stance(self, r_td):
         p = self.p
-        return StanceTrajectory(r_td, self.osc.phi_aep, p["L_str"], p["H"], p["a_td"], p["a_m"], p["a_d"], p["kappa"],
-                                after_pep=p["after_pep"])
+        return StanceTrajectory(r_td, self.osc.phi_aep, p.L_str, p.H, p.a_td, p.a_m, p.a_d, p.kappa,
+                                after_pep=p.after_pep)
 
     def take_over(self, stance: bool, phi: float, q_cmd, qd_cmd, f_n_lo: float = 0.0, phi_aep: float = math.nan):
         """Continue a leg another controller was driving (bumpless swap).
@@ -109,17 +109,17 @@ class LegController:
         osc.stance = bool(stance)
         if osc.stance:
             osc.phi = min(max(phi, osc.phi_aep), 2 * math.pi)
-            self.traj = StanceTrajectory(r, osc.phi_aep, p["L_str"], p["H"], p["a_td"], p["a_m"], p["a_d"],
-                                         p["kappa"], phi_t0=osc.phi - osc.phi_aep, after_pep=p["after_pep"])
+            self.traj = StanceTrajectory(r, osc.phi_aep, p.L_str, p.H, p.a_td, p.a_m, p.a_d,
+                                         p.kappa, phi_t0=osc.phi - osc.phi_aep, after_pep=p.after_pep)
         else:
             osc.phi = min(max(phi, 0.0), osc.phi_aep * (1 - 1e-6))
             # from the commanded point and velocity to the AEP over the rest of the swing; the toe
             # clearance is already in the current height, so no second bump (h_tc = 0)
-            self.traj = _Offset(SwingTrajectory(r, v, self.r_aep, osc.phi_aep - osc.phi, p["a1"], 0.0), osc.phi)
+            self.traj = _Offset(SwingTrajectory(r, v, self.r_aep, osc.phi_aep - osc.phi, p.a1, 0.0), osc.phi)
 
     def _stance_exit(self, f_n: float, chi: float) -> bool:
         if self.exit_rule == "phase":
-            return transitions.phase_exit(self.osc.phi, self.p["phi_cnd"])
+            return transitions.phase_exit(self.osc.phi, self.p.phi_cnd)
         return transitions.load_exit(f_n, self.osc.phi, self.osc.phi_aep, chi)
 
     def step(self, dt: float, theta, f_n: float, omega_mod: float = 0.0, chi_mod: float = 0.0) -> Output:
@@ -128,7 +128,7 @@ class LegController:
         theta: this leg's measured joint angles (hip, knee, ankle); f_n: its foot force.
         """
         osc = self.osc
-        chi = self.p["chi"] + chi_mod
+        chi = self.p.chi + chi_mod
         td = lo = False
         if not osc.stance and transitions.touchdown(f_n, osc.phi, osc.phi_aep):
             r_td = forward(theta)              # r_TD measured from the joint angles (docs/thesis.md, choices)
@@ -154,4 +154,4 @@ class LegController:
         self.r_cmd, self.v_cmd = r, v
         q, qd = inverse(reachable(r), v)
         return Output(q, qd, kp, kd, osc.stance, osc.phi, osc.omega, chi, td, lo, self.f_n_lo, f_n,
-                      self.p["chi"], osc.omega_hat, osc.phi_aep)
+                      self.p.chi, osc.omega_hat, osc.phi_aep)

@@ -10,7 +10,7 @@ import math
 
 from quadruped_description.model import STANCE_KD, STANCE_KP
 from quadruped_runtime.controllers import NODE_PARAMETERS
-from quadruped_runtime.parameters import Param, validate_values
+from quadruped_runtime.parameters import Param, parameter_set, validate_values
 
 from .stance import AFTER_PEP
 from .transitions import STANCE_EXITS
@@ -47,6 +47,7 @@ PARAMETERS = NODE_PARAMETERS + (
           "in the unperturbed reference walk", 0.0, 2 * math.pi),
 )
 DEFAULTS = {p.name: p.default for p in PARAMETERS}
+LegParams = parameter_set("LegParams", PARAMETERS, "leg controller parameters")   # what the core reads: p.T_sw
 
 
 def validate(values: dict, source: str = "leg controller parameters") -> dict:

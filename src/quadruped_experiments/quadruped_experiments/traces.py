@@ -105,6 +105,11 @@ def _four_legs_loaded(r) -> float:
     return float(np.sum(np.all(a["stance"][sel].astype(bool), axis=1)) * np.median(np.diff(a["t"])))
 
 
+def _walked(x) -> str:
+    """A duty ratio or gamma of the unpushed 20 s walk; none where it fell."""
+    return "fell" if x is None else f"{x:.3f}"
+
+
 def unloading_candidates(out: Path, quick: bool, workers: int):
     """Why our FL unloads after a push at HL's swing onset where the thesis's does not (Fig 5.9: 3 N, "f_n^FL never
     becomes smaller than the threshold"; HL's limit ~2 N derived from Figs 5.8-5.9, ours 8 N): each candidate's unpushed duty
@@ -131,7 +136,7 @@ def unloading_candidates(out: Path, quick: bool, workers: int):
           (unloading_candidates.__doc__ or "").replace("\n    ", " ").strip() + "\n",
           "| candidate | --set | beta hind / fore | gamma | FL stance after 3 N at HL (s) | its lift-off after the push (s) "
           "| four feet loaded before it (s) | HL limit (N) |", "|---|---|---|---|---|---|---|---|",
-          *[f"| {r[0]} | {r[1]} | {r[2]:.3f} / {r[3]:.3f} | {r[4]:.3f} | {_fmt(r[5])} | {_fmt(r[6])} | {r[7]:.3f} | "
+          *[f"| {r[0]} | {r[1]} | {_walked(r[2])} / {_walked(r[3])} | {_walked(r[4])} | {_fmt(r[5])} | {_fmt(r[6])} | {r[7]:.3f} | "
             f"{r[8]:g} |" for r in rows],
           "| thesis | - | 0.686 | 0.216 | never lifts off (Fig 5.9) | never | - | ~2 (derived from Figs 5.8-5.9) |"]
     _write(out, "unloading_candidates", ["candidate", "sets", "beta_hind", "beta_fore", "gamma", "fl_stance_s",

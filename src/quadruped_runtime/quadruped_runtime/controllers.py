@@ -56,7 +56,7 @@ NODE_PARAMETERS = (
 @runtime_checkable
 class ControllerCore(Protocol):
     """What the node (quadruped_runtime.leg_node) and the in-process runner ask of a controller's core."""
-    params: dict                      # its validated parameters
+    params: dict                      # its validated parameters (the built-in cores keep a parameters.parameter_set)
 
     def step(self, dt: float, theta, f_n: float, omega_mod: float = 0.0, chi_mod: float = 0.0):
         """One control period: joint angles theta (hip, knee, ankle) and foot force f_n in, an

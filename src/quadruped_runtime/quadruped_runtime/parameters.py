@@ -5,8 +5,9 @@ config files and the in-process runner are validated against the same table.
 """
 from __future__ import annotations
 
+import keyword
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, make_dataclass
 
 
 @dataclass(frozen=True)
@@ -80,3 +81,35 @@ def validate_values(table, values: dict, source: str) -> dict:
         except ValueError as e:
             raise ValueError(f"{source}: {e}") from None
     return out
+
+
+class ParameterSet:
+    """A parameter table's values, validated once and read as attributes (``p.T_sw``), frozen: what
+    generate_parameter_library gives a C++ node as its parameter struct. A table's class comes from
+    ``parameter_set``; arrays are tuples here, lists again in ``as_dict`` (what ROS and YAML take)."""
+    TABLE: tuple = ()
+    SOURCE = "parameters"
+
+    @classmethod
+    def of(cls, values: dict | None = None, source: str | None = None):
+        """The table's defaults completed by ``values``; ValueError naming ``source`` and the bad key."""
+        out = validate_values(cls.TABLE, dict(values or {}), source or cls.SOURCE)
+        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in out.items()})
+
+    def with_changes(self, changes: dict, source: str | None = None):
+        """A new set: these values changed, validated as a whole (self is left as it was)."""
+        return self.of({**self.as_dict(), **changes}, source)
+
+    def as_dict(self) -> dict:
+        return {f.name: list(v) if isinstance(v, tuple) else v
+                for f in fields(self) for v in (getattr(self, f.name),)}
+
+
+def parameter_set(name: str, table, source: str) -> type:
+    """The frozen dataclass of ``table``: one attribute per parameter, typed by its default."""
+    bad = [p.name for p in table if not p.name.isidentifier() or keyword.iskeyword(p.name)]
+    if bad:
+        raise ValueError(f"{name}: parameter names that are not Python attributes: {', '.join(bad)}")
+    columns = [(p.name, tuple if isinstance(p.default, list) else type(p.default)) for p in table]
+    return make_dataclass(name, columns, bases=(ParameterSet,), frozen=True,
+                          namespace={"TABLE": tuple(table), "SOURCE": source})

@@ -17,7 +17,7 @@ from quadruped_description.kinematics import reachable
 from leg_controller.oscillator import remap_phase
 
 from . import phase
-from .params import validate
+from .params import TegotaeParams
 from .target import foot_target
 
 
@@ -29,8 +29,8 @@ def phase_from(stance: bool, phi: float, phi_aep: float) -> float:
 
 class TegotaeController:
     def __init__(self, params: dict):
-        self._set(validate(params))
-        self.leg = self.p["leg"]
+        self._set(TegotaeParams.of(params))
+        self.leg = self.p.leg
         # App. D's start, as the thesis controller: right legs begin their swing, left legs their stance
         self.phi = 0.0 if self.leg[1] == "R" else math.pi
         self.f_n_lo = 0.0
@@ -38,16 +38,15 @@ class TegotaeController:
 
     def update(self, changes: dict):
         """Change parameters on the fly (ValueError if invalid, nothing changed then); all act at once."""
-        self._set(validate({**self.p, **changes}))
+        self._set(self.p.with_changes(changes))
 
-    def _set(self, p: dict):
+    def _set(self, p: TegotaeParams):
         self.p = p
-        self._gains = {True: (tuple(p["kp_stance"]), tuple(p["kd_stance"])),       # per half of the cycle
-                       False: (tuple(p["kp_swing"]), tuple(p["kd_swing"]))}
+        self._gains = {True: (p.kp_stance, p.kd_stance), False: (p.kp_swing, p.kd_swing)}   # per half of the cycle
 
     @property
     def params(self) -> dict:
-        return dict(self.p)
+        return self.p.as_dict()
 
     def take_over(self, stance: bool, phi: float, q_cmd, qd_cmd, f_n_lo: float = 0.0, phi_aep: float = math.pi):
         """Continue a leg another controller was driving: its phase mapped by ``phase_from``, and the foot
@@ -56,19 +55,19 @@ class TegotaeController:
         self.f_n_lo = f_n_lo
         r0 = forward(q_cmd)
         r_t, _ = self._target(0.0)
-        total = self.p["take_over_blend"]
+        total = self.p.take_over_blend
         self._blend = ((r0[0] - r_t[0], r0[1] - r_t[1]), total, total) if total > 0 else None
 
     def _target(self, phi_dot):
         p = self.p
-        return foot_target(self.phi, phi_dot, p["L_str"], p["H"], p["h_sw"], p["h_st"])
+        return foot_target(self.phi, phi_dot, p.L_str, p.H, p.h_sw, p.h_st)
 
     def step(self, dt: float, theta, f_n: float, omega_mod: float = 0.0, chi_mod: float = 0.0) -> Output:
         """One control period: the phase advanced by the Tegotae rule from this period's foot force, then the
         foot target, the IK and the gains of the half of the cycle the phase is in. ``chi_mod`` is unused."""
         p = self.p
         was_stance = phase.is_stance(self.phi)
-        rate = phase.phase_rate(p["omega"] + omega_mod, p["sigma"], f_n, self.phi)
+        rate = phase.phase_rate(p.omega + omega_mod, p.sigma, f_n, self.phi)
         self.phi = phase.advance(self.phi, rate, dt)
         stance = phase.is_stance(self.phi)
         td, lo = stance and not was_stance, was_stance and not stance
@@ -83,4 +82,4 @@ class TegotaeController:
         q, qd = inverse(reachable(r), v)
         kp, kd = self._gains[stance]
         return Output(q, qd, kp, kd, stance, self.phi, rate, 0.0, td, lo, self.f_n_lo, f_n,
-                      0.0, p["omega"], math.pi)
+                      0.0, p.omega, math.pi)

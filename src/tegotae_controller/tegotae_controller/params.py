@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from leg_controller.params import GAIN_PARAMETERS
 from quadruped_runtime.controllers import NODE_PARAMETERS
-from quadruped_runtime.parameters import Param, validate_values
+from quadruped_runtime.parameters import Param, parameter_set, validate_values
 
 # the leg-controller node's own parameters (leg, autostart, wait_for_modulation: an omega_mod adds to d phi/dt,
 # a chi_mod is unused) and Table 4.3's gains, applied per half-cycle; then the Tegotae rule and the foot's path
@@ -23,6 +23,8 @@ PARAMETERS = NODE_PARAMETERS + (
     Param("take_over_blend", 0.1, "on a take-over, the seconds over which the foot target moves from the last "
           "command to the Tegotae target (bumpless)", 0.0, 2.0),
 )
+
+TegotaeParams = parameter_set("TegotaeParams", PARAMETERS, "tegotae controller parameters")   # p.omega, ...
 
 
 def validate(values: dict, source: str = "tegotae controller parameters") -> dict:
