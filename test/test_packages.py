@@ -82,3 +82,21 @@ def test_every_package_has_a_layer_and_imports_only_from_below_it():
     upward = {p.name: sorted(n for n in imported(p) if n in layer and n != p.name and layer[n] >= layer[p.name])
               for p in PYTHON}
     assert {k: v for k, v in upward.items() if v} == {}
+
+
+def test_no_standard_library_import_inside_a_function():
+    """Imports inside functions are for what is slow or optional to load (matplotlib, Optuna, Dask, rclpy in a
+    command that may not need it, one command's implementation in the CLI); the standard library is at the top."""
+    import sys
+    inside = []
+    for f in sorted(SRC.rglob("*.py")):
+        if "__pycache__" in f.parts:
+            continue
+        for fn in ast.walk(ast.parse(f.read_text(), str(f))):
+            if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                for n in ast.walk(fn):
+                    names = [a.name for a in n.names] if isinstance(n, ast.Import) else \
+                        [n.module] if isinstance(n, ast.ImportFrom) and n.level == 0 else []
+                    if any(m.split(".")[0] in sys.stdlib_module_names for m in names):
+                        inside.append(f"{f.relative_to(SRC)}:{n.lineno} {ast.unparse(n)}")
+    assert inside == []

@@ -28,6 +28,7 @@ import os
 import re
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -296,7 +297,6 @@ def print_pace(p: dict):
 
 def pace_main(out_file: str | None = None, seconds: float = 10.0, layout: str = "composed"):
     """`quadruped bench --pace`: bench_pace alone, printed and written to JSON."""
-    import tempfile
     p = bench_pace(seconds, Path(tempfile.mkdtemp(prefix="quadruped-bench-pace-")), layout)
     print_pace(p)
     path = Path(out_file) if out_file else Path("bench_pace.json")
@@ -340,7 +340,6 @@ FREE_LAYOUTS = ("composed", "roles", "nodes")
 
 
 def main(out_file: str | None = None, seconds: float = 5.0, kind: str | None = None, free_seconds: float = 10.0):
-    import tempfile
 
     kind = kind or os.environ.get("QUADRUPED_EXECUTOR", "events")
     res, rtt, graphs = _measure(kind, seconds, free_seconds, Path(tempfile.mkdtemp(prefix="quadruped-bench-")))

@@ -15,6 +15,7 @@ import json
 import os
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -34,7 +35,6 @@ def _qos():
 
 def _end_with_parent():
     """This process ends with the one that started it, however that one ends (a killed bench)."""
-    import threading
 
     parent = os.getppid()
 

@@ -2,21 +2,21 @@
 and as survival over places in the cycle)."""
 from __future__ import annotations
 
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
 
+from perturbation.push import LateralPush
+from quadruped_analysis.figures import save
 from quadruped_analysis.gait_metrics import WALK_BAND
+from quadruped_analysis.survival import JUDGE, SETTLE
 from quadruped_description.model import LEGS
-
 from quadruped_runners.spec import build
 from quadruped_runners.sweep import inclusive_range
-from quadruped_analysis.survival import JUDGE, SETTLE
-from perturbation.push import LateralPush
-
 from quadruped_runners.trial import trial_row
+
 from .common import _bar_plot, _fmt, _push_panels, _slug, _trials, _write, largest_below_first_failure
-from quadruped_analysis.figures import save
 
 # ------------------------------------------------------------------ Fig 5.4
 PUSH_CONTROLLERS = ("phase exit", "load exit", "load exit + coordination")
@@ -292,7 +292,6 @@ def sec5_2_3(out: Path, quick: bool, workers: int):
         md.append(f"| {r[0]} | {r[1]} | {r[2]:g} | {r[3]} | {r[4]} | {_fmt(r[5])} | {_fmt(r[6])} | {thesis} |")
     # Fig 5.3(c): after a push the phase exit's walk "fell or the gait switched to a bound-like gait": the gaits
     # of fig5_4's phase-exit trials (the same trials, from its cache) that did not keep the walk
-    from collections import Counter
     phi_tr = trial_row(build("ref", duration=12.0), with_phase_at_liftoff=True)["phi_tr"]     # as fig5_4
     extra, _ = push_controllers(phi_tr)["phase exit"]
     forces = inclusive_range(4.0 if quick else 2.0, 40.0, 4.0 if quick else 2.0)

@@ -10,6 +10,7 @@ unpushed walk, and when it lifted off (its load below chi) after the push.
 from __future__ import annotations
 
 import math
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -65,7 +66,6 @@ def measure(scenario, sets=()) -> dict:
 
 
 def unloading(out: Path, quick: bool, workers: int):
-    from concurrent.futures import ProcessPoolExecutor
 
     with ProcessPoolExecutor(max_workers=workers) as pool:
         rows = list(pool.map(measure, SCENARIOS))
@@ -116,7 +116,6 @@ def unloading_candidates(out: Path, quick: bool, workers: int):
     ratios (20 s), FL's first stance after 3 N at HL, how long all four feet stood loaded before FL lifted off,
     and HL's limit (the load exit's push grid of fig5_4, 2 N steps to 40 N: the largest force below the first
     that ends the walk)."""
-    from concurrent.futures import ProcessPoolExecutor
 
     from perturbation.push import LateralPush
     from quadruped_analysis.survival import JUDGE, SETTLE
@@ -234,7 +233,6 @@ def fig4_13(out: Path, quick: bool, workers: int):
     4.3's phase difference) over 20 s as beta^ falls. Thesis: "gamma progressively increases ... instead of
     stabilizing, gamma continues to grow and the gait switches briefly to a trot (gamma = 0.5) then becomes
     unstable ... when beta^ is smaller than 0.55"."""
-    from concurrent.futures import ProcessPoolExecutor
     with ProcessPoolExecutor(max_workers=workers) as pool:
         traces = list(pool.map(_gamma_trace, FIG4_13_BETAS))
     rows = []
@@ -301,7 +299,6 @@ def _fig5_10_run(job):
 def fig5_10(out: Path, quick: bool, workers: int):
     """Fig 5.10: the REF walk pushed at HL's swing onset without the ascending coordination ("no acm"), with χ
     modulated only (Eq 5.2-5.3, λ = 0 in Eq 5.4) and with χ and ω (Table 5.1)."""
-    from concurrent.futures import ProcessPoolExecutor
 
     jobs = [(v, f) for f in FIG5_10_FORCES for v in FIG5_10_VARIANTS]
     with ProcessPoolExecutor(max_workers=workers) as pool:

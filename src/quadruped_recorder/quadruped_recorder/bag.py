@@ -10,10 +10,16 @@ to the OS at once, so after a SIGKILL every chunk already written stays readable
 """
 from __future__ import annotations
 
+import copy
+import hashlib
 import heapq
+import importlib
 import json
 import os
+import shutil
 import struct
+import sys
+import tempfile
 from pathlib import Path
 
 import yaml
@@ -30,7 +36,6 @@ PRIMITIVES = {"bool", "byte", "char", "float32", "float64", "int8", "uint8", "in
 
 def _share_dirs():
     dirs = [p for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
-    import sys
     return [os.path.join(d, "share") for d in dirs] + [os.path.join(sys.prefix, "share")]
 
 
@@ -69,8 +74,6 @@ _STANDARD_FIELDS = {"tf2_msgs/msg/TFMessage": [("transforms", 145, "geometry_msg
 
 def _rihs01(description: dict) -> str:
     """REP-2011's type hash of a type description (what rosidl computes: no default values, this JSON)."""
-    import copy
-    import hashlib
     d = copy.deepcopy(description)
     for t in [d["type_description"]] + d["referenced_type_descriptions"]:
         for f in t["fields"]:
@@ -96,7 +99,6 @@ def _standard_hash(type_name: str) -> str:
 
 def message_class(type_name: str):
     """The Python class of 'pkg/msg/Type' (its package must be installed)."""
-    import importlib
     pkg, sub, name = type_name.split("/")
     return getattr(importlib.import_module(f"{pkg}.{sub}"), name)
 
@@ -322,8 +324,6 @@ def rewrite(bag) -> int:
     its summary, the MCAP's metadata record and metadata.yaml: ``quadruped bag reindex`` (rosbag2's ``ros2 bag
     reindex``). Reads the file sequentially, so a bag whose recorder was killed (no summary, a torn last chunk)
     keeps every message of its complete chunks; the messages kept."""
-    import shutil
-    import tempfile
 
     bag = Path(bag)
     src = mcap_path(bag)

@@ -13,6 +13,7 @@ case), so that the first `ros2 topic list` beside a running trial lists every to
 from __future__ import annotations
 
 import argparse
+import importlib
 import math
 import sys
 import time
@@ -68,7 +69,6 @@ def fill(msg, values, where: str = ""):
 
 def message_class(type_name: str):
     """'pkg/msg/Type' (or 'pkg/Type') -> the Python class; ValueError if it is not installed."""
-    import importlib
     parts = type_name.split("/")
     if len(parts) == 2:
         parts = [parts[0], "msg", parts[1]]

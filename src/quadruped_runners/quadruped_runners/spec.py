@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from dataclasses import replace
 from pathlib import Path
 
 import yaml
@@ -123,7 +124,6 @@ class TrialSpec:
 
     def world_config(self):
         """The in-process runner's world (quadruped_sim.world.WorldConfig)."""
-        from dataclasses import replace
 
         from quadruped_sim.params import world_config
         return replace(world_config(self.sim_values()), model=dict(self.model))

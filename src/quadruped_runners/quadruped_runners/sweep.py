@@ -27,6 +27,10 @@ import importlib.util
 import itertools
 import json
 import math
+import multiprocessing
+import os
+from concurrent.futures import as_completed
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import yaml
@@ -189,8 +193,6 @@ def process_pool(workers: int):
     """A local process pool whose workers start from a fresh interpreter (forkserver), not a fork of this
     process: a fork of a process that has run rclpy / Fast DDS threads can crash in the child (seen: a
     segfault in the garbage collector of a forked pytest worker)."""
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
     return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("forkserver"))
 
 
@@ -205,7 +207,6 @@ def _result(future, keep_errors: bool):
 
 
 def _local(configs, workers, keep_errors=False):
-    from concurrent.futures import as_completed
     with process_pool(workers) as ex:
         futures = {ex.submit(run_one, c): i for i, c in enumerate(configs)}
         for f in as_completed(futures):
@@ -244,7 +245,6 @@ def run_specs(specs, cache: Cache, workers=None, dask=None, progress=True, label
               desc="sweep") -> list:
     """Every spec's row, from the cache or run (Dask or the local pool) and cached as each finishes (a kill
     loses only what runs); with keep_errors, a trial that raised gives its exception (never cached)."""
-    import os
 
     from tqdm import tqdm
 

@@ -23,6 +23,7 @@ sweep cache's code version all read this group. A controller is
 from __future__ import annotations
 
 import importlib
+import inspect
 from dataclasses import dataclass, field
 from importlib.metadata import entry_points
 from pathlib import Path
@@ -74,7 +75,6 @@ class ControllerCore(Protocol):
 def core_mismatches(core) -> list[str]:
     """How ``core`` falls short of ControllerCore: missing members, or methods whose parameters are not the
     protocol's (by name, in order; more may follow with defaults). Empty: it satisfies it."""
-    import inspect
     out = [f"no {name}" for name in ("params", "step", "update", "take_over") if not hasattr(core, name)]
     for name in ("step", "update", "take_over"):
         if hasattr(core, name):

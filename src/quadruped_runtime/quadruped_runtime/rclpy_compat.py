@@ -29,7 +29,11 @@ what                           why (rclpy 7.1.6)                                
 from __future__ import annotations
 
 import ctypes
+import faulthandler
+import re
 import warnings
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
 
 from rclpy.impl.implementation_singleton import rclpy_implementation as _impl
 from rclpy.node import Node
@@ -41,13 +45,9 @@ RCLError = _impl.RCLError
 
 def rclpy_version() -> str:
     """The installed rclpy's version: the wheel's metadata, else its package.xml (a stock install)."""
-    from importlib.metadata import PackageNotFoundError, version
     try:
         return version("ros-jazzy-rclpy")
     except PackageNotFoundError:
-        import re
-        from pathlib import Path
-
         from ament_index_python import get_package_share_directory
         text = (Path(get_package_share_directory("rclpy")) / "package.xml").read_text()
         return re.search(r"<version>([^<]+)</version>", text).group(1)
@@ -105,7 +105,6 @@ def wait_set(count, context):
 def events_executor(context):
     """rclpy.experimental.EventsExecutor as it makes itself, except that Python's faulthandler is enabled only
     where stderr is a real file (under pytest's capture ``faulthandler.enable()`` raises)."""
-    import faulthandler
     try:
         faulthandler.enable()
     except (AttributeError, ValueError, OSError):    # io.UnsupportedOperation is an OSError and a ValueError

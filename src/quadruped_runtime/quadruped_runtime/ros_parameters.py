@@ -7,6 +7,8 @@ file and the key.
 """
 from __future__ import annotations
 
+import sys
+
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 
@@ -15,7 +17,6 @@ from .rclpy_compat import declared, parameter_overrides
 
 def _params_files() -> list[str]:
     """--params-file arguments of this process (rclpy keeps no copy of the context's arguments)."""
-    import sys
     args = sys.argv
     return [args[i + 1] for i, a in enumerate(args[:-1]) if a == "--params-file"]
 

@@ -107,6 +107,25 @@ class Pacer:
                          and self._now - self._window_wall >= self.window_wall)
         if self._n < self.window * due and not short_in_wall:
             return None
+        share, recent = self._close_window(due)
+        old = self.r
+        if share < self.target and not self._slow_start and recent >= self.target:
+            return None          # absorbed by the recent windows: R stays, and so does the count of good windows
+        if share < self.target:
+            self._lower(share, old)
+        elif self._slow_start:
+            self.r = min(self.r_max, 2 * self.r)
+            self._slow_start = self.r < self.r_max
+            self.reason = f"adaptive: every command of a window on time at R = {old:.3g}, doubled to {self.r:.3g}"
+        elif not self._on_time(old):
+            return None
+        if self.r == old:
+            return None
+        self.changes += 1
+        return self.reason
+
+    def _close_window(self, due: int):
+        """End a window: its share of commands on time, the recent windows' share, the R the world achieved."""
         if self._one_leg_stalled(due) is not None:
             self._n = self._ok          # one leg's stall is not the pace: its late commands are left out
         self._late_legs.clear()
@@ -114,7 +133,6 @@ class Pacer:
         self._recent.append((self._ok, self._n))
         recent = sum(ok for ok, _ in self._recent) / sum(n for _, n in self._recent)
         self._n = self._ok = 0
-        old = self.r
         if self.late_at is not None and self._late_wall is not None and self._now - self._late_wall > self.forget:
             self.late_at, self.hold, self._probing = None, self.hold_base, False      # a slowdown that passed
         # the world itself may not keep R (the process cannot step that fast, every command on time
@@ -122,52 +140,48 @@ class Pacer:
         if self._window_wall is not None and self._periods > 1 and self._now > self._window_wall:
             self.achieved = (self._periods - 1) * self.h / (self._now - self._window_wall)
         self._window_wall, self._periods = None, 0
-        slow_world = self.achieved is not None and self.achieved < 0.9 * self.r
-        if share < self.target and not self._slow_start and recent >= self.target:
-            return None          # absorbed by the recent windows: R stays, and so does the count of good windows
-        if share < self.target:
-            self.lowerings += 1
-            self.late_at, self._late_wall = old, self._now
-            self._recent.clear()
-        if share < self.target and self._slow_start:
+        return share, recent
+
+    def _lower(self, share: float, old: float) -> None:
+        """A window with too many late commands: halve R in the slow start, else shrink it toward the share."""
+        self.lowerings += 1
+        self.late_at, self._late_wall = old, self._now
+        self._recent.clear()
+        if self._slow_start:
             self.r, self._slow_start = max(self.r_min, self.r / 2), False
             self.reason = (f"adaptive: {100 * (1 - share):.1f} % of the commands of a window came late at "
                            f"R = {old:.3g}, back to {self.r:.3g}")
-        elif share < self.target:
-            self.r = max(self.r_min, self.r * min(self.shrink, max(0.5, share)))
-            if self._probing:
-                self.hold = min(8 * self.hold_base, 2 * self.hold)
-            self._probing, self._good = False, 0
-            self.reason = (f"adaptive: {100 * (1 - share):.1f} % of the commands of a window came late at "
-                           f"R = {old:.3g}, lowered to {self.r:.3g}")
-        elif self._slow_start:
-            self.r = min(self.r_max, 2 * self.r)
-            self._slow_start = self.r < self.r_max
-            self.reason = f"adaptive: every command of a window on time at R = {old:.3g}, doubled to {self.r:.3g}"
+            return
+        self.r = max(self.r_min, self.r * min(self.shrink, max(0.5, share)))
+        if self._probing:
+            self.hold = min(8 * self.hold_base, 2 * self.hold)
+        self._probing, self._good = False, 0
+        self.reason = (f"adaptive: {100 * (1 - share):.1f} % of the commands of a window came late at "
+                       f"R = {old:.3g}, lowered to {self.r:.3g}")
+
+    def _on_time(self, old: float) -> bool:
+        """A window with its commands on time: after ``hold`` of them, raise R (back toward where commands came
+        late, or a probe past it). False: R stays and nothing is to be said."""
+        self._good += 1
+        if self._probing and self._good >= self.hold_base:      # the probe held: the old limit is gone
+            self._probing, self.hold, self.late_at = False, self.hold_base, None
+        if self.achieved is not None and self.achieved < 0.9 * self.r:
+            self.reason = (f"adaptive: every command on time, but the world stepped at R = {self.achieved:.3g} "
+                           f"here (asked {self.r:.3g}): the process cannot step faster")
+        elif self.r >= self.r_max:
+            self.reason = f"adaptive: every command on time at the ceiling R = {self.r_max:g}"
+        if self.r >= self.r_max or self._good < self.hold:
+            return False
+        if self.late_at is not None and self.r < 0.95 * self.late_at:      # back toward where it came late
+            self.r = min(self.r_max, self.r * self.grow, 0.95 * self.late_at)
+            self._good = 0
+            self.reason = (f"adaptive: {self.hold} windows on time at R = {old:.3g}, raised to {self.r:.3g} "
+                           f"(commands came late at {self.late_at:.3g})")
         else:
-            self._good += 1
-            if self._probing and self._good >= self.hold_base:      # the probe held: the old limit is gone
-                self._probing, self.hold, self.late_at = False, self.hold_base, None
-            if slow_world:
-                self.reason = (f"adaptive: every command on time, but the world stepped at R = {self.achieved:.3g} "
-                               f"here (asked {self.r:.3g}): the process cannot step faster")
-            elif self.r >= self.r_max:
-                self.reason = f"adaptive: every command on time at the ceiling R = {self.r_max:g}"
-            if self.r >= self.r_max or self._good < self.hold:
-                return None
-            if self.late_at is not None and self.r < 0.95 * self.late_at:      # back toward where it came late
-                self.r = min(self.r_max, self.r * self.grow, 0.95 * self.late_at)
-                self._good = 0
-                self.reason = (f"adaptive: {self.hold} windows on time at R = {old:.3g}, raised to {self.r:.3g} "
-                               f"(commands came late at {self.late_at:.3g})")
-            else:
-                self.r = min(self.r_max, self.r * (self.grow if self.late_at is None else self.probe))
-                self._probing, self._good = True, 0
-                self.reason = f"adaptive: {self.hold} windows on time at R = {old:.3g}, trying {self.r:.3g}"
-        if self.r == old:
-            return None
-        self.changes += 1
-        return self.reason
+            self.r = min(self.r_max, self.r * (self.grow if self.late_at is None else self.probe))
+            self._probing, self._good = True, 0
+            self.reason = f"adaptive: {self.hold} windows on time at R = {old:.3g}, trying {self.r:.3g}"
+        return True
 
     def _one_leg_stalled(self, due: int):
         """The leg all of a window's late commands came from, if the others were on time (else None)."""

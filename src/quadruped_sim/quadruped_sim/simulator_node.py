@@ -64,6 +64,34 @@ class Simulator(Node):
         self._h_ns = nanoseconds(self.world.config.control_period)
         self.delayed = DelayedCommands(model.LEGS, round(self.values["actuation_delay"]) * self._h_ns)
 
+        self._create_publishers()
+        # the per-leg records go out and come in serialized (quadruped_runtime.codec); commands are obeyed from
+        # each leg's owner only (command_intake, ownership)
+        self._state_codecs = [Record(LegState, leg) for leg in model.LEGS]
+        self.intake = CommandIntake(self, self._accept, self._owner_lost, self._publish_diagnostics)
+        self.rejected, self.last_reason = self.intake.rejected, self.intake.last_reason
+        for leg in model.LEGS:
+            self.intake.hand_over(leg, self.values[f"owner.{leg}"])
+        self.create_subscription(WrenchStamped, interface.TRUNK_WRENCH, self._on_wrench, COMMAND_QOS)
+        self.create_service(Trigger, "~/reset", self._on_reset)
+        self.create_service(SetBool, "~/pause", self._on_pause)
+
+        self._create_templates()
+        self.create_timer(0.05, self._watchdog, clock=self._steady)
+        self.create_timer(1.0, self._idle_diagnostics, clock=self._steady)
+        self._pace_timer = None
+        self._configure_mode()
+        self._rest_pubs = (self.pub_odom, self.pub_tf, self.pub_joints, self.pub_imu, self.pub_rpy, self.pub_clock)
+        assert {p.topic_name for p in self._rest_pubs} == set(interface.ONCE_PER_STAMP)
+        self._rest_ns, self._rest_waiting_since = None, None
+        self._publish_state(rest=False)        # the held t = 0 for the controllers; the rest at the first step
+        self._stepped_at = self._published_at
+        self.get_logger().info(
+            f"simulator ready: mode={self.values['mode']}, h_p={self.world.config.physics_step} s, "
+            f"h_c={self.world.config.control_period} s, terrain={self.values['terrain']['type']}")
+
+    def _create_publishers(self):
+        """Every state topic (lean: no QoS events), /diagnostics, and the latched description and /tf_static."""
         self.pub_clock = self.create_publisher(ClockMsg, interface.CLOCK, STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_joints = self.create_publisher(JointState, interface.JOINT_STATES, STATE_QOS, event_callbacks=qos.LEAN_PUB)
         self.pub_legs = [self.create_publisher(LegState, interface.leg_state_topic(leg), STATE_QOS,
@@ -79,18 +107,9 @@ class Simulator(Node):
         self.pub_tf_static = self.create_publisher(TFMessage, interface.TF_STATIC, LATCHED_QOS)
         self.pub_description.publish(String(data=model.urdf()))
         self.pub_tf_static.publish(transforms.static_message())
-        # the per-leg records go out and come in serialized (quadruped_runtime.codec); commands are obeyed from
-        # each leg's owner only (command_intake, ownership)
-        self._state_codecs = [Record(LegState, leg) for leg in model.LEGS]
-        self.intake = CommandIntake(self, self._accept, self._owner_lost, self._publish_diagnostics)
-        self.rejected, self.last_reason = self.intake.rejected, self.intake.last_reason
-        for leg in model.LEGS:
-            self.intake.hand_over(leg, self.values[f"owner.{leg}"])
-        self.create_subscription(WrenchStamped, interface.TRUNK_WRENCH, self._on_wrench, COMMAND_QOS)
-        self.create_service(Trigger, "~/reset", self._on_reset)
-        self.create_service(SetBool, "~/pause", self._on_pause)
 
-        # the state messages as CDR templates (quadruped_runtime.cdr.Template): numbers packed into fixed bytes
+    def _create_templates(self):
+        """The state messages as CDR templates (quadruped_runtime.cdr.Template): numbers packed into fixed bytes."""
         n = len(model.JOINT_NAMES)
         self._tpl_joints = Template(JointState(name=list(model.JOINT_NAMES), position=[0.0] * n,
                                                velocity=[0.0] * n, effort=[0.0] * n))
@@ -99,19 +118,6 @@ class Simulator(Node):
         self._tpl_rpy = Template(Vector3Stamped(header=Header(frame_id=frames.ODOM)))
         self._tpl_clock = Template(ClockMsg())
         self._tf = transforms.LiveTF(n)
-
-        self.create_timer(0.05, self._watchdog, clock=self._steady)
-        self.create_timer(1.0, self._idle_diagnostics, clock=self._steady)
-        self._pace_timer = None
-        self._configure_mode()
-        self._rest_pubs = (self.pub_odom, self.pub_tf, self.pub_joints, self.pub_imu, self.pub_rpy, self.pub_clock)
-        assert {p.topic_name for p in self._rest_pubs} == set(interface.ONCE_PER_STAMP)
-        self._rest_ns, self._rest_waiting_since = None, None
-        self._publish_state(rest=False)        # the held t = 0 for the controllers; the rest at the first step
-        self._stepped_at = self._published_at
-        self.get_logger().info(
-            f"simulator ready: mode={self.values['mode']}, h_p={self.world.config.physics_step} s, "
-            f"h_c={self.world.config.control_period} s, terrain={self.values['terrain']['type']}")
 
     # ---------------------------------------------------------------- parameters
     def _on_params(self, changes: dict):

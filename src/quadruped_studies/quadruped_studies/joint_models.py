@@ -13,6 +13,7 @@ the centre of mass's margin to the support polygon after 3 N at HL.
 from __future__ import annotations
 
 import math
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -176,7 +177,6 @@ HEADER = ["choice", "sets", "fell", "beta_hind", "beta_fore", "stance_s_hind", "
 
 
 def joint_models(out: Path, quick: bool, workers: int):
-    from concurrent.futures import ProcessPoolExecutor
     choices = CHOICES[:2] if quick else CHOICES
     with ProcessPoolExecutor(max_workers=workers) as pool:
         pushed = list(pool.map(push_trace, [sets for _, sets in choices]))

@@ -26,6 +26,7 @@ OUT/trials.csv (every trial) and OUT/study.png (the value per trial and the spee
 from __future__ import annotations
 
 import csv
+import csv as csv_mod
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -272,7 +273,6 @@ def optimize_front(out: Path, quick: bool, workers: int):
     """`quadruped experiment optimize_front`: the speed-cost front, a study per controller and target speed
     (quadruped optimize's value, 4 N pushes), beside the thesis's adjusted patterns of Fig 4.15
     (OUT/fig4_15_adjusted.csv's settings, each walked 20 s for its cost of transport)."""
-    import csv as csv_mod
 
     from quadruped_experiments.common import _fmt as fmt, _write
     out = Path(out)

@@ -9,6 +9,7 @@ roll at lift-off (Sec 4.5.4.2: stiffer legs start the inverted pendulum "with th
 from __future__ import annotations
 
 import math
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -88,7 +89,6 @@ def measure(c: float) -> dict:
 
 
 def leg_stiffness(out: Path, quick: bool, workers: int):
-    from concurrent.futures import ProcessPoolExecutor
 
     cs = (0.5, 1.0, 1.5) if quick else CS
     with ProcessPoolExecutor(max_workers=workers) as pool:

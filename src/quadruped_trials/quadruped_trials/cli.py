@@ -47,26 +47,55 @@ def print_summary(s: dict, file=None):
               "(lock-step: lost messages; free-running: states a controller skipped); metrics over the rest", file=file)
 
 
-def cmd_trial(a):
+def _trial_spec(a):
+    """The trial's specification from ``quadruped trial``'s arguments (ValueError / FileNotFoundError: bad input)."""
+    sets = list(a.set or [])
+    if a.mode:
+        sets.append(f"sim.mode={a.mode}")
+    if a.realtime_factor is not None:
+        sets.append(f"sim.realtime_factor={a.realtime_factor}")
+        if (a.mode or "lockstep") == "free":
+            sets.append("sim.pace=fixed")          # an explicit R is held as asked
+    sets += push_sets(a.push)
+    spec = build(a.pattern, sets, a.controller or (), a.config, duration=a.duration, layout=a.layout,
+                 coordination=a.coordination, foxglove=a.foxglove)
+    spec.refuse_for("composed" if spec.layout == "composed" else "processes")
+    return spec
+
+
+def _run_with_progress(spec, out: Path):
+    """The trial through the graph with a progress bar in sim seconds; (run, exit status if it did not finish)."""
     from tqdm import tqdm
 
     from quadruped_runtime.node_main import remember_sigint
 
-    from quadruped_analysis import figures
     from quadruped_runners.bringup import run_trial
 
+    interrupted, previous = remember_sigint()   # a SIGINT came: whatever it is raised as, it is an interruption
+    with tqdm(total=spec.duration, unit="sim s", bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s "
+              "[{elapsed}<{remaining}]", mininterval=0.5 if sys.stderr.isatty() else 10.0) as bar:
+        try:
+            run = run_trial(spec, out, progress=lambda d: bar.update(min(d, spec.duration - bar.n)))
+            bar.update(spec.duration - bar.n)
+            return run, None
+        except KeyboardInterrupt:
+            print("\ninterrupted: every process stopped; the bag was finalised", file=sys.stderr)
+            return None, 130
+        except RuntimeError as e:
+            if interrupted:        # Ctrl-C inside rclpy's C++ code reaches Python as a RuntimeError (pybind11)
+                print("\ninterrupted: every process stopped; the bag was finalised", file=sys.stderr)
+                return None, 130
+            print(f"quadruped trial: {e}", file=sys.stderr)
+            return None, 1
+        finally:
+            signal.signal(signal.SIGINT, previous)
+
+
+def cmd_trial(a):
+    from quadruped_analysis import figures
+
     try:
-        sets = list(a.set or [])
-        if a.mode:
-            sets.append(f"sim.mode={a.mode}")
-        if a.realtime_factor is not None:
-            sets.append(f"sim.realtime_factor={a.realtime_factor}")
-            if (a.mode or "lockstep") == "free":
-                sets.append("sim.pace=fixed")          # an explicit R is held as asked
-        sets += push_sets(a.push)
-        spec = build(a.pattern, sets, a.controller or (), a.config, duration=a.duration, layout=a.layout,
-                     coordination=a.coordination, foxglove=a.foxglove)
-        spec.refuse_for("composed" if spec.layout == "composed" else "processes")
+        spec = _trial_spec(a)
     except (ValueError, FileNotFoundError) as e:
         print(f"quadruped trial: {e}", file=sys.stderr)
         return 2
@@ -79,23 +108,9 @@ def cmd_trial(a):
     print(f"layout: {spec.layout} ({LAYOUTS[spec.layout]})", file=sys.stderr)
     if spec.foxglove is not None:
         print(f"live view: open ws://127.0.0.1:{spec.foxglove} in the Foxglove app", file=sys.stderr)
-    interrupted, previous = remember_sigint()   # a SIGINT came: whatever it is raised as, it is an interruption
-    with tqdm(total=spec.duration, unit="sim s", bar_format="{l_bar}{bar}| {n:.1f}/{total:.0f} sim s "
-              "[{elapsed}<{remaining}]", mininterval=0.5 if sys.stderr.isatty() else 10.0) as bar:
-        try:
-            run = run_trial(spec, out, progress=lambda d: bar.update(min(d, spec.duration - bar.n)))
-            bar.update(spec.duration - bar.n)
-        except KeyboardInterrupt:
-            print("\ninterrupted: every process stopped; the bag was finalised", file=sys.stderr)
-            return 130
-        except RuntimeError as e:
-            if interrupted:        # Ctrl-C inside rclpy's C++ code reaches Python as a RuntimeError (pybind11)
-                print("\ninterrupted: every process stopped; the bag was finalised", file=sys.stderr)
-                return 130
-            print(f"quadruped trial: {e}", file=sys.stderr)
-            return 1
-        finally:
-            signal.signal(signal.SIGINT, previous)
+    run, status = _run_with_progress(spec, out)
+    if status is not None:
+        return status
     summary = trial_summary(spec, run)
     summary_file.write(out / "summary.json", summary)
     figs = figures.all_figures(run.series, summary, out)
@@ -423,17 +438,21 @@ def _bag_parsers(sub):
     bx.set_defaults(fn=cmd_bag_reindex)
 
 
-def _study_parsers(sub):
-    """quadruped experiment, video, sweep"""
-    patterns = sorted(controllers.get(controllers.DEFAULT).patterns)
+def _cluster_arguments(p):
+    """--jobs and --dask: where a command's trials run."""
+    p.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")
+    p.add_argument("--dask", nargs="?", const="", default=None, metavar="ADDRESS",
+                   help="run on Dask: a scheduler's address, or none for a LocalCluster on 127.0.0.1")
+
+
+def _search_parsers(sub):
+    """quadruped league, optimize, soak"""
     known = ", ".join(controllers.registry())
     lg = sub.add_parser("league", help="every registered leg controller scored on the thesis's trials (docs/league.md)")
     lg.add_argument("--out", default="results", help="where league.csv, .md, .png go (default results)")
     lg.add_argument("--quick", action="store_true", help="the quick tier (fewer forces and magnitudes; CI)")
     lg.add_argument("--entrant", action="append", help="only this entrant (repeatable; default: all)")
-    lg.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")
-    lg.add_argument("--dask", nargs="?", const="", default=None, metavar="ADDRESS",
-                    help="run on Dask: a scheduler's address, or none for a LocalCluster on 127.0.0.1")
+    _cluster_arguments(lg)
     lg.set_defaults(fn=cmd_league)
     o = sub.add_parser("optimize", help="the gait that costs least at a target speed, surviving the league's push "
                                         "(Optuna CMA-ES; docs/league.md)")
@@ -447,9 +466,7 @@ def _study_parsers(sub):
     o.add_argument("--seed", type=int, default=1)
     o.add_argument("--popsize", type=int, default=None, help="CMA-ES population (default 4 + 3 ln n)")
     o.add_argument("--quick", action="store_true", help="8 s flat walks, pushes at HL and FL only (CI)")
-    o.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")
-    o.add_argument("--dask", nargs="?", const="", default=None, metavar="ADDRESS",
-                   help="run on Dask: a scheduler's address, or none for a LocalCluster on 127.0.0.1")
+    _cluster_arguments(o)
     o.set_defaults(fn=cmd_optimize)
     k = sub.add_parser("soak", help="walk free-running for a long time with a fault every EVERY s (docs/benchmark.md)")
     k.add_argument("--out", required=True, help="output directory (new): the bags, soak.json, soak.png, logs/")
@@ -461,6 +478,12 @@ def _study_parsers(sub):
     k.add_argument("--max-growth", type=float, default=50.0,
                    help="--check: MB a process's resident memory may grow after its first minute (default 50)")
     k.set_defaults(fn=cmd_soak)
+
+
+def _study_parsers(sub):
+    """quadruped experiment, video, sweep"""
+    patterns = sorted(controllers.get(controllers.DEFAULT).patterns)
+    known = ", ".join(controllers.registry())
     e = sub.add_parser("experiment", help="reproduce a thesis figure or table (in-process runner, parallel)")
     from .experiments import EXPERIMENTS
     e.add_argument("name", choices=[*EXPERIMENTS, "all"], metavar="NAME",
@@ -488,9 +511,7 @@ def _study_parsers(sub):
                     help=f"leg controller(s) ({known}), as quadruped trial's (an axis: --set controller=thesis,tegotae)")
     sp.add_argument("--zip", action="store_true", help="take the axes side by side instead of crossing them")
     sp.add_argument("--metrics", default="gamma,beta_hind,roll_amplitude_rad", help="what the plot shows")
-    sp.add_argument("--jobs", type=int, default=None, help="parallel trials (default: the cores)")
-    sp.add_argument("--dask", nargs="?", const="", default=None, metavar="ADDRESS",
-                    help="run on Dask: a scheduler's address, or none for a LocalCluster on 127.0.0.1")
+    _cluster_arguments(sp)
     sp.add_argument("--cache", default=None, help="cache folder (default OUT.cache)")
     sp.set_defaults(fn=cmd_sweep)
 
@@ -515,7 +536,7 @@ def _live_parsers(sub):
 def main(argv=None):
     p = argparse.ArgumentParser(prog="quadruped", description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     sub = p.add_subparsers(dest="cmd", required=True)
-    for add in (_trial_parser, _bag_parsers, _study_parsers, _live_parsers):
+    for add in (_trial_parser, _bag_parsers, _search_parsers, _study_parsers, _live_parsers):
         add(sub)
     a = p.parse_args(argv)
     return a.fn(a)

@@ -4,6 +4,7 @@ too), and docs/summary.md from summary.json's schema:
 `python -m quadruped_trials.docgen docs` (test_docs checks they are current)."""
 from __future__ import annotations
 
+import re
 import sys
 from pathlib import Path
 
@@ -56,7 +57,6 @@ def tables() -> str:
 
 def message_doc(name: str, text: str) -> list:
     """One .msg file as its leading comment and a table of its fields (type, name, the comment after it)."""
-    import re
     head, rows = [], []
     for line in text.splitlines():
         code, _, comment = line.partition("#")

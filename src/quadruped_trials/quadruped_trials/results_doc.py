@@ -8,6 +8,7 @@ markers; test_docs fails when a block differs from what the CSVs give.
 from __future__ import annotations
 
 import csv
+import math
 import re
 import sys
 from pathlib import Path
@@ -220,7 +221,6 @@ THESIS_LATERAL_ANGLE = {"REF without": 1.9, "REF with": 6.7, "LNG without": 2.9,
 
 
 def table5_2(res: Path) -> list[str]:
-    import math
 
     from quadruped_description.model import HIP_WIDTH
     rows = read(res, "table5_2")
