@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from mcap.reader import make_reader
 
 from quadruped_description import model
@@ -114,6 +115,12 @@ def test_bag_has_every_topic_with_its_schema_plain_mcap(ref_walk):
         assert topics[topic].name == type_name and topics[topic].encoding == "ros2msg" and topics[topic].data
     for ch in summary.channels.values():
         assert ch.message_encoding == "cdr" and "offered_qos_profiles" in ch.metadata
+    offered = {ch.topic: yaml.safe_load(ch.metadata["offered_qos_profiles"]) for ch in summary.channels.values()}
+    infinite = {"sec": 9223372036, "nsec": 854775807}          # as rosbag2 writes what discovery announced
+    assert offered["/clock"] == [{"history": "unknown", "depth": 0, "reliability": "reliable", "durability": "volatile",
+                                  "deadline": infinite, "lifespan": infinite, "liveliness": "automatic",
+                                  "liveliness_lease_duration": infinite, "avoid_ros_namespace_conventions": False}]
+    assert [q["durability"] for q in offered["/tf_static"]] == ["transient_local"]        # one publisher each
     counts = summary.statistics.channel_message_counts
     by_topic = {summary.channels[c].topic: n for c, n in counts.items()}
     assert by_topic["/FL/leg_state"] >= 10_000        # every 2 ms state of 20 s

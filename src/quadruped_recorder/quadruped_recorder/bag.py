@@ -140,13 +140,18 @@ def type_hash(type_name: str) -> str:
         return ""
 
 
-def qos_yaml(reliable: bool, transient_local: bool, depth: int) -> list:
-    """One offered QoS profile as rosbag2 (metadata version 9) serialises it."""
-    zero = {"sec": 0, "nsec": 0}
-    return [{"history": "keep_last", "depth": depth, "reliability": "reliable" if reliable else "best_effort",
-             "durability": "transient_local" if transient_local else "volatile", "deadline": dict(zero),
-             "lifespan": dict(zero), "liveliness": "automatic", "liveliness_lease_duration": dict(zero),
-             "avoid_ros_namespace_conventions": False}]
+def qos_entry(history: str, depth: int, reliability: str, durability: str, deadline_ns: int, lifespan_ns: int,
+              liveliness: str, lease_ns: int, avoid_ros_namespace_conventions: bool = False) -> dict:
+    """One publisher's offered QoS as rosbag2 (metadata version 9) serialises it: policies by their rmw names
+    ('keep_last', 'unknown', 'best_effort', ...), durations as {sec, nsec} (infinite: rmw's 9223372036 s,
+    854775807 ns). From discovery, history is 'unknown' and depth 0: DDS does not announce them."""
+    def duration(ns: int) -> dict:
+        sec, nsec = divmod(int(ns), NS)
+        return {"sec": sec, "nsec": nsec}
+    return {"history": history, "depth": int(depth), "reliability": reliability, "durability": durability,
+            "deadline": duration(deadline_ns), "lifespan": duration(lifespan_ns), "liveliness": liveliness,
+            "liveliness_lease_duration": duration(lease_ns),
+            "avoid_ros_namespace_conventions": bool(avoid_ros_namespace_conventions)}
 
 
 def stamp_of(data: bytes, offset: int = 4) -> int | None:

@@ -26,7 +26,7 @@ from quadruped_runtime.node_main import UNINTERRUPTED, default_sim_time, run
 from quadruped_runtime.ros_parameters import declare
 from quadruped_runtime.senders import SenderSubscription, sender_node
 
-from .bag import BagWriter, message_class, qos_yaml, schema_text, stamp_of
+from .bag import BagWriter, message_class, qos_entry, schema_text, stamp_of
 
 ASK_GRAPH_EVERY = 0.1       # s: how often the graph is asked to name a publisher it has not named yet
 
@@ -72,6 +72,13 @@ def _stamp_offset(type_name: str) -> int | None:
         if line:
             return 4 if line.split()[0] in ("std_msgs/Header", "Header") else None
     return None
+
+
+def offered_qos(q) -> dict:
+    """A discovered publisher's QoS profile (rclpy's QoSProfile) as the bag's offered_qos_profiles entry."""
+    return qos_entry(q.history.name.lower(), q.depth, q.reliability.name.lower(), q.durability.name.lower(),
+                     q.deadline.nanoseconds, q.lifespan.nanoseconds, q.liveliness.name.lower(),
+                     q.liveliness_lease_duration.nanoseconds, q.avoid_ros_namespace_conventions)
 
 
 class Recorder(Node):
@@ -158,7 +165,7 @@ class Recorder(Node):
                 self.get_logger().warning(f"not recording {name}: {e}")
                 self._subs[name] = None
                 continue
-            self.bag.add_topic(name, type_name, qos_yaml(reliable, latched, pubs[0].qos_profile.depth))
+            self.bag.add_topic(name, type_name, [offered_qos(p.qos_profile) for p in pubs])   # as rosbag2: one per publisher
             qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                              reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
