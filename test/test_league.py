@@ -21,3 +21,14 @@ def test_the_speed_range_is_the_slowest_and_fastest_walk_that_did_not_fall(tmp_p
     got = league.speed_range(tmp_path, "thesis", False, quick=True, workers=1)
     assert asked == [([("beta", [0.5, 0.65, 0.75])], league.FLAT_S)]           # first, middle, last
     assert got == {"speed_min_mps": 0.6, "speed_max_mps": 0.1 + 0.65, "speed_range_walked": "2 / 3 (beta)"}
+
+
+def test_the_graph_scenarios_walk_free_and_survive_a_killed_controller(tmp_path, monkeypatch):
+    """Through the ROS graph (shortened: 4 s free-running, one SIGKILL and restart): the scores come from the
+    simulator's own timing report and the soak's faults."""
+    monkeypatch.setattr(league, "FREE_S", 4.0)
+    monkeypatch.setattr(league, "RESTARTS", {"duration": 16.0, "every": 8.0})      # one kill, at 8 wall s
+    got = league.graph_scores(tmp_path, "thesis", False)
+    assert 0.0 < got["free_on_time_pct"] <= 100.0 and got["free_realtime_factor"] > 0.0
+    assert got["free_gamma"] is None or 0.0 < got["free_gamma"] < 1.0
+    assert got["kills_survived"] in ("1 / 1", "0 / 1"), got                     # one kill, no process died

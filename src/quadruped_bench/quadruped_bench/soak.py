@@ -53,6 +53,8 @@ class Soak:
     every: float                # wall seconds between faults
     seed: int = 1
     kinds: tuple = tuple(FAULTS)
+    controller: str = "thesis"   # whose controllers walk (a registered controller with executables: layout nodes)
+    coordination: bool = False
     faults: list = field(default_factory=list)     # (wall s, kind, detail)
     falls: list = field(default_factory=list)      # (wall s, sim s, the fault before it or None)
     samples: list = field(default_factory=list)    # (wall s, {process: RSS MB}, on-time %, realtime factor)
@@ -136,8 +138,9 @@ class _Run:
         from quadruped_runners.swap import Switcher
 
         self.soak, self.progress, self.out = soak, progress, Path(soak.out)
-        self.spec = build("ref", ["sim.mode=free"], duration=1e6, layout="nodes")
-        self.graph = ProcessGraph(self.spec, self.out, extra_nodes=_tegotae_standby())
+        self.spec = build("ref", ["sim.mode=free"], [soak.controller], duration=1e6, layout="nodes",
+                          coordination=soak.coordination)
+        self.graph = ProcessGraph(self.spec, self.out, extra_nodes=_tegotae_standby() if "swap" in soak.kinds else [])
         self.monitor = Monitor()
         self.diag = _Diagnostics(self.monitor.node)
         self.wrench = self.monitor.node.create_publisher(WrenchStamped, interface.TRUNK_WRENCH, 10)

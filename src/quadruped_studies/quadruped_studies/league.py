@@ -12,15 +12,19 @@ any plug-in installed) at its own REF pattern (its parameter files for ``ref``):
   largest force below the first that makes it fall (whatever gait it walks: a controller's gait is its own);
 * terrain: Table 5.2's foreleg and hind-leg steps and up and down slopes: the largest below the first fall;
 * freeze: each leg's controller frozen for 0.5 s at t = 5 s (a stalled process): the legs whose freeze it
-  survives (the simulator stands the lost leg, App. D).
+  survives (the simulator stands the lost leg, App. D);
+* through the ROS graph, on this machine (``graph_scores``; the full tier, or ``--graph``): free-running at the
+  default pace (commands on time, the R achieved, gamma beside the lock-step walk's), and a leg controller
+  SIGKILLed and started again three times (the kills survived).
 
-Every trial is an in-process `quadruped sweep` row, cached by its specification's record (same inputs, same
-numbers); `--dask ADDRESS` runs them on a cluster. Not yet in the league (docs/league.md): a killed-and-restarted
-controller and free-running on time, which need a graph.
+Every in-process trial is a `quadruped sweep` row, cached by its specification's record (same inputs, same
+numbers); `--dask ADDRESS` runs them on a cluster. The graph scenarios measure this machine: never cached, always
+run here.
 """
 from __future__ import annotations
 
 import math
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -31,7 +35,7 @@ from quadruped_runners.sweep import inclusive_range
 from quadruped_experiments.chapter5 import TERRAINS
 from quadruped_experiments.common import _fmt, _write, largest_below_first_failure
 
-LEAGUE_VERSION = 2          # 2: the speed range
+LEAGUE_VERSION = 3          # 2: the speed range; 3: free-running and a killed-and-restarted controller (the graph)
 FLAT_S = 20.0
 PUSH_S = 5.0 + 1.0 + SETTLE + JUDGE        # LateralPush's default 'after' (5 s), a cycle, then the judgement
 FORCES = {True: [2.0, 6.0, 12.0], False: inclusive_range(2.0, 24.0, 2.0)}
@@ -39,6 +43,8 @@ TERRAIN_N = {True: 3, False: 10}           # magnitudes per terrain, evenly up t
 LEAGUE_TERRAINS = ("Foreleg", "Hind leg", "Up slope", "Down slope")
 FREEZE = {"freeze.start": 5.0, "freeze.duration": 0.5}
 FREEZE_S = 9.0
+FREE_S = 10.0                                    # sim s of the free-running walk (composed layout, default pace)
+RESTARTS = {"duration": 40.0, "every": 10.0}     # wall s: quadruped soak with SIGKILL and restart only (3 kills)
 
 
 def entrants(names=()) -> list:
@@ -91,6 +97,37 @@ def score(out: Path, controller: str, coordination: bool, quick: bool, workers: 
     return row
 
 
+def graph_scores(out: Path, controller: str, coordination: bool) -> dict:
+    """The scenarios that need the ROS graph, run on this machine: free-running at the default pace (on time, the R
+    achieved, gamma), and a leg controller SIGKILLed and started again (quadruped soak's kill_leg, 3 times)."""
+    from quadruped_bench.soak import Soak, run_soak
+    from quadruped_runners.bringup import run_trial
+    from quadruped_runners.runs import trial_summary
+    from quadruped_runners.spec import build
+    from quadruped_runtime.controllers import registry
+
+    tag = f"{controller}_{int(coordination)}"
+    where = out / ".graph"
+    shutil.rmtree(where / f"free_{tag}", ignore_errors=True)
+    spec = build("ref", ["sim.mode=free"], [controller], duration=FREE_S, coordination=coordination)
+    summary = trial_summary(spec, run_trial(spec, where / f"free_{tag}"))
+    row = {"free_on_time_pct": summary["timing"].get("on_time_pct"),
+           "free_realtime_factor": summary["timing"].get("realtime_factor_achieved"),
+           "free_gamma": None if summary.get("fell") else summary.get("gamma")}
+    if registry()[controller].executable is None:
+        row["kills_survived"] = "needs its executables (layout nodes)"
+        return row
+    shutil.rmtree(where / f"restart_{tag}", ignore_errors=True)
+    report = run_soak(Soak(out=where / f"restart_{tag}", kinds=("kill_leg",), controller=controller,
+                           coordination=coordination, **RESTARTS), progress=lambda _line: None)
+    kills = [tuple(f) for f in report["faults"]]
+    fell_after = {tuple(f["after"]) for f in report["falls"] if f["after"] is not None}
+    died = [d[1] for d in report["deaths"]]
+    row["kills_survived"] = f"{len(kills) - len(fell_after)} / {len(kills)}" + (
+        f" ({', '.join(died)} died)" if died else "")
+    return row
+
+
 def speed_range(out: Path, controller: str, coordination: bool, quick: bool, workers: int, dask=None) -> dict:
     """The slowest and fastest flat walks (m/s) over the controller's speed knob, and how many did not fall."""
     from quadruped_runtime.controllers import registry
@@ -114,20 +151,29 @@ COLUMNS = [("gait", "gait", "s"), ("speed_mps", "speed (m/s)", ".3f"), ("T_tot_s
     (f"push_{leg}_N", f"push {leg} (N)", "g") for leg in LEGS] + [
     ("terrain_foreleg_mm", "fore step (mm)", ".0f"), ("terrain_hind_leg_mm", "hind step (mm)", ".0f"),
     ("terrain_up_slope_deg", "up slope (°)", ".0f"), ("terrain_down_slope_deg", "down slope (°)", ".0f"),
-    ("freeze_survived", "0.5 s freeze survived", "s")]
+    ("freeze_survived", "0.5 s freeze survived", "s"),
+    ("free_on_time_pct", "free-running: on time (%)", ".2f"), ("free_realtime_factor", "free-running: R", ".2f"),
+    ("free_gamma", "free-running: γ", ".3f"), ("kills_survived", "SIGKILL + restart survived", "s")]
+GRAPH_KEYS = ("free_on_time_pct", "free_realtime_factor", "free_gamma", "kills_survived")
 
 
-def league(out: Path, quick: bool, workers: int, names=(), dask=None) -> list[dict]:
-    """Score every entrant; write OUT/league.csv, league.md, league.png; the rows."""
+def league(out: Path, quick: bool, workers: int, names=(), dask=None, graph: bool | None = None) -> list[dict]:
+    """Score every entrant; write OUT/league.csv, league.md, league.png; the rows. ``graph``: run the graph
+    scenarios (default: in the full tier only)."""
     out = Path(out)
+    graph = not quick if graph is None else graph
     rows = []
     for name, controller, coordination in entrants(names):
-        rows.append({"entrant": name, **score(out, controller, coordination, quick, workers, dask)})
+        row = {"entrant": name, **score(out, controller, coordination, quick, workers, dask)}
+        row.update(graph_scores(out, controller, coordination) if graph else dict.fromkeys(GRAPH_KEYS))
+        rows.append(row)
     keys = ["entrant", "fell_flat"] + [k for k, _, _ in COLUMNS]
     tier = "quick" if quick else "full"
+    command = "quadruped league" + (" --quick" if quick else "") + (
+        " --graph" if graph and quick else " --no-graph" if not graph and not quick else "")
     md = [f"# The league, version {LEAGUE_VERSION} ({tier} tier)\n",
           "Every registered leg controller on the thesis's trials (docs/league.md: each score's definition, units "
-          f"and what counts as survived). `quadruped league{' --quick' if quick else ''}`.\n",
+          f"and what counts as survived). `{command}`" + ("" if graph else "; the graph scenarios not run (–)") + ".\n",
           "| entrant | " + " | ".join(h for _, h, _ in COLUMNS) + " |", "|---|" + "---|" * len(COLUMNS)]
     for r in rows:
         cells = [r[k] if f == "s" and r[k] is not None else _fmt(r[k], f) if r[k] is not None and not (

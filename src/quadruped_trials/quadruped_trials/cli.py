@@ -265,7 +265,7 @@ def cmd_experiment(a):
 def cmd_league(a):
     from quadruped_studies.league import league
 
-    rows = league(Path(a.out), a.quick, a.jobs or os.cpu_count() or 1, a.entrant or (), a.dask)
+    rows = league(Path(a.out), a.quick, a.jobs or os.cpu_count() or 1, a.entrant or (), a.dask, a.graph)
     print(f"{len(rows)} entrants: {Path(a.out) / 'league.md'}, league.csv, league.png")
     return 0
 
@@ -452,6 +452,9 @@ def _search_parsers(sub):
     lg.add_argument("--out", default="results", help="where league.csv, .md, .png go (default results)")
     lg.add_argument("--quick", action="store_true", help="the quick tier (fewer forces and magnitudes; CI)")
     lg.add_argument("--entrant", action="append", help="only this entrant (repeatable; default: all)")
+    lg.add_argument("--graph", action=argparse.BooleanOptionalAction, default=None,
+                    help="the scenarios through the ROS graph on this machine (free-running, SIGKILL + restart); "
+                         "default: in the full tier only")
     _cluster_arguments(lg)
     lg.set_defaults(fn=cmd_league)
     o = sub.add_parser("optimize", help="the gait that costs least at a target speed, surviving the league's push "
