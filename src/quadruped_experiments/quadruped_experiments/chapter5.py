@@ -306,3 +306,71 @@ def sec5_2_3(out: Path, quick: bool, workers: int):
     with open(out / "sec5_2_3_pushed.csv", "w") as f:           # the gaits after a lost walk (README's sentence)
         f.write("gait,trials,of\n" + "".join(f"{g},{n},{len(pushed)}\n" for g, n in lost.most_common()))
     return rows
+
+
+# ------------------------------------------------------------------ Eq 5.4 in ordinary walking (Sec 5.3)
+EQ5_4_SKIP = 10          # lift-offs of each foreleg left out at the start (App. D's first steps)
+
+
+def _eq5_4_walk(job):
+    pattern, coordination = job
+    from quadruped_runners import inprocess
+    spec = build(pattern, duration=20.0, coordination=coordination)
+    s = inprocess.simulate(spec)
+    return s.arrays(), s.summary(), {leg: spec.legs[leg]["chi"] for leg in ("FL", "FR")}
+
+
+def _liftoffs(a, leg: str):
+    """(period index of each lift-off, the swing's duration in s or None if it never landed) of ``leg``."""
+    i = LEGS.index(leg)
+    st = a["stance"][:, i].astype(bool)
+    lo = np.flatnonzero(st[:-1] & ~st[1:]) + 1
+    td = np.flatnonzero(~st[:-1] & st[1:]) + 1
+    out = []
+    for k in lo:
+        after = td[td > k]
+        out.append((int(k), float(a["t"][after[0]] - a["t"][k]) if len(after) else None))
+    return out
+
+
+def eq5_4(out: Path, quick: bool, workers: int):
+    """Eq 5.4 in an unperturbed walk: at each foreleg lift-off after the first ten, f_n,LO - chi^ and the
+    omega_mod / omega^ Eq 5.4 gives the swing that follows (coordination.ascending with Table 5.1's lambda and
+    chi_ampl: the coordination's own code); a swing is shortened where omega_mod > 0. Beside it, FL's mean swing
+    and duty ratio with and without the coordination. 20 s in-process walks, REF and LNG."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    from coordination.ascending import AscendingCoordination
+    from coordination.params import core_arguments, validate
+
+    jobs = [(p, c) for p in ("ref", "lng") for c in (True, False)]
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        walks = dict(zip(jobs, pool.map(_eq5_4_walk, jobs)))
+    eq = AscendingCoordination(**core_arguments(validate({})))         # Table 5.1
+    rows = []
+    for pattern in ("ref", "lng"):
+        (a, summ, chi), (a0, summ0, _) = walks[(pattern, True)], walks[(pattern, False)]
+        dn, mod = [], []
+        for leg in ("FL", "FR"):
+            for k, _ in _liftoffs(a, leg)[EQ5_4_SKIP:]:
+                f_lo = float(a["f_n"][k, LEGS.index(leg)])      # the load the controller lifted off with (its f_n_lo)
+                dn.append(f_lo - chi[leg])
+                mod.append(eq.on_foreleg_liftoff(leg, f_lo, chi[leg], 1.0))
+        sw = [d for _, d in _liftoffs(a, "FL")[EQ5_4_SKIP:] if d is not None]
+        sw0 = [d for _, d in _liftoffs(a0, "FL")[EQ5_4_SKIP:] if d is not None]
+        rows.append([pattern.upper(), len(dn), float(np.mean(dn)), min(dn), max(dn), 100 * float(np.mean(mod)),
+                     100 * min(mod), 100 * max(mod), 100 * float(np.mean(np.asarray(mod) > 0)),
+                     float(np.mean(sw)), float(np.mean(sw0)), summ["beta"]["FL"], summ0["beta"]["FL"]])
+    header = ["walk", "liftoffs", "dn_mean_N", "dn_min_N", "dn_max_N", "omega_mod_mean_pct", "omega_mod_min_pct",
+              "omega_mod_max_pct", "shortened_pct", "fl_swing_s", "fl_swing_uncoordinated_s", "beta_fl",
+              "beta_fl_uncoordinated"]
+    md = ["# Eq 5.4 in an unperturbed walk: does it lengthen ordinary foreleg swings?\n",
+          " ".join((eq5_4.__doc__ or "").split()) + "\n",
+          "| walk | lift-offs | f_n,LO - chi^ (N): mean, range | omega_mod / omega^: mean, range | swings shortened "
+          "| FL T_sw with / without coordination | FL beta with / without |", "|---|---|---|---|---|---|---|",
+          *[f"| {r[0]} | {r[1]} | {r[2]:+.2f}, {r[3]:+.2f} ... {r[4]:+.2f} | {r[5]:+.2f} %, {r[6]:+.1f} % ... "
+            f"{r[7]:+.1f} % | {r[8]:.0f} % | {r[9]:.4f} / {r[10]:.4f} s | {r[11]:.3f} / {r[12]:.3f} |" for r in rows],
+          "\nThesis (Sec 5.3): \"the duration of the subsequent swing phase of the foreleg is shortened\" where a "
+          "foreleg lifts off overloaded (f_n,LO > chi^); in ordinary walking it gives no number.\n"]
+    _write(out, "eq5_4", header, rows, "\n".join(md))
+    return rows

@@ -13,7 +13,7 @@ from pathlib import Path
 from quadruped_experiments.adjustments import fig4_10_adjusted, fig4_15_adjusted
 from quadruped_experiments.chapter4 import fig4_7, fig4_8, fig4_10, fig4_15, patterns
 from quadruped_studies.joint_models import joint_models
-from quadruped_experiments.chapter5 import fig5_4, fig5_11, push_survival, sec5_2_3, table5_2, terrain_survival
+from quadruped_experiments.chapter5 import eq5_4, fig5_4, fig5_11, push_survival, sec5_2_3, table5_2, terrain_survival
 from quadruped_studies.model_choices import ablation, freeze
 from quadruped_studies.stiffness import leg_stiffness
 from quadruped_experiments.traces import fig4_13, fig5_10, transient, unloading, unloading_candidates
@@ -26,7 +26,7 @@ EXPERIMENTS = {"patterns": patterns, "fig4_7": fig4_7, "fig4_8": fig4_8, "fig4_1
                "table5_2": table5_2, "terrain_survival": terrain_survival, "ablation": ablation, "freeze": freeze,
                "tegotae_gaits": tegotae_gaits, "tegotae_push": tegotae_push, "leg_stiffness": leg_stiffness,
                "unloading": unloading, "transient": transient, "fig4_13": fig4_13,
-               "fig5_10": fig5_10, "unloading_candidates": unloading_candidates, "joint_models": joint_models,
+               "fig5_10": fig5_10, "eq5_4": eq5_4, "unloading_candidates": unloading_candidates, "joint_models": joint_models,
                "optimize_front": optimize_front}
 
 
