@@ -88,7 +88,7 @@ def unloading(out: Path, quick: bool, workers: int):
 
 # ------------------------------------------------------------------ why our FL unloads: candidates
 CANDIDATES = (("as implemented (Table 4.3, c = 1)", ()),
-              ("legs half as stiff (c = 0.5: the thesis's duty ratios)", ("c=0.5",)),
+              ("legs half as stiff (c = 0.5: the thesis's duty ratios with rigid joints)", ("c=0.5",)),
               ("the stance foot held at r^_PEP once phi = 2 pi (Eq 4.8)", ("after_pep=hold",)))
 HL_FORCES = inclusive_range(2.0, 40.0, 2.0)
 
