@@ -1,4 +1,6 @@
 """The free-running pace (quadruped_sim.pace): no bunching after a late tick; the adaptive R."""
+import math
+
 import pytest
 
 from quadruped_sim.pace import Pacer
@@ -171,3 +173,27 @@ def test_a_window_at_a_low_pace_ends_within_its_wall_time():
         now += H / p.r                   # 0.1 s a period at R = 0.02: 50 periods would take 5 s
         periods += 1
     assert periods <= 7 and now <= 0.8
+
+
+def test_the_steady_real_time_factor_leaves_the_start_up_out():
+    """realtime_factor_steady counts only what comes after mark_steady (the slow start's end); the whole run's
+    factor keeps the start-up."""
+    from quadruped_sim.timing import PeriodStats
+    t = PeriodStats(("HL",))
+    t.running(True, 0.0)
+    for _ in range(100):                     # start-up: 0.2 s of sim time in 1.6 wall s (R 0.125)
+        t.stepped(2_000_000)
+    assert math.isnan(t.realtime_factor_steady(1.6))
+    t.mark_steady(1.6)
+    for _ in range(1000):                    # then 2 s of sim time in 2.5 wall s (R 0.8)
+        t.stepped(2_000_000)
+    t.mark_steady(3.0)                       # a second mark changes nothing
+    assert t.realtime_factor_steady(4.1) == pytest.approx(0.8)
+    assert t.realtime_factor(4.1) == pytest.approx(2.2 / 4.1)
+    assert t.summary(4.1)["realtime_factor_steady"] == pytest.approx(0.8)
+
+
+def test_the_pace_says_when_its_slow_start_is_over():
+    p = Pacer(0.002, 1.0, adaptive=True)
+    assert p.starting
+    assert not Pacer(0.002, 1.0, adaptive=False).starting

@@ -46,7 +46,7 @@ SCHEMA = {
     "wall_duration_s": ("s", "wall time of the walk, from resume to the last state"),
     "real_time_factor": ("1", "sim_duration_s / wall_duration_s"),
     "timing": ("mapping", "the simulator's own timing figures from /diagnostics: realtime_factor_achieved, "
-                          "answer_latency_p50_ms / p99_ms, leg_periods, on_time_pct / late_pct / missing_pct "
+                          "realtime_factor_steady (free-running: since the pace left its slow start), answer_latency_p50_ms / p99_ms, leg_periods, on_time_pct / late_pct / missing_pct "
                           "(free-running: commands on time, late or missing, %), realtime_factor_pace, pace "
                           "(why), pace_lowerings"),
     "push": ("mapping", "with a push: leg, force (N), cycle, applied_at_s, fell, survived (Sec 5.2.3: no fall and "

@@ -270,6 +270,7 @@ def bench_pace(seconds: float, out: Path, layout: str = "composed", fixed=PACE_F
                                 sim_params={"mode": "free", "pace": pace, "realtime_factor": rate})
                 t = g["timing"]
                 runs.append({"pace": pace, "R": rate, "rtf": t.get("realtime_factor_achieved"),
+                             "rtf_steady": t.get("realtime_factor_steady"),
                              "on_time_pct": t.get("on_time_pct"), "pace_end": t.get("realtime_factor_pace"),
                              "fell": g["gait"]["fell"]})
     kept = [r for r in runs if r["pace"] == "fixed" and (r["on_time_pct"] or 0) >= 99.0 and not r["fell"]]
@@ -277,15 +278,23 @@ def bench_pace(seconds: float, out: Path, layout: str = "composed", fixed=PACE_F
     adaptive = [r["rtf"] for r in runs if r["pace"] == "adaptive" and r["rtf"] is not None]
     ratio = None if best is None or not adaptive else float(np.median(adaptive)) / best
     best_rtf = None if best is None else float(np.median([r["rtf"] for r in kept if r["R"] == best]))
+    # after the start-up (the adaptive pace's slow start, which the target leaves out): the world's speed
+    steady = [r["rtf_steady"] for r in runs if r["pace"] == "adaptive" and r.get("rtf_steady") == r.get("rtf_steady")
+              and r.get("rtf_steady") is not None]
+    best_steady = None if best is None else float(np.median([r["rtf_steady"] for r in kept if r["R"] == best]))
     return {"layout": layout, "seconds": seconds, "runs": runs, "best_fixed_R_on_time": best,
             "best_fixed_rtf_median": best_rtf, "adaptive_rtf_median": float(np.median(adaptive)) if adaptive else None,
-            "ratio": ratio, "ratio_achieved": None if ratio is None else float(np.median(adaptive)) / best_rtf}
+            "ratio": ratio, "ratio_achieved": None if ratio is None else float(np.median(adaptive)) / best_rtf,
+            "adaptive_rtf_steady_median": float(np.median(steady)) if steady else None,
+            "ratio_steady": None if best is None or not steady else float(np.median(steady)) / best,
+            "ratio_steady_achieved": None if best_steady is None or not steady else float(np.median(steady)) / best_steady}
 
 
 def print_pace(p: dict):
     print(f"\nfree-running pace, layout {p['layout']}, {p['seconds']:g} s each, interleaved:")
     for r in p["runs"]:
-        print(f"  {r['pace']:<8} R {r['R']:<5g}: achieved {r['rtf'] or float('nan'):.3f}, on time "
+        print(f"  {r['pace']:<8} R {r['R']:<5g}: achieved {r['rtf'] or float('nan'):.3f} "
+              f"(after the start-up {r.get('rtf_steady') or float('nan'):.3f}), on time "
               f"{r['on_time_pct'] or float('nan'):.2f} %, pace at the end {r['pace_end'] or float('nan'):.3f}, "
               f"fell {r['fell']}")
     best = p["best_fixed_R_on_time"]
@@ -293,6 +302,10 @@ def print_pace(p: dict):
           f"{p['adaptive_rtf_median'] or float('nan'):.3f} (median), "
           f"{'–' if p['ratio'] is None else format(p['ratio'], '.2f')} of it (target >= 0.9), "
           f"{'–' if p['ratio'] is None else format(p['ratio_achieved'], '.2f')} of what that fixed R achieved")
+    if p.get("ratio_steady") is not None:
+        print(f"  after the start-up (the slow start left out): the default achieved {p['adaptive_rtf_steady_median']:.3f} "
+              f"(median), {p['ratio_steady']:.2f} of that fixed R (target >= 0.9), {p['ratio_steady_achieved']:.2f} of "
+              "what it achieved after its own first period")
 
 
 def pace_main(out_file: str | None = None, seconds: float = 10.0, layout: str = "composed"):

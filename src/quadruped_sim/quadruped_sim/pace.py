@@ -76,6 +76,11 @@ class Pacer:
         self.reason = (f"adaptive: starting at R = {self.r:g} (ceiling {self.r_max:g})" if adaptive
                        else f"fixed: R = {self.r:g} as asked")
 
+    @property
+    def starting(self) -> bool:
+        """Still in the slow start (adaptive): its R is not yet the world's speed."""
+        return self._slow_start
+
     # ------------------------------------------------------------------ time
     def start(self, now: float) -> None:
         self.due = now

@@ -255,6 +255,8 @@ class Simulator(Node):
         changed = self.pacer.counted(len(registered), len(on_time & registered), registered - on_time)
         if changed:
             self.get_logger().info(changed, throttle_duration_sec=2.0)
+        if not self.pacer.starting:
+            self.timing.mark_steady(now)
         self.pacer.ticked(now)
         if self._pace_timer is not None:          # the next period's due time: never early, never bunched
             self._pace_timer.timer_period_ns = max(10_000, nanoseconds(self.pacer.wait(self._wall())))

@@ -68,6 +68,7 @@ class PeriodStats:
         self.run_wall = 0.0          # wall s spent running
         self.run_sim_ns = 0          # sim ns advanced while running
         self._running_since = None
+        self._steady = None          # (sim ns, wall s spent) when the pace left its start-up (mark_steady)
 
     # ------------------------------------------------------------------ events
     def published(self, stamp_ns: int, wall: float) -> None:
@@ -102,10 +103,26 @@ class PeriodStats:
     def stepped(self, h_ns: int) -> None:
         self.run_sim_ns += h_ns
 
+    def mark_steady(self, wall: float) -> None:
+        """The pace has left its start-up (the adaptive pace's slow start; a fixed pace at once): what comes after
+        is the world's speed (realtime_factor_steady)."""
+        if self._steady is None:
+            self._steady = (self.run_sim_ns, self._spent(wall))
+
     # ------------------------------------------------------------------ figures
+    def _spent(self, wall: float) -> float:
+        return self.run_wall + (wall - self._running_since if self._running_since is not None else 0.0)
+
     def realtime_factor(self, wall: float) -> float:
-        spent = self.run_wall + (wall - self._running_since if self._running_since is not None else 0.0)
+        spent = self._spent(wall)
         return seconds(self.run_sim_ns) / spent if spent > 0 else float("nan")
+
+    def realtime_factor_steady(self, wall: float) -> float:
+        """The real-time factor since mark_steady (NaN before it, or lock-step: no pace)."""
+        if self._steady is None:
+            return float("nan")
+        spent = self._spent(wall) - self._steady[1]
+        return seconds(self.run_sim_ns - self._steady[0]) / spent if spent > 0 else float("nan")
 
     def summary(self, wall: float) -> dict:
         lat = np.asarray(self.latency) * 1e3
@@ -114,6 +131,7 @@ class PeriodStats:
         total["missing"] = max(0, n - total["on_time"] - total["late"])
         return {
             "realtime_factor_achieved": self.realtime_factor(wall),
+            "realtime_factor_steady": self.realtime_factor_steady(wall),
             "answer_latency_p50_ms": float(np.percentile(lat, 50)) if len(lat) else float("nan"),
             "answer_latency_p99_ms": float(np.percentile(lat, 99)) if len(lat) else float("nan"),
             "answers": int(len(lat)),
