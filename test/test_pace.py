@@ -197,3 +197,16 @@ def test_the_pace_says_when_its_slow_start_is_over():
     p = Pacer(0.002, 1.0, adaptive=True)
     assert p.starting
     assert not Pacer(0.002, 1.0, adaptive=False).starting
+
+
+def test_the_timing_ring_keeps_the_last_values_in_memory_allocated_once():
+    from quadruped_sim.timing import Ring
+    r = Ring(3)
+    assert len(r) == 0 and r.values().tolist() == []
+    for x in (1.0, 2.0):
+        r.append(x)
+    assert r.values().tolist() == [1.0, 2.0]
+    buffer = r._a
+    for x in (3.0, 4.0, 5.0):
+        r.append(x)
+    assert len(r) == 3 and r.values().tolist() == [3.0, 4.0, 5.0] and r._a is buffer

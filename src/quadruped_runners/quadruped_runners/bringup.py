@@ -410,7 +410,7 @@ def run_composed(spec: TrialSpec, out_dir: Path) -> Run:
                 raise RuntimeError("composed graph made no progress")
         wall = time.monotonic() - t0
         monitor.spin(0.5)
-        round_trips = list(sim.round_trips)
+        round_trips = sim.round_trips.values().tolist()
     finally:
         if intra is not None:
             intra.close()

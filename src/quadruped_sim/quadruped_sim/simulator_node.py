@@ -6,7 +6,6 @@ state). Topics, QoS and semantics: docs/interfaces.md.
 """
 from __future__ import annotations
 
-import collections
 import math
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -38,7 +37,7 @@ from . import transforms
 from .command_intake import CommandIntake
 from .params import PARAMETERS, validate, world_config
 from .pace import Pacer
-from .timing import DelayedCommands, PeriodStats
+from .timing import DelayedCommands, PeriodStats, Ring
 from .world import World
 
 MATCH_WAIT = 5.0     # wall s the first step waits for this node's writers to match the graph's subscriptions
@@ -59,7 +58,7 @@ class Simulator(Node):
         self._heard = {leg: -math.inf for leg in model.LEGS}   # wall s of each owner's last valid command
         self.steps_published = 0
         self._last_state_ns = None
-        self.round_trips = collections.deque(maxlen=200_000)   # wall s from a state to its last answer
+        self.round_trips = Ring(200_000)   # wall s from a state to its last answer (lock-step)
         self.timing = PeriodStats(model.LEGS)
         self._h_ns = nanoseconds(self.world.config.control_period)
         self.delayed = DelayedCommands(model.LEGS, round(self.values["actuation_delay"]) * self._h_ns)
@@ -447,8 +446,8 @@ class Simulator(Node):
         self.pub_diag.publish(arr)
 
     def destroy_node(self):
-        if self.round_trips:
-            rt = sorted(self.round_trips)
+        if len(self.round_trips):
+            rt = sorted(self.round_trips.values())
             p = lambda q: rt[min(len(rt) - 1, int(q * len(rt)))] * 1e3  # noqa: E731
             self.get_logger().info(f"lock-step round trip (state -> every answer) over {len(rt)} steps: "
                                    f"p50 {p(0.5):.3f} ms, p99 {p(0.99):.3f} ms")

@@ -59,10 +59,34 @@ class DelayedCommands:
         return act, on_time
 
 
+class Ring:
+    """The last ``size`` numbers, in one buffer allocated at the start: its memory never grows (a bounded deque of
+    Python floats grows to 32 bytes a value until it is full, +6.4 MB for 200,000 over the first hour of a slow
+    free-running walk, which an hour's soak showed as the simulator's growth)."""
+
+    def __init__(self, size: int):
+        self._a = np.zeros(size)
+        self._n = 0
+
+    def append(self, x: float) -> None:
+        self._a[self._n % len(self._a)] = x
+        self._n += 1
+
+    def __len__(self) -> int:
+        return min(self._n, len(self._a))
+
+    def values(self) -> np.ndarray:
+        """The values held (oldest first)."""
+        if self._n <= len(self._a):
+            return self._a[:self._n].copy()
+        k = self._n % len(self._a)
+        return np.concatenate([self._a[k:], self._a[:k]])
+
+
 class PeriodStats:
     def __init__(self, legs, history: int = 200_000):
         self.legs = tuple(legs)
-        self.latency = collections.deque(maxlen=history)      # wall s, state published -> its answer
+        self.latency = Ring(history)      # wall s, state published -> its answer
         self._published = collections.OrderedDict()           # stamp -> wall s, the last states
         self.counts = {leg: {"due": 0, "on_time": 0, "late": 0} for leg in self.legs}
         self.run_wall = 0.0          # wall s spent running
@@ -125,7 +149,7 @@ class PeriodStats:
         return seconds(self.run_sim_ns - self._steady[0]) / spent if spent > 0 else float("nan")
 
     def summary(self, wall: float) -> dict:
-        lat = np.asarray(self.latency) * 1e3
+        lat = self.latency.values() * 1e3
         total = {k: sum(c[k] for c in self.counts.values()) for k in ("due", "on_time", "late")}
         n = total["due"]
         total["missing"] = max(0, n - total["on_time"] - total["late"])
