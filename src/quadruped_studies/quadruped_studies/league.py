@@ -193,7 +193,8 @@ def _plot(path: Path, rows):
     groups = [("speed (m/s): REF, slowest, fastest", ["speed_mps", "speed_min_mps", "speed_max_mps"]), ("cost of transport", ["cost_of_transport"]),
               ("push survived (N)", [f"push_{leg}_N" for leg in LEGS]),
               ("step (mm)", ["terrain_foreleg_mm", "terrain_hind_leg_mm"]),
-              ("slope (°)", ["terrain_up_slope_deg", "terrain_down_slope_deg"])]
+              ("slope (°)", ["terrain_up_slope_deg", "terrain_down_slope_deg"]),
+              ("free-running (graph): R achieved", ["free_realtime_factor"])]
     fig, axes = plt.subplots(1, len(groups), figsize=(3.2 * len(groups), 3.2))
     width = 0.8 / max(1, len(rows))
     for ax, (title, keys) in zip(axes, groups):
@@ -204,6 +205,7 @@ def _plot(path: Path, rows):
         ax.set_xticklabels([k.replace("terrain_", "").replace("push_", "").replace("_N", "").replace("_mm", "")
                             .replace("_deg", "").replace("_mps", "").replace("cost_of_transport", "CoT")
                             .replace("speed_min", "slowest").replace("speed_max", "fastest").replace("speed", "REF")
+                            .replace("free_realtime_factor", "R")
                             for k in keys], rotation=30, fontsize=7)
         ax.set_title(title, fontsize=9)
     axes[0].legend(fontsize=6)
