@@ -90,6 +90,22 @@ def test_publishes_state_topics(graph):
     assert (got["/odom"].header.frame_id, got["/odom"].child_frame_id) == ("odom", "base_link")     # REP-105
 
 
+def test_the_simulator_offers_pause_and_reset_under_the_interfaces_names(graph):
+    """The node declares ~/pause and ~/reset; monitor, soak and users call interface.SIMULATOR_PAUSE/RESET: the two
+    spellings must name the same services, and a pause through the interface's name reaches the node."""
+    from std_srvs.srv import SetBool, Trigger
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("mode", value="free")])
+    probe = graph.add(Node, "probe")
+    services = dict(sim.get_service_names_and_types())
+    assert services.get(interface.SIMULATOR_PAUSE) == ["std_srvs/srv/SetBool"], sorted(services)
+    assert services.get(interface.SIMULATOR_RESET) == ["std_srvs/srv/Trigger"], sorted(services)
+    pause = probe.create_client(SetBool, interface.SIMULATOR_PAUSE)
+    graph.spin_until(pause.service_is_ready, 20, "the simulator's pause service")
+    future = pause.call_async(SetBool.Request(data=True))
+    graph.spin_until(future.done, 20, "the pause answer")
+    assert future.result().success and sim.paused
+
+
 def test_live_tf_and_a_latched_tf_static_place_every_link(graph):
     """/tf at the overview rate (odom -> base_link from /odom's pose, then each moving joint from its angle) and
     /tf_static once, transient local, for the four fixed sensor mounts: a subscriber that comes later gets it."""
