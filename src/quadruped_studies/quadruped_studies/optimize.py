@@ -26,7 +26,6 @@ OUT/trials.csv (every trial) and OUT/study.png (the value per trial and the spee
 from __future__ import annotations
 
 import csv
-import csv as csv_mod
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -288,7 +287,7 @@ def optimize_front(out: Path, quick: bool, workers: int):
     if not adjusted.exists():
         raise ValueError(f"{adjusted}: run quadruped experiment fig4_15_adjusted first (its settings are compared)")
     with open(adjusted) as f:
-        points = [r for r in csv_mod.DictReader(f) if r["reached"] == "True"]
+        points = [r for r in csv.DictReader(f) if r["reached"] == "True"]
     sets = [{"T_sw": float(p["T_sw"]), "beta": float(p["beta"]), "FL.c": float(p["c_fore"]),
              "FR.c": float(p["c_fore"]), "HL.c": float(p["c_hind"]), "HR.c": float(p["c_hind"]),
              "FL.dy_aep": float(p["dy_aep_fore"]), "FR.dy_aep": float(p["dy_aep_fore"])} for p in points]
