@@ -11,6 +11,7 @@
   <exec_depend>quadruped_analysis</exec_depend>
   <exec_depend>quadruped_runners</exec_depend>
   <exec_depend>perturbation</exec_depend>
+  <exec_depend>coordination</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>leg_controller</exec_depend>

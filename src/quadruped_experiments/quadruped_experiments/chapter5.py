@@ -3,6 +3,7 @@ and as survival over places in the cycle)."""
 from __future__ import annotations
 
 from collections import Counter
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -338,8 +339,6 @@ def eq5_4(out: Path, quick: bool, workers: int):
     omega_mod / omega^ Eq 5.4 gives the swing that follows (coordination.ascending with Table 5.1's lambda and
     chi_ampl: the coordination's own code); a swing is shortened where omega_mod > 0. Beside it, FL's mean swing
     and duty ratio with and without the coordination. 20 s in-process walks, REF and LNG."""
-    from concurrent.futures import ProcessPoolExecutor
-
     from coordination.ascending import AscendingCoordination
     from coordination.params import core_arguments, validate
 
