@@ -226,6 +226,30 @@ def test_lockstep_waits_for_every_registered_leg(graph):
     assert "HR" in sim.stepper.registered and not sim.stepper.lost
 
 
+def test_free_running_commands_act_again_after_a_reset(graph):
+    """A reset takes sim time back to 0: the commands that answer the new timeline's states must act, not wait
+    behind the old timeline's (which stamped the command in force up to the fall: quadruped soak's resets after a
+    fall then left every leg without commands and the robot fell again within 0.2 s, over and over)."""
+    from std_srvs.srv import Trigger
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("mode", value="free"),
+                                                    Parameter("realtime_factor", value=0.25)])
+    commander = graph.add(Commander)
+    graph.spin_until(lambda: sim.world.time > 0.2, 60, "0.2 s of free-running walk")
+    reset = commander.create_client(Trigger, interface.SIMULATOR_RESET)
+    old_timeline = min(sim.delayed.applied.values())      # the commands in force before the reset, at least this late
+    future = reset.call_async(Trigger.Request())
+    graph.spin_until(future.done, 20, "the reset")
+    commander.answered.clear()              # a leg controller restarts when it sees time go back (leg_node)
+    commander.rows.clear()
+    acted = []
+    set_command = sim.world.set_command
+    sim.world.set_command = lambda i, *a: (acted.append((model.LEGS[i], sim.world.time_ns)), set_command(i, *a))
+    graph.spin_until(lambda: {leg for leg, _ in acted} == set(model.LEGS) or sim.world.time_ns > old_timeline, 60,
+                     "every leg's commands acting after the reset")
+    assert {leg for leg, ns in acted if ns < old_timeline} == set(model.LEGS), (old_timeline, acted[:8])
+    assert max(sim.delayed.applied.values()) <= sim.world.time_ns
+
+
 def test_lost_controller_is_reported_and_skipped(graph):
     sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["FL"]),
                                                     Parameter("lockstep_timeout", value=0.3)])
