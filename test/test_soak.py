@@ -33,6 +33,19 @@ def test_the_verdict_names_what_must_not_happen(tmp_path):
     assert "recorder (2)" not in report["memory"]          # no minute of its own yet: no growth measured
 
 
+def test_the_verdict_wants_one_fall_after_a_topple_and_the_walk_going_on_after_the_reset(tmp_path):
+    s = Soak(tmp_path, 100, 20)
+    s.faults = [(20.0, "topple", "200 N"), (40.0, "push", "2 N"), (60.0, "topple", "200 N")]
+    s.falls = [(21.0, 4.0, s.faults[0]),                                   # the topple's own fall: wanted
+               (41.0, 8.0, s.faults[1]), (52.0, 0.2, s.faults[1])]         # fell again after the reset
+    s.samples, s.refused = [(0.0, {}, 99.0, 1.0)], {}
+    failures = verdict(summarize(s, {}, interrupted=False), max_growth_mb=50.0)
+    assert [f for f in failures if "walk did not go on" in f] == [
+        "2 falls after (40.0, 'push', '2 N') with no fault between: the walk did not go on after the reset"]
+    assert [f for f in failures if "topple" in f] == [
+        "the topple at 60.0 s did not make it fall: the reset was not exercised"]
+
+
 def test_every_fault_kind_has_its_fault_and_an_unknown_kind_is_refused(tmp_path):
     assert all(callable(getattr(soak._Run, kind, None)) for kind in soak.FAULTS)
     with pytest.raises(ValueError, match="'sleep'.*choose from kill_leg"):

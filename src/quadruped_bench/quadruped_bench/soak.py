@@ -9,6 +9,7 @@ named. Ctrl-C stops it at any point: every process is stopped and every bag fina
 """
 from __future__ import annotations
 
+import collections
 import json
 import os
 import random
@@ -40,7 +41,10 @@ FAULTS = {
     "bad_commands": ("another process publishes NaN and spoofed commands for 3 s: refused and counted", False),
     "kill_recorder": ("SIGKILL the recorder, start a new one with a new bag", False),
     "cpu_burst": ("a process that keeps one core busy for 5 s", True),
+    "topple": ("a lateral push of 200 N for 0.1 s: the robot falls, the simulator is reset (~/reset) and the walk "
+               "must go on from App. D's start", True),
 }
+TOPPLE_N = 200.0            # far beyond any push survived (24 N at most, results/league.md)
 MAY_FALL_WITHIN = 10.0      # wall s after a fault that may make it fall
 SAMPLE_EVERY = 5.0          # wall s between measurements
 FIRST_MINUTE = 60.0         # wall s of a process's start-up, left out of its memory growth
@@ -250,13 +254,17 @@ class _Run:
             ok, msg = self.switch.switch([(b, a) for a, b in to], timeout=10.0)
         return msg
 
-    def push(self, _leg):
+    def push(self, _leg, force: float = 2.0):
         from geometry_msgs.msg import WrenchStamped
         m = WrenchStamped()
         m.header.stamp = to_msg(nanoseconds(self.monitor.sim_time + 0.1))      # the sim time it ends
-        m.wrench.force.y = 2.0
+        m.wrench.force.y = force
         self.wrench.publish(m)
-        return "2 N"
+        return f"{force:g} N"
+
+    def topple(self, leg):
+        """A fall on purpose, so that every soak walks on after a reset (a reset once left every command late)."""
+        return self.push(leg, TOPPLE_N)
 
     def bad_commands(self, _leg):
         self.helpers.append(subprocess.Popen([sys.executable, "-m", "quadruped_bench.soak", "attacker", "3"],
@@ -345,6 +353,11 @@ def verdict(report: dict, max_growth_mb: float) -> list:
     bad = [f"{d[1]} exited with code {d[2]} at {d[0]:.0f} s without being killed" for d in report["deaths"]]
     bad += [f"a fall at {f['wall_s']} s after {f['after']}: not a fault that may make it fall" for f in report["falls"]
             if not f["allowed"]]
+    after = [tuple(f["after"]) for f in report["falls"] if f["after"] is not None]
+    bad += [f"{n} falls after {fault} with no fault between: the walk did not go on after the reset"
+            for fault, n in collections.Counter(after).items() if n > 1]
+    bad += [f"the topple at {f[0]} s did not make it fall: the reset was not exercised" for f in report["faults"]
+            if f[1] == "topple" and tuple(f) not in after]
     bad += [f"{b['bag']}: {b.get('error')}" for b in report["bags"] if not b["readable"]]
     bad += [f"{n}: resident memory grew {g['last_MB'] - g['first_MB']:.1f} MB (bound {max_growth_mb} MB)"
             for n, g in report["memory"].items() if g["last_MB"] - g["first_MB"] > max_growth_mb]
