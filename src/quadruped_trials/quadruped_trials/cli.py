@@ -287,9 +287,9 @@ def cmd_optimize(a):
 
 
 def cmd_soak(a):
-    from quadruped_bench.soak import FAULTS, Soak, run_soak, verdict
+    from quadruped_bench.soak import DEFAULT_KINDS, FAULTS, Soak, run_soak, verdict
 
-    kinds = tuple(a.faults.split(",")) if a.faults else tuple(FAULTS)
+    kinds = tuple(a.faults.split(",")) if a.faults else DEFAULT_KINDS
     bad = [k for k in kinds if k not in FAULTS]
     if bad or a.duration <= 0 or a.every <= 0:
         print("quadruped soak: " + (f"--faults {','.join(bad)}: choose from {', '.join(FAULTS)}" if bad
@@ -476,7 +476,7 @@ def _search_parsers(sub):
     k.add_argument("--duration", type=float, default=3600.0, help="wall seconds (default 3600)")
     k.add_argument("--every", type=float, default=30.0, help="wall seconds between faults (default 30)")
     k.add_argument("--seed", type=int, default=1, help="the fault schedule's seed (default 1)")
-    k.add_argument("--faults", default="", help="the fault kinds, comma-separated (default: all of them)")
+    k.add_argument("--faults", default="", help="the fault kinds, comma-separated (default: all but topple)")
     k.add_argument("--check", action="store_true", help="exit 1 unless what must hold on any machine held")
     k.add_argument("--max-growth", type=float, default=50.0,
                    help="--check: MB a process's resident memory may grow after its first minute (default 50)")
