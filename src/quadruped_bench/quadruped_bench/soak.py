@@ -46,7 +46,7 @@ FAULTS = {
 }
 TOPPLE_N = 200.0            # far beyond any push survived (24 N at most, results/league.md)
 # the default schedule's kinds: all but the topple, which is asked for by name (--faults ...,topple): under a 0.5-CPU
-# quota the walk did not go on after its reset (docs/benchmark.md, ninth round), a limit not yet fixed
+# quota a soak with it failed on an /odom gap not yet explained (docs/benchmark.md, ninth round)
 DEFAULT_KINDS = tuple(k for k in FAULTS if k != "topple")
 MAY_FALL_WITHIN = 10.0      # wall s after a fault that may make it fall
 SAMPLE_EVERY = 5.0          # wall s between measurements
@@ -266,7 +266,7 @@ class _Run:
         return f"{force:g} N"
 
     def topple(self, leg):
-        """A fall on purpose, so that every soak walks on after a reset (a reset once left every command late)."""
+        """A fall on purpose: the soak must walk on after the reset (a reset once left every command late)."""
         return self.push(leg, TOPPLE_N)
 
     def bad_commands(self, _leg):

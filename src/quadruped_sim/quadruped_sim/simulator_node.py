@@ -215,9 +215,7 @@ class Simulator(Node):
     def _on_reset(self, request, response):
         self.world.reset()
         self.stepper.reset()
-        # the commands in force and waiting answer the old timeline's states: kept, their stamps (up to the fall's
-        # sim time) would hold every new command back as older, and every leg late, until time caught up again
-        self.delayed = DelayedCommands(model.LEGS, self.delayed.delay_ns)
+        self.delayed.reset()
         self._pace_origin = (self._steady.now().nanoseconds, self.world.time_ns)   # lock-step's R cap from here
         self._rest_ns = None
         self._publish_state(rest=False)

@@ -28,9 +28,15 @@ class DelayedCommands:
 
     def __init__(self, legs, delay_ns: int):
         self.delay_ns = delay_ns
-        self.pending = {leg: collections.deque() for leg in legs}   # (stamp, command), oldest first
-        self.applied = {leg: -1 for leg in legs}                     # stamp of the command in force
-        self.first = {}                                              # stamp of each leg's first command
+        self.legs = tuple(legs)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget every command: sim time went back (the simulator's ~/reset), and the old timeline's stamps would
+        hold every new command back as older than the one in force."""
+        self.pending = {leg: collections.deque() for leg in self.legs}   # (stamp, command), oldest first
+        self.applied = {leg: -1 for leg in self.legs}                     # stamp of the command in force
+        self.first = {}                                                   # stamp of each leg's first command
 
     def add(self, leg: str, stamp_ns: int, command, now_ns: int) -> bool:
         """Queue a command; True if its period has already begun (it is late)."""

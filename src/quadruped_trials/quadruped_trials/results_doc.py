@@ -160,8 +160,9 @@ def fig4_15_adjusted(res: Path) -> list[str]:
     return _table(["speed (m/s) / γ at β̂"] + [f"{b:g}" for b in betas] + ["thesis"], out) + [
         "", f"Stable walks at {len(stable)} of {len(rows)} points, {speeds(stable)}; the target reached at {len(ok)}, "
         f"{speeds(ok)} (in parentheses: a stable walk that missed it; \"not a walk\": {len(regular)} regular, unfallen "
-        f"pattern{'' if len(regular) == 1 else 's'} whose γ is outside the walk band {WALK_BAND[0]}–{WALK_BAND[1]}; thesis: a stable walk at every β̂ in "
-        "[0.50, 0.75] and every T̂_sw, 0.08–0.72 m/s, Sec 4.6.2). " + _src("fig4_15_adjusted")]
+        f"pattern{'' if len(regular) == 1 else 's'} whose γ is outside the walk band {WALK_BAND[0]}–{WALK_BAND[1]}; "
+        "thesis: a stable walk at every β̂ in [0.50, 0.75] and every T̂_sw, 0.08–0.72 m/s, Sec 4.6.2). "
+        + _src("fig4_15_adjusted")]
 
 
 def fig4_13(res: Path) -> list[str]:
