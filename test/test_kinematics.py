@@ -28,6 +28,46 @@ def test_joint_speeds_are_the_derivative_of_the_angles(r, v):
     assert thd == pytest.approx(numeric, rel=1e-5, abs=1e-7)
 
 
+@pytest.mark.parametrize("r,v", [((0.0, 0.18), (-0.3, 0.0)), ((0.05, 0.17), (0.2, -0.4)), ((-0.04, 0.19), (0.1, 0.3))])
+def test_the_backward_knee_reaches_the_same_foot_point_bent_the_other_way(r, v):
+    """model.knee=backward: the mirror image of C.35-C.44, the knee behind the hip-foot line (theta_2 > pi)."""
+    (t1, t2, t3), _ = inverse(r, v)
+    (b1, b2, b3), bd = inverse(r, v, knee="backward")
+    assert b2 == b3 and b2 > math.pi > t2
+    assert forward((b1, b2, b3)) == pytest.approx(r, abs=1e-12)
+    mirrored, _ = inverse((-r[0], r[1]), v)
+    assert (b1, b2) == pytest.approx((-mirrored[0], 2 * math.pi - mirrored[1]), abs=1e-12)
+    h = 1e-6
+    ahead, _ = inverse((r[0] + v[0] * h, r[1] + v[1] * h), v, knee="backward")
+    assert bd == pytest.approx([(b - a) / h for a, b in zip((b1, b2, b3), ahead)], rel=1e-4, abs=1e-5)
+    with pytest.raises(ValueError, match="knee 'sideways'"):
+        inverse(r, v, knee="sideways")
+
+
+def test_the_backward_knee_stands_within_its_joint_limits():
+    """The URDF's knee and ankle limits follow the model's knee, and the App. D posture is inside them."""
+    from quadruped_sim.world import World, WorldConfig
+
+    w = World(WorldConfig(model={"knee": "backward"}))
+    try:
+        w.reset()
+        for k in range(4):
+            w.stand(k)
+        for _ in range(500):                             # 1 s standing on Table 4.3's stance gains
+            w.step()
+        s = w.state()
+        assert s.base_position[2] > 0.17                 # hips at H^ above the sphere centres, less the sag
+        for k in range(4):
+            knee = pb.getJointInfo(w.robot, w.joint_index[3 * k + 1], physicsClientId=w.client)
+            assert (knee[8], knee[9]) == pytest.approx((math.pi, 2 * math.pi))
+            assert math.pi < s.position[3 * k + 1] < 2 * math.pi and s.position[3 * k] < 0   # thigh points back
+        assert sum(s.foot_force) == pytest.approx(model.TOTAL_MASS * model.GRAVITY, rel=0.02)
+    finally:
+        w.close()
+    with pytest.raises(ValueError, match="model choice knee"):
+        model.urdf(knee="sideways")
+
+
 def test_out_of_reach_is_an_error():
     with pytest.raises(ValueError, match="out of the leg's reach"):
         inverse((0.0, 0.30), (0.0, 0.0))

@@ -38,6 +38,10 @@ def test_a_dict_and_items_build_the_same_specification():
     (["sim.physics_step=0.0007"], "whole multiple"),
     (["terrain.type=cliff"], "terrain type 'cliff'"),
     (["model.mass=1"], "the model constants are"),
+    (["model.knee=1"], r"model.knee=1: expected one of forward, backward"),
+    (["model.knee=backward"], "model.knee=backward but HL has knee=forward"),   # the IK would fold the knee
+    (["FL.knee=backward"], "model.knee=forward but FL has knee=backward"),
+    (["model.knee=backward", "controller=tegotae"], "HL has knee=forward .its controller has no other"),
     (["push.cycle=1.5"], "cycle must be a whole number"),
     (["push.leg=XL"], "leg = 'XL' is not one of"),
     (["controller=cpg"], "expected one of thesis"),

@@ -152,6 +152,6 @@ class LegController:
             r, v = self.traj.sample(osc.phi, phi_dot, dt)
             kp, kd = self.kp_sw, self.kd_sw
         self.r_cmd, self.v_cmd = r, v
-        q, qd = inverse(reachable(r), v)
+        q, qd = inverse(reachable(r), v, knee=self.p.knee)
         return Output(q, qd, kp, kd, osc.stance, osc.phi, osc.omega, chi, td, lo, self.f_n_lo, f_n,
                       self.p.chi, osc.omega_hat, osc.phi_aep)

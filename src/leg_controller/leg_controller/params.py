@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from quadruped_description.model import STANCE_KD, STANCE_KP
+from quadruped_description.model import KNEES, STANCE_KD, STANCE_KP
 from quadruped_runtime.controllers import NODE_PARAMETERS
 from quadruped_runtime.parameters import Param, parameter_set, validate_values
 
@@ -41,6 +41,8 @@ PARAMETERS = NODE_PARAMETERS + (
     Param("kappa", 0.01, "stance profile decay kappa, App. C.2", 1e-4, 0.99),
     Param("after_pep", "continue", "the stance foot once phi is held at 2 pi (Eq 4.7): 'continue' at v^_PEP as C.30 "
           "integrates nu * omega, or 'hold' at r^_PEP as Eq 4.8's r_st(2 pi) reads", choices=AFTER_PEP),
+    Param("knee", "forward", "the knee's bend direction, App. C.3's IK branch: 'forward' (C.39 as implemented) or "
+          "'backward' (its mirror image); must be the model's (model.knee)", choices=KNEES, read_only=True),
     Param("stance_exit", "load", "stance-exit rule: 'load' (f_n < chi, Sec 4.4.3) or 'phase' (phi > phi_cnd, Sec 5.2.3)",
           choices=STANCE_EXITS),
     Param("phi_cnd", 4.40, "phase of the 'phase' stance exit (rad); default: the transition phase measured "

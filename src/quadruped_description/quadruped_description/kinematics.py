@@ -5,12 +5,17 @@ y pointing *down*. The IK uses the constraint theta_2 = theta_3 (knee = ankle), 
 keeps the foot parallel to the thigh. Angle convention (see quadruped_description.model):
 theta_1 is the thigh's direction from straight down (forward positive), theta_2 and
 theta_3 the interior knee and ankle angles (pi = straight).
+
+The knee's bend direction is not in the text (Fig C.2 draws it): C.39 as implemented puts the knee
+in front of the hip-foot line (``knee="forward"``, theta_2 < pi), as a cat's hind leg. Its mirror image
+(``"backward"``, theta_2 > pi, as an elbow) reaches the same foot point; the model's ``knee`` choice
+(quadruped_description.model) gives the joint limits that allow it.
 """
 from __future__ import annotations
 
 import math
 
-from .model import LEG_LENGTHS  # l1, l2, l3: thigh, shank, foot (Table 4.2)
+from .model import KNEES, LEG_LENGTHS  # LEG_LENGTHS: l1, l2, l3, thigh, shank, foot (Table 4.2)
 
 _REACH = (LEG_LENGTHS[0] + LEG_LENGTHS[2] - LEG_LENGTHS[1] + 1e-4, sum(LEG_LENGTHS) - 1e-4)
 
@@ -24,12 +29,19 @@ def reachable(r):
     return (r[0] * s, r[1] * s)
 
 
-def inverse(r, v, lengths=LEG_LENGTHS):
+def inverse(r, v, lengths=LEG_LENGTHS, knee="forward"):
     """Joint angles and speeds (theta, theta_dot) for foot position r and velocity v.
 
-    Eq C.35-C.44 (C.41 with the sign corrected: L_dot = (r_x v_x + r_y v_y) / L).
+    Eq C.35-C.44 (C.41 with the sign corrected: L_dot = (r_x v_x + r_y v_y) / L); ``knee="backward"``
+    is their mirror image about the hip's vertical: the forward solution for (-r_x, r_y), (-v_x, v_y),
+    with every segment's direction negated (theta_1 -> -theta_1, theta_2,3 -> 2 pi - theta_2,3).
     Raises ValueError when the point is out of reach.
     """
+    if knee == "backward":
+        (t1, t2, _), (d1, d2, _) = inverse((-r[0], r[1]), (-v[0], v[1]), lengths)
+        return (-t1, 2 * math.pi - t2, 2 * math.pi - t2), (-d1, -d2, -d2)
+    if knee != "forward":
+        raise ValueError(f"knee {knee!r}: expected one of {', '.join(KNEES)}")
     l1, l2, l3 = lengths
     a = l1 + l3
     rx, ry = float(r[0]), float(r[1])

@@ -120,9 +120,13 @@ def leg_joints(leg: str, hip_x: float = HIP_X):
     )
 
 
+KNEES = ("forward", "backward")   # the knee's bend direction (kinematics.inverse)
+
 # The model constants the thesis does not fix, which an ablation may vary (urdf(**overrides); quadruped
-# sweep's model.KEY): hip placement along the trunk, a factor on the trunk's inertia, the foot sphere.
-CHOICES = {"hip_x": HIP_X, "trunk_inertia_scale": 1.0, "sensor_radius": SENSOR_RADIUS, "sensor_mass": SENSOR_MASS}
+# sweep's model.KEY): hip placement along the trunk, a factor on the trunk's inertia, the foot sphere, and
+# the knee's bend direction (KNEES: Fig C.2 draws it, the text does not say it).
+CHOICES = {"hip_x": HIP_X, "trunk_inertia_scale": 1.0, "sensor_radius": SENSOR_RADIUS, "sensor_mass": SENSOR_MASS,
+           "knee": "forward"}
 
 
 def urdf(**overrides) -> str:
@@ -131,6 +135,10 @@ def urdf(**overrides) -> str:
     if unknown:
         raise ValueError(f"model choices are {', '.join(CHOICES)}; not {', '.join(sorted(unknown))}")
     choice = {**CHOICES, **overrides}
+    if choice["knee"] not in KNEES:
+        raise ValueError(f"model choice knee {choice['knee']!r}: expected one of {', '.join(KNEES)}")
+    # theta_2 = theta_3 below pi bends the knee forward, above pi backward (kinematics.inverse)
+    bend = (0.0, math.pi) if choice["knee"] == "forward" else (math.pi, 2 * math.pi)
     sensor_radius, sensor_mass = choice["sensor_radius"], choice["sensor_mass"]
     ixx = 0.5 * TRUNK_MASS * TRUNK_RADIUS**2 * choice["trunk_inertia_scale"]
     iyy = TRUNK_MASS * (3 * TRUNK_RADIUS**2 + TRUNK_LENGTH**2) / 12.0 * choice["trunk_inertia_scale"]
@@ -157,7 +165,7 @@ def urdf(**overrides) -> str:
             length, width, height, mass = SEGMENTS[seg]
             out.append(_segment_link(f"{leg}_{seg}", length, width, height, mass, colour))
         for (name, parent, child, xyz, pitch, axis), (lower, upper) in zip(
-                leg_joints(leg, choice["hip_x"])[:3], ((-math.pi, math.pi), (0.0, math.pi), (0.0, math.pi))):
+                leg_joints(leg, choice["hip_x"])[:3], ((-math.pi, math.pi), bend, bend)):
             out.append(_joint(name, parent, child, xyz, pitch, axis, lower, upper))
         i = 2.0 / 5.0 * sensor_mass * sensor_radius**2
         sphere = f'<geometry><sphere radius="{sensor_radius}"/></geometry>'

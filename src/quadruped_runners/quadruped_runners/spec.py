@@ -40,7 +40,7 @@ from pathlib import Path
 
 import yaml
 
-from quadruped_description.model import CHOICES, LEGS
+from quadruped_description.model import CHOICES, KNEES, LEGS
 from quadruped_runtime import controllers as ctl
 from quadruped_runtime.param_files import load
 
@@ -261,9 +261,14 @@ def build(pattern: str = "ref", sets=None, controllers=(), configs=(), **fields)
         elif head == "model":
             if tail not in CHOICES:
                 raise ValueError(f"--set {key}: the model constants are model.{', model.'.join(CHOICES)}")
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            if isinstance(CHOICES[tail], str):
+                if value not in KNEES:
+                    raise ValueError(f"--set {key}={value!r}: expected one of {', '.join(KNEES)}")
+                model[tail] = value
+            elif isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ValueError(f"--set {key}={value!r}: expected a number")
-            model[tail] = float(value)
+            else:
+                model[tail] = float(value)
         elif head == "push":
             push[tail] = value
         elif head == "freeze":
@@ -284,6 +289,7 @@ def build(pattern: str = "ref", sets=None, controllers=(), configs=(), **fields)
     spec = TrialSpec(legs=legs, sim=sim, model=model, push=validate_push(push, "--set push.*") if push else None,
                      freeze=validate_freeze(freeze) if freeze else None, pattern=pattern, files=files, sets=items,
                      coordination_params=coordination, **fields)
+    _same_knee(spec)
     spec.sim_values()                  # validated here, once: a bad sim.* is refused before anything runs
     spec.coordination_values()         # and a bad coordination.*
     return spec
@@ -320,6 +326,17 @@ def _legs(pattern: str, configs, leg_sets: dict, choice: dict):
             legs[leg] = p if name == ctl.DEFAULT else {**p, "controller": name}
         files[name] = mine
     return {leg: legs[leg] for leg in LEGS}, files
+
+
+def _same_knee(spec: TrialSpec):
+    """The model's knee (model.knee) and every leg controller's IK branch (its ``knee``) must agree: a leg whose
+    IK bends the other way would fold its knee through the joint limit."""
+    knee = spec.model.get("knee", CHOICES["knee"])
+    bad = [f"{leg} has knee={p.get('knee', 'forward (its controller has no other)')}" for leg, p in spec.legs.items()
+           if p.get("knee", "forward") != knee]
+    if bad:
+        raise ValueError(f"model.knee={knee} but {', '.join(bad)}: the model and the controllers must bend the knee "
+                         "the same way (--set model.knee=backward knee=backward)")
 
 
 def _pattern_names_a_chosen_controller(pattern: str, chosen: dict):

@@ -79,6 +79,7 @@ class World:
         self.config = config or WorldConfig()
         cfg = self.config
         self._substeps = cfg.substeps
+        self.knee = cfg.model.get("knee", model.CHOICES["knee"])    # the IK branch of the App. D posture
         self.client = pb.connect(pb.GUI if cfg.gui else pb.DIRECT)
         pb.setGravity(0, 0, -model.GRAVITY, physicsClientId=self.client)
         pb.setTimeStep(cfg.physics_step, physicsClientId=self.client)
@@ -149,7 +150,7 @@ class World:
         lowest sensor sphere just touches the ground.
         """
         if joint_angles is None:
-            theta, _ = inverse((0.0, self.config.body_height), (0.0, 0.0))
+            theta, _ = inverse((0.0, self.config.body_height), (0.0, 0.0), knee=self.knee)
             joint_angles = list(theta) * 4
         q = np.asarray(joint_angles, dtype=float)
         for i, j in enumerate(self.joint_index):
@@ -193,7 +194,7 @@ class World:
     def stand(self, leg_index: int):
         """Hold one leg in the App. D posture (foot at r = (0, H^) under its hip, at rest) with Table 4.3's
         stance gains: what the simulator commands a leg whose controller is lost."""
-        q, _ = inverse((0.0, self.config.body_height), (0.0, 0.0))
+        q, _ = inverse((0.0, self.config.body_height), (0.0, 0.0), knee=self.knee)
         self.set_command(leg_index, q, (0.0, 0.0, 0.0), model.STANCE_KP, model.STANCE_KD)
 
     def push(self, force, duration: float):
