@@ -213,3 +213,56 @@ def test_a_publisher_listed_before_its_node_is_named_is_recorded_and_named_later
     assert sender_node(SimpleNamespace(node_name="_NODE_NAME_UNKNOWN_", node_namespace="/")) is None
     assert sender_node(SimpleNamespace(node_name="n", node_namespace="/")) == "/n"
     assert sender_node(SimpleNamespace(node_name="n", node_namespace="/ns")) == "/ns/n"
+
+
+def test_timelines_put_a_reset_run_after_the_one_before():
+    """The simulator's reset takes sim time back to 0: log time goes on one period after the old run's newest
+    stamp; a late message of the old run keeps the old offset; the other authorities join the new timeline."""
+    from quadruped_recorder.timelines import Timelines
+    ms = 1_000_000
+    tl = Timelines(("/clock", "/odom"), step_ns=2 * ms, slack_ns=500 * ms)
+    assert [tl.place("/clock", t * ms) for t in (0, 1000, 3000)] == [(0, 0), (1000 * ms, 0), (3000 * ms, 0)]
+    assert tl.place("/odom", 3000 * ms) == (3000 * ms, 0)
+    assert tl.place("/FL/joint_command", 3000 * ms) == (3000 * ms, 0)
+    assert tl.place("/odom", 0) == (3002 * ms, 1) and tl.resets == 1        # /odom went back: a new run
+    assert tl.place("/FL/joint_command", 2990 * ms) == (2990 * ms, 0)       # the old run's, arriving late
+    assert tl.place("/clock", 3000 * ms) == (3000 * ms, 0)                  # /clock not yet back: still old
+    assert tl.place("/clock", 0) == (3002 * ms, 1) and tl.resets == 1       # now it joins the new run
+    assert tl.place("/FL/joint_command", 2 * ms) == (3004 * ms, 1)          # the new run's command
+    assert tl.place("/odom", 2 * ms) == (3004 * ms, 1)
+    assert tl.place("/odom", 0) == (3006 * ms, 2) and tl.resets == 2        # a second reset, 2 ms in
+
+
+def test_a_bag_across_a_simulator_reset_never_goes_back_in_log_time(graph, tmp_path):
+    """Sim time 0..1 s, a reset, 0..1 s again, as the simulator publishes /clock: the bag holds both runs one
+    after the other (log time 0..2.002 s in file order), and each message's own stamp is the simulator's."""
+    from rclpy.node import Node
+    from rclpy.serialization import deserialize_message
+    from rosgraph_msgs.msg import Clock
+    from quadruped_description import interface
+    from quadruped_recorder.bag import read_messages
+
+    class Sim(Node):
+        def __init__(self, **kw):
+            super().__init__("simulator", **kw)
+            self.pub = self.create_publisher(Clock, interface.CLOCK, qos.STATE)
+    rec = graph.add(Recorder, parameter_overrides=[Parameter("out", value=str(tmp_path / "bag"))])
+    sim = graph.add(Sim)
+    graph.spin_until(lambda: (rec._discover() or True) and interface.CLOCK in rec.recording() and rec.matched(),
+                     10, "the recorder subscribed to /clock")
+    for run in range(2):
+        for k in range(501):
+            m = Clock()
+            m.clock.sec, m.clock.nanosec = divmod(2_000_000 * k, 10**9)
+            sim.pub.publish(m)
+            if k % 100 == 99:
+                graph.spin_for(0.05)
+        graph.spin_until(lambda: rec.newest.get(interface.CLOCK) == (run, 1_000_000_000), 30, f"run {run} recorded")
+    rec.close()
+    got = [(t, deserialize_message(d, Clock).clock) for topic, _, t, d in read_messages(tmp_path / "bag")
+           if topic == interface.CLOCK]
+    log = [t for t, _ in got]
+    assert len(log) == 1002 and log == sorted(log) and len(set(log)) == 1002
+    assert log[0] == 0 and log[500] == 1_000_000_000 and log[501] == 1_002_000_000 and log[-1] == 2_002_000_000
+    assert (got[500][1].sec, got[501][1].sec, got[501][1].nanosec, got[-1][1].sec) == (1, 0, 0, 1)   # the stamps
+    assert rec.timelines.resets == 1 and rec.bag.late == 0

@@ -292,8 +292,10 @@ class _Run:
 
 
 def read_bags(bags) -> list:
-    """Each bag read back: its messages per topic and its /odom gaps (sim s) of more than 10 control periods."""
-    from quadruped_recorder.bag import read_messages, rewrite
+    """Each bag read back: its messages per topic, its /odom gaps of more than 10 control periods in log time
+    (which goes on across a simulator reset: quadruped_recorder/timelines.py), and its first and last /odom's
+    own sim stamps."""
+    from quadruped_recorder.bag import read_messages, rewrite, stamp_of
     out = []
     for bag in bags:
         row = {"bag": str(bag), "readable": True, "messages": 0, "gaps": [], "first_odom_s": None, "last_odom_s": None}
@@ -301,14 +303,15 @@ def read_bags(bags) -> list:
             if not (Path(bag) / "metadata.yaml").exists():
                 rewrite(bag)                    # a killed recorder's bag: `quadruped bag reindex`
             last = None
-            for topic, _, t, _ in read_messages(bag):
+            for topic, _, t, data in read_messages(bag):
                 row["messages"] += 1
                 if topic == interface.ODOM:
-                    if last is not None and t > last and seconds(t - last) > 10 * CONTROL_PERIOD:
+                    if last is not None and seconds(t - last) > 10 * CONTROL_PERIOD:
                         row["gaps"].append((seconds(last), seconds(t)))
                     last = t
-                    row["first_odom_s"] = row["first_odom_s"] if row["first_odom_s"] is not None else seconds(t)
-                    row["last_odom_s"] = seconds(t)
+                    stamp = seconds(stamp_of(data))
+                    row["first_odom_s"] = row["first_odom_s"] if row["first_odom_s"] is not None else stamp
+                    row["last_odom_s"] = stamp
         except Exception as e:        # noqa: BLE001 - what a reader meets is the finding
             row.update(readable=False, error=f"{type(e).__name__}: {e}")
         out.append(row)
@@ -333,7 +336,7 @@ def summarize(soak: Soak, cpu: dict, interrupted: bool) -> dict:
     on_time = [s[2] for s in soak.samples if s[2] is not None]
     periods = max(1.0, sum(s[3] or 0 for s in soak.samples) * SAMPLE_EVERY / CONTROL_PERIOD)
     bags = read_bags(soak.bags)
-    # the recorder's own gaps: from a killed recorder's last /odom to its successor's first
+    # the recorder's own gaps: from a killed recorder's last /odom to its successor's first (sim stamps)
     restarts = [(a["last_odom_s"], b["first_odom_s"]) for a, b in zip(bags, bags[1:])]
     return {"recorder_restarts": restarts, "refused": dict(soak.refused), "wall_s": round(soak.samples[-1][0], 1) if soak.samples else 0.0, "interrupted": interrupted,
             "seed": soak.seed, "faults": soak.faults, "falls": falls, "deaths": soak.deaths,

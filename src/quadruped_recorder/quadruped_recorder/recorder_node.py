@@ -3,7 +3,8 @@
 Subscribes (serialized, no deserialisation) to every topic of the graph as it appears,
 with QoS adapted to the publishers' offers as rosbag2 does, and writes a rosbag2-style
 MCAP bag (quadruped_recorder.bag). Log times are sim time: the message's own header stamp
-where its type starts with a Header (and /clock), else the node's sim clock at receipt. SIGINT / SIGTERM finalise the
+where its type starts with a Header (and /clock), else the node's sim clock at receipt; after a simulator
+reset (sim time back to 0) they go on from where the run before ended (timelines.py). SIGINT / SIGTERM finalise the
 bag (summary, index, metadata.yaml); a message being written when SIGINT comes is finished first, so
 metadata.yaml counts what the file holds.
 """
@@ -18,7 +19,9 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from quadruped_description.model import CONTROL_PERIOD_NS
 from quadruped_description.timebase import nanoseconds
+from quadruped_description import model
 from quadruped_description import interface
 from quadruped_runtime.parameters import Param
 from quadruped_runtime.qos import LEAN_SUB
@@ -27,8 +30,12 @@ from quadruped_runtime.ros_parameters import declare
 from quadruped_runtime.senders import SenderSubscription, sender_node
 
 from .bag import BagWriter, message_class, qos_entry, schema_text, stamp_of
+from .timelines import Timelines
 
 ASK_GRAPH_EVERY = 0.1       # s: how often the graph is asked to name a publisher it has not named yet
+# the topics only the simulator publishes, once per stamp: their sim time goes back only at its ~/reset (timelines.py)
+SIM_TIMELINE_TOPICS = tuple(t for t in interface.ONCE_PER_STAMP if t != interface.TF) + tuple(
+    interface.leg_state_topic(leg) for leg in model.LEGS)
 
 PARAMETERS = (
     Param("out", "", "bag directory to create (must not exist or be empty)", read_only=True),
@@ -92,7 +99,7 @@ class Recorder(Node):
         self.skip_repeats = v["skip_repeats"]
         self._previous = {}          # topic -> the last message's bytes (skip_repeats)
         self.repeats = 0
-        self.newest = {}             # sim-stamped topic -> the newest stamp received (on /diagnostics)
+        self.newest = {}             # sim-stamped topic -> (timeline, newest stamp) of its latest timeline
         self.wanted = {t for t in v["topics"] if t}
         self.only_from = {"/" + n.strip("/") for n in v["publishers"] if n.strip("/")}
         self._senders = {}            # publisher GID -> its node (the graph's word)
@@ -108,6 +115,8 @@ class Recorder(Node):
         self.pub_diag = self.create_publisher(DiagnosticArray, interface.DIAGNOSTICS, 10)
         self.bag = BagWriter(v["out"], v["compression"], int(v["chunk_size_kib"] * 1024),
                              chunk_period_ns=nanoseconds(v["chunk_period"]))
+        # log time = stamp + its timeline's offset: a bag spanning a simulator reset never goes back in time
+        self.timelines = Timelines(SIM_TIMELINE_TOPICS, CONTROL_PERIOD_NS, self.bag.window)
         self._subs = {}
         self._types = {}              # topic -> the type it is recorded as
         steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -204,11 +213,12 @@ class Recorder(Node):
                 return
             self._previous[topic] = data
         t = stamp_of(data, stamped) if stamped else None
-        if t is not None:
-            self.newest[topic] = max(t, self.newest.get(topic, -1))
-        t = t if t is not None else self.get_clock().now().nanoseconds
+        stamp = t if t is not None else self.get_clock().now().nanoseconds
+        log_ns, line = self.timelines.place(topic, stamp)
+        if t is not None and (line, t) > self.newest.get(topic, (-1, -1)):
+            self.newest[topic] = (line, t)
         with UNINTERRUPTED:          # a Ctrl-C waits for the message to be in the bag and counted
-            self.bag.write(topic, data, t)
+            self.bag.write(topic, data, log_ns)
 
     def recording(self) -> set[str]:
         return {n for n, s in self._subs.items() if s is not None}
@@ -233,7 +243,9 @@ class Recorder(Node):
                      KeyValue(key="on_disk", value=str(self.bag.on_disk)),   # in finished chunks: survive a SIGKILL
                      KeyValue(key="written out of time order", value=str(self.bag.late))]
         # how far each sim-stamped topic has come: a trial stops its publishers only once these reach its last state
-        st.values += [KeyValue(key=f"{interface.NEWEST_NS}{t}", value=str(ns)) for t, ns in sorted(self.newest.items())]
+        st.values.append(KeyValue(key="simulator resets", value=str(self.timelines.resets)))
+        st.values += [KeyValue(key=f"{interface.NEWEST_NS}{t}", value=str(ns))
+                      for t, (_, ns) in sorted(self.newest.items())]
         st.values += [KeyValue(key=f"not recorded from {n}", value=str(c)) for n, c in sorted(self.foreign.items())]
         arr = DiagnosticArray(status=[st])
         arr.header.stamp = self.get_clock().now().to_msg()
