@@ -11,7 +11,7 @@ def test_the_schedule_gives_every_kind_once_first_and_is_seeded():
     a, b = Soak(Path("x"), 300, 20, seed=1), Soak(Path("x"), 300, 20, seed=1)
     plan = a.schedule()
     assert plan == b.schedule() and len(plan) == 14 and set(plan[:len(soak.DEFAULT_KINDS)]) == set(soak.DEFAULT_KINDS)
-    assert "topple" not in plan and set(soak.DEFAULT_KINDS) == set(FAULTS) - {"topple"}   # asked for by name
+    assert set(soak.DEFAULT_KINDS) == set(FAULTS)          # the topple too: CI's soak exercises the reset
     assert Soak(Path("x"), 300, 20, seed=2).schedule() != plan
 
 

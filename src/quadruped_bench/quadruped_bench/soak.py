@@ -45,11 +45,10 @@ FAULTS = {
                "must go on from App. D's start", True),
 }
 TOPPLE_N = 200.0            # far beyond any push survived (24 N at most, results/league.md)
-# the default schedule's kinds: all but the topple, which is asked for by name (--faults ...,topple): under a 0.5-CPU
-# quota a soak with it failed on an /odom gap not yet explained (docs/benchmark.md, ninth round)
-DEFAULT_KINDS = tuple(k for k in FAULTS if k != "topple")
+DEFAULT_KINDS = tuple(FAULTS)   # the topple too, since a bag's log time goes on across the reset (docs/benchmark.md, tenth round)
 MAY_FALL_WITHIN = 10.0      # wall s after a fault that may make it fall
 SAMPLE_EVERY = 5.0          # wall s between measurements
+LINGER = 3.0                # wall s the attacker stays in the graph after its last command (_attacker)
 FIRST_MINUTE = 60.0         # wall s of a process's start-up, left out of its memory growth
 
 
@@ -293,12 +292,14 @@ class _Run:
 
 def read_bags(bags) -> list:
     """Each bag read back: its messages per topic, its /odom gaps of more than 10 control periods in log time
-    (which goes on across a simulator reset: quadruped_recorder/timelines.py), and its first and last /odom's
-    own sim stamps."""
+    (which goes on across a simulator reset: quadruped_recorder/timelines.py), the log times at which a new run
+    begins after a reset (its /odom stamp goes back: the seam is where the run before ended, not a gap), and its
+    first and last /odom's own sim stamps."""
     from quadruped_recorder.bag import read_messages, rewrite, stamp_of
     out = []
     for bag in bags:
-        row = {"bag": str(bag), "readable": True, "messages": 0, "gaps": [], "first_odom_s": None, "last_odom_s": None}
+        row = {"bag": str(bag), "readable": True, "messages": 0, "gaps": [], "resets": [], "first_odom_s": None,
+               "last_odom_s": None}
         try:
             if not (Path(bag) / "metadata.yaml").exists():
                 rewrite(bag)                    # a killed recorder's bag: `quadruped bag reindex`
@@ -306,10 +307,12 @@ def read_bags(bags) -> list:
             for topic, _, t, data in read_messages(bag):
                 row["messages"] += 1
                 if topic == interface.ODOM:
-                    if last is not None and seconds(t - last) > 10 * CONTROL_PERIOD:
+                    stamp = seconds(stamp_of(data))
+                    if last is not None and stamp < row["last_odom_s"]:
+                        row["resets"].append(seconds(t))
+                    elif last is not None and seconds(t - last) > 10 * CONTROL_PERIOD:
                         row["gaps"].append((seconds(last), seconds(t)))
                     last = t
-                    stamp = seconds(stamp_of(data))
                     row["first_odom_s"] = row["first_odom_s"] if row["first_odom_s"] is not None else stamp
                     row["last_odom_s"] = stamp
         except Exception as e:        # noqa: BLE001 - what a reader meets is the finding
@@ -418,12 +421,19 @@ def _attacker(seconds: float) -> None:
     node = rclpy.create_node("soak_attacker")
     pubs = {leg: node.create_publisher(LegCommand, interface.command_topic(leg), qos.COMMAND) for leg in ("FL", "HR")}
 
+    attacking = [True]
+
     def on_state(msg):
         for leg, value in (("FL", float("nan")), ("HR", 0.0)):
             joints = [JointCommand(**{k: value for k in COMMAND_INTERFACES}) for _ in range(3)]
-            pubs[leg].publish(LegCommand(header=Header(stamp=msg.header.stamp), leg=leg, joints=joints))
+            if attacking[0]:
+                pubs[leg].publish(LegCommand(header=Header(stamp=msg.header.stamp), leg=leg, joints=joints))
     node.create_subscription(LegState, interface.leg_state_topic("FL"), on_state, qos.STATE)
     spin_for(lambda t: rclpy.spin_once(node, timeout_sec=t), seconds)
+    # then stay in the graph, silent, a while: the simulator names a refused publisher from the graph (its 1-s
+    # /diagnostics), and one that has left before discovery named it is counted as "an unknown node"
+    attacking[0] = False
+    spin_for(lambda t: rclpy.spin_once(node, timeout_sec=t), LINGER)
     node.destroy_node()
     rclpy.try_shutdown()
 

@@ -310,8 +310,8 @@ def cmd_soak(a):
     rf = report["realtime_factor"]
     print(f"  real-time factor achieved: min {rf['min']}, median {rf['median']}, max {rf['max']}, last {rf['last']}")
     for b in report["bags"]:
-        print(f"  {b['bag']}: " + (f"{b['messages']} messages, {len(b['gaps'])} /odom gaps" if b["readable"]
-                                   else f"NOT READABLE: {b['error']}"))
+        print(f"  {b['bag']}: " + (f"{b['messages']} messages, {len(b['gaps'])} /odom gaps, {len(b['resets'])} "
+                                   "runs after a reset" if b["readable"] else f"NOT READABLE: {b['error']}"))
     print(f"report: {out / 'soak.json'}, {out / 'soak.png'}")
     if report["interrupted"]:
         return 130
@@ -476,7 +476,7 @@ def _search_parsers(sub):
     k.add_argument("--duration", type=float, default=3600.0, help="wall seconds (default 3600)")
     k.add_argument("--every", type=float, default=30.0, help="wall seconds between faults (default 30)")
     k.add_argument("--seed", type=int, default=1, help="the fault schedule's seed (default 1)")
-    k.add_argument("--faults", default="", help="the fault kinds, comma-separated (default: all but topple)")
+    k.add_argument("--faults", default="", help="the fault kinds, comma-separated (default: all)")
     k.add_argument("--check", action="store_true", help="exit 1 unless what must hold on any machine held")
     k.add_argument("--max-growth", type=float, default=50.0,
                    help="--check: MB a process's resident memory may grow after its first minute (default 50)")
