@@ -105,10 +105,10 @@ def test_dask_gives_the_local_pools_rows(tmp_path):
 
 
 @pytest.mark.graph
-def test_a_cluster_of_separate_processes_runs_a_sweep_and_a_study(tmp_path, monkeypatch):
+def test_a_cluster_of_separate_processes_runs_a_sweep_a_study_and_the_league(tmp_path, monkeypatch):
     """A user's own cluster: `dask scheduler` and two `dask worker` processes on 127.0.0.1, as the README's two
-    commands start them; `quadruped sweep --dask ADDRESS` (and so `quadruped league --dask`, the same run_sweep) gives
-    the local pool's rows through it, and `quadruped optimize --dask ADDRESS` the local pool's study (shortened
+    commands start them; `quadruped sweep --dask ADDRESS` gives the local pool's rows through it, `quadruped optimize
+    --dask ADDRESS` the local pool's study, and `quadruped league --quick --dask ADDRESS` its table (shortened
     trials: the driver builds them)."""
     from quadruped_studies import optimize
     import json
@@ -148,6 +148,14 @@ def test_a_cluster_of_separate_processes_runs_a_sweep_and_a_study(tmp_path, monk
         there = optimize.run_study(optimize.Study(tmp_path / "s_remote", trials=2, popsize=4, quick=True, dask=address),
                                    progress=False)
         assert there["complete"] == 2 and (there["best"], there["value"]) == (here["best"], here["value"])
+        # and the quick league (shortened trials: the entrant's rows come from the same run_sweep)
+        from quadruped_studies import league
+        for name, value in (("FLAT_S", 5.0), ("PUSH_S", 2.0), ("FREEZE_S", 2.0), ("FORCES", {True: [2.0]}),
+                            ("TERRAIN_N", {True: 1})):
+            monkeypatch.setattr(league, name, value)
+        mine = league.league(tmp_path / "l_local", quick=True, workers=2, names=("thesis",))
+        theirs = league.league(tmp_path / "l_remote", quick=True, workers=2, names=("thesis",), dask=address)
+        assert theirs == mine and [r["entrant"] for r in mine] == ["thesis"] and mine[0]["speed_mps"] > 0
     finally:
         for p in reversed(procs):
             if p.poll() is None:
