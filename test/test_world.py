@@ -96,3 +96,25 @@ def test_torque_limit_is_applied():
 def test_bad_timing_is_refused():
     with pytest.raises(ValueError, match="whole multiple"):
         WorldConfig(physics_step=0.0007, control_period=0.002).substeps
+
+
+def test_f_n_along_the_sensor_axis_is_the_load_times_the_cosine_of_the_foot_tilt():
+    """foot_force 'axis' (a candidate: Webots' "force" TouchSensor, |f| cos alpha): standing in App. D's posture the
+    foot, parallel to the thigh, is tilted by theta_1 from the vertical, so each sphere reads its load x cos theta_1
+    (friction is nil when standing still); 'normal' and 'total' read the load itself."""
+    import math
+    reads = {}
+    for mode in ("normal", "total", "axis"):
+        w = World(WorldConfig(foot_force=mode))
+        try:
+            w.reset()
+            for k in range(4):
+                w.stand(k)
+            for _ in range(500):
+                w.step()
+            reads[mode] = w.foot_forces()
+        finally:
+            w.close()
+    (theta_1, _, _), _ = inverse((0.0, 0.18), (0.0, 0.0))
+    assert reads["total"] == pytest.approx(reads["normal"], rel=1e-3)
+    assert reads["axis"] == pytest.approx(reads["normal"] * math.cos(theta_1), rel=0.02)

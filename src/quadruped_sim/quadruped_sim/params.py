@@ -69,7 +69,8 @@ PARAMETERS = (
     Param("contact_restitution", WorldConfig.contact_restitution, "bounce of the foot contact (0: none, as the thesis "
           "does not say; Webots' ContactProperties default 0.5, above 0.01 m/s)", 0.0, 1.0, read_only=True),
     Param("foot_force", WorldConfig.foot_force, "what f_n is: 'normal', the sum of the sensor sphere's contact normal "
-          "forces (Table 4.1: the normal reaction force), or 'total', the magnitude of its total contact force",
+          "forces (Table 4.1: the normal reaction force); candidates: 'total', the magnitude of its total contact force, "
+          "'axis', that force along the sensor's own axis (the foot's), as Webots' 'force' TouchSensor reports it",
           choices=FOOT_FORCES, read_only=True),
     Param("friction", WorldConfig.friction, "Coulomb friction coefficient of feet and ground (not in the thesis)", 0.0, 10.0,
           read_only=True),

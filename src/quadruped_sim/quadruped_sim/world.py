@@ -18,12 +18,13 @@ import pybullet as pb
 
 from quadruped_description.timebase import nanoseconds, seconds
 from quadruped_description import model
+from quadruped_description.orientation import rotate
 from quadruped_description.kinematics import inverse  # the one IK (App. C.3)
 
 
 from .joints import JOINT_MODELS, foot_contact
 
-FOOT_FORCES = ("normal", "total")
+FOOT_FORCES = ("normal", "total", "axis")
 from .terrain import STEP_LEG, build_terrain, right_block
 
 
@@ -42,7 +43,7 @@ class WorldConfig:
     joints_in_series: int = 3             # joints in a foot's load path: hip, knee, ankle (+1: the sensor mount)
     friction: float = 1.0                 # Coulomb, not given in the thesis (docs/thesis.md, choices)
     contact_restitution: float = 0.0      # bounce of the foot contact (Webots' ContactProperties default: 0.5)
-    foot_force: str = "normal"            # f_n: 'normal' (Table 4.1: "normal reaction force") or 'total' |F|
+    foot_force: str = "normal"            # f_n: 'normal' (Table 4.1: "normal reaction force"), 'total' |F|, 'axis'
     body_height: float = 0.18             # H^ of App. D: foot sensor centre 0.18 m below the hips
     terrain: dict = field(default_factory=lambda: {"type": "flat"})
     model: dict = field(default_factory=dict)   # model.CHOICES overrides (ablations; not a simulator parameter)
@@ -241,15 +242,23 @@ class World:
 
     def foot_forces(self) -> np.ndarray:
         """f_n per leg: the sum of the normal forces of the sensor sphere's contacts (App. E.2; Table 4.1's "normal
-        reaction force measured by the foot force sensor"), or with foot_force 'total' the magnitude of the total
-        contact force, friction included (a candidate of docs/deviations.md, not the thesis's definition)."""
+        reaction force measured by the foot force sensor"). Candidates of docs/deviations.md, not the thesis's
+        definition: foot_force 'total', the magnitude of the total contact force (friction included); 'axis', that
+        force along the sensor's own axis, as Webots' "force" TouchSensor reports it (|f| cos of the angle between
+        f and the sensor's z-axis), the axis here along the foot segment (the sensor's frame is the foot's), not
+        below 0."""
         contacts = [pb.getContactPoints(bodyA=self.robot, linkIndexA=s, physicsClientId=self.client)
                     for s in self.sensor_index]
         if self.config.foot_force == "normal":
             return np.array([sum(cp[9] for cp in cps) for cps in contacts])
-        return np.array([np.linalg.norm(sum((cp[9] * np.array(cp[7]) + cp[10] * np.array(cp[11])
-                                             + cp[12] * np.array(cp[13]) for cp in cps), np.zeros(3)))
-                         for cps in contacts])
+        # the ground's force on each sphere (normal and both friction directions: PyBullet's are on body A)
+        forces = [sum((cp[9] * np.array(cp[7]) + cp[10] * np.array(cp[11]) + cp[12] * np.array(cp[13])
+                       for cp in cps), np.zeros(3)) for cps in contacts]
+        if self.config.foot_force == "total":
+            return np.array([np.linalg.norm(f) for f in forces])
+        axes = [rotate(pb.getLinkState(self.robot, s, physicsClientId=self.client)[5], (0.0, 0.0, 1.0))
+                for s in self.sensor_index]         # +z: from the foot's tip up the foot, toward the ankle
+        return np.array([max(0.0, float(np.dot(f, z))) for f, z in zip(forces, axes)])
 
     def state(self) -> State:
         c = self.client

@@ -2,7 +2,7 @@
 
 `quadruped experiment joint_models`: one row per choice (rigid joints, the joints' rows in series with the contact as
 Webots' world ERP/CFM made them, the sensor mount among them; Ĥ to the ground; Webots' contact bounce; f_n as the
-total contact force; the knee bent backward), each with rigid and with soft joints, and for each: the REF walk (β̄,
+total contact force, or that force along the sensor's axis; the knee bent backward), each with rigid and with soft joints, and for each: the REF walk (β̄,
 stance, swing, the touchdown's share of T̂_sw, γ, T_tot), Θ at c 0.75 / 1 / 1.25 (Fig 4.8: Θ rises with c), Fig 4.8's corner (c_F <= 0.8,
 c_H >= 1.2: "the model falls forward"), FL after 3 N at HL's swing onset (Fig 5.9: "f_n^FL never becomes smaller than
 the threshold"), HL's push limit without and with the coordination (Fig 5.4, Sec 5.3), Fig 5.10's order at 7 N
@@ -34,6 +34,7 @@ RIGID = ("sim.joints=rigid",)
 GROUND_H = ("H=0.165", "sim.body_height=0.165")      # Ĥ = 0.18 m from the hip to the ground: 0.165 m to the sphere
 BOUNCE = ("sim.contact_restitution=0.5",)
 TOTAL = ("sim.foot_force=total",)
+AXIS = ("sim.foot_force=axis",)          # the total force along the sensor's axis: Webots' "force" TouchSensor
 BACKWARD = ("model.knee=backward", "knee=backward")  # Fig C.2's knee mirrored: an elbow (the four legs identical, Sec 4.3)
 CHOICES = (("rigid joints (PyBullet's exact joints)", RIGID),
            ("soft joints: hip, knee, ankle (joints=erp_cfm)", SOFT),
@@ -41,6 +42,7 @@ CHOICES = (("rigid joints (PyBullet's exact joints)", RIGID),
            ("Ĥ to the ground, rigid", GROUND_H + RIGID), ("Ĥ to the ground, soft", GROUND_H + SOFT),
            ("Webots' bounce 0.5, rigid", BOUNCE + RIGID), ("Webots' bounce 0.5, soft", BOUNCE + SOFT),
            ("f_n the total contact force, rigid", TOTAL + RIGID), ("f_n the total contact force, soft", TOTAL + SOFT),
+           ("f_n along the sensor's axis, rigid", AXIS + RIGID), ("f_n along the sensor's axis, soft", AXIS + SOFT),
            ("the knee bent backward, rigid", BACKWARD + RIGID), ("the knee bent backward, soft", BACKWARD + SOFT))
 SEARCHED = (0, 1)                       # the rows whose Fig 4.11 search runs (about 150 trials each)
 CS = (0.75, 1.0, 1.25)
