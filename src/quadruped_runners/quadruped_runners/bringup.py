@@ -402,8 +402,8 @@ def run_composed(spec: TrialSpec, out_dir: Path) -> Run:
                 start_legs(spec, lambda leg, name: getattr(legs[leg], f"trigger_{name}")()
                            == TransitionCallbackReturn.SUCCESS)
         wait_registered(monitor, spec, 30)
+        t0 = time.monotonic()      # before the resume: the walk's wall time holds all of the simulator's paced time
         monitor.set_paused(False)
-        t0 = time.monotonic()
         while sim.world.time < duration - 1e-9:
             ex.spin_once(timeout_sec=0.5)
             if time.monotonic() - t0 > stuck_after(duration):
