@@ -26,6 +26,20 @@ LAUNCH_FILE = share_file("quadruped_runners", "launch", "walk.launch.py")
 HAVE_LAUNCH = importlib.util.find_spec("launch_ros") is not None
 
 
+def _recorder_has(ns: int, topics) -> bool:
+    """The recorder's /diagnostics (one message, `ros2 topic echo --once`) say it holds ``topics`` up to ``ns``."""
+    from quadruped_description import interface
+    out = subprocess.run(["ros2", "topic", "echo", "--once", "/diagnostics"], capture_output=True, text=True,
+                         timeout=120).stdout
+    msg = yaml.safe_load(out.split("---")[0] or "{}") or {}
+    for st in msg.get("status") or []:
+        if st.get("name") == interface.RECORDER:
+            newest = {kv["key"][len(interface.NEWEST_NS):]: int(kv["value"]) for kv in st.get("values") or []
+                      if kv["key"].startswith(interface.NEWEST_NS)}
+            return all(newest.get(t, -1) >= ns for t in topics)
+    return False
+
+
 class _Described:
     """What a launch action was given (the stand-in of launch's classes)."""
 
@@ -127,6 +141,11 @@ def test_the_launched_graph_walks_and_its_bag_reads_back(monkeypatch, tmp_path):
             state = yaml.safe_load(out.split("---")[0] or "{}") or {}
             if state.get("header", {}).get("stamp", {}).get("sec", 0) >= 2:
                 break
+            assert time.monotonic() < end and all(p.poll() is None for p in procs), [
+                f.read_text()[-500:] for f in tmp_path.glob("*.log")]
+        while not _recorder_has(2_000_000_000, [f"/{leg}/leg_state" for leg in ("HL", "FL", "HR", "FR")]):
+            # and until the recorder has the held last states too, as a trial waits before it stops its publishers
+            # (a Ctrl-C right after the simulator reached them once cost the bag its four t = 2 s leg states)
             assert time.monotonic() < end and all(p.poll() is None for p in procs), [
                 f.read_text()[-500:] for f in tmp_path.glob("*.log")]
     finally:
