@@ -332,6 +332,8 @@ class Simulator(Node):
         waits) and the rest (/odom, the overview topics, /clock), which go out once per stamp: a tf2 listener
         never sees a stamp twice. At start-up and after a reset the rest of t = 0 waits for the first step."""
         s = self.world.state()
+        if legs:
+            self._leg_readers = [p.get_subscription_count() for p in self.pub_legs]   # who these go to (_rest_due)
         # what the leg controllers wait for goes out first: they compute while the rest is published
         for i, (pub, codec) in enumerate(zip(self.pub_legs, self._state_codecs) if legs else ()):
             j = slice(3 * i, 3 * i + 3)
@@ -352,6 +354,12 @@ class Simulator(Node):
         after MATCH_WAIT s without. False: not yet, the caller tries again later."""
         if self._rest_ns == self.world.time_ns:
             return True
+        if [p.get_subscription_count() for p in self.pub_legs] != self._leg_readers:
+            # a reader matched since the held per-leg states went out (they are re-sent only every
+            # republish_period): send them once more, so that it has them too (a recorder that matched in between
+            # missed the four t = 0 leg states), and step once the answers to them are in
+            self._publish_state(rest=False)
+            return False
         absent = [n for n in self.values["wait_for_subscribers"] if n and not self._subscribed(n)]
         if absent:
             self.get_logger().info(f"waiting for {', '.join(absent)} to subscribe to the state topics "
