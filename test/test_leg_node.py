@@ -94,25 +94,6 @@ def test_another_legs_state_or_garbage_is_ignored(graph):
     assert leg._js_ns == 0 and leg._theta == (0.3, 0.2, 0.1) and leg._f_n == 2.5     # its own leg's: taken
 
 
-@pytest.mark.parametrize("stamp_ns,stance", [(0, False), (1_500_000_000, True)])
-def test_a_right_leg_started_mid_walk_joins_in_stance(graph, stamp_ns, stance):
-    """At t = 0 App. D swings a right leg first; a controller whose first state is from a walk under way (it was
-    started after its leg's controller died, and the simulator held the leg in App. D's posture) stands."""
-    from quadruped_msgs.msg import LegState
-    from rclpy.serialization import serialize_message
-    from quadruped_description.kinematics import inverse
-    from quadruped_description.model import STANCE_KP
-
-    leg = graph.add(LegControllerNode, leg="FR")
-    q, _ = inverse((0.0, 0.18), (0.0, 0.0))
-    m = LegState(leg="FR", position=list(q), foot_force=11.0)
-    m.header.stamp.sec, m.header.stamp.nanosec = divmod(stamp_ns, 10**9)
-    leg._on_leg_state(serialize_message(m))
-    assert leg.last_answer is not None and leg.last_answer[0] == stamp_ns
-    assert leg.controller.osc.stance is stance
-    assert (tuple(leg.controller.kp_st) == STANCE_KP) and (leg.controller.startup_omega_mod == 0.0) is stance
-
-
 def test_a_transition_callback_that_raises_is_refused_and_says_why(graph, capfd):
     """rclpy turns the exception into ERROR silently; the node logs it, and a second configure can succeed."""
     from rclpy.lifecycle import TransitionCallbackReturn

@@ -6,7 +6,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
-from std_srvs.srv import SetBool
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
@@ -195,11 +194,9 @@ def test_an_attacker_beside_a_trial_changes_neither_its_bag_nor_its_trajectory(t
 
 @pytest.mark.graph
 def test_a_controller_restarted_after_a_kill_takes_over_without_a_fall_every_time(processes, graph):
-    """Four times, one leg's controller is SIGKILLed mid-walk and a new one started with ros2 run (the same name, a
-    new publisher) while the world is paused: once the old one is declared lost the new one takes its leg over, and
-    the robot walks on without falling for 3 s of sim time after each. (In lock-step the world steps on without a
-    lost leg, holding it standing, until a new process answers in time: the fall risk of those seconds is the
-    lost-leg policy's, measured by `quadruped experiment freeze`, not the take-over's.)"""
+    """Four times, one leg's controller is SIGKILLed mid-walk and a new one started with ros2 run (the same
+    name, a new publisher): each takes its leg over once the old one is declared lost, and the robot walks on
+    without falling for 3 s of sim time after each."""
     from diagnostic_msgs.msg import DiagnosticArray
     from nav_msgs.msg import Odometry
 
@@ -221,37 +218,20 @@ def test_a_controller_restarted_after_a_kill_takes_over_without_a_fall_every_tim
         trunk.append((m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, m.pose.pose.position.z, roll, pitch))
 
     probe.create_subscription(Odometry, interface.ODOM, on_odom, qos.STATE)
-    lost = {leg: [] for leg in model.LEGS}         # every "lost" value each leg's diagnostics said, in order
-
-    def on_diagnostics(m):
-        for st in m.status:
-            if st.name.endswith(" command") and st.name.split()[1] in lost:
-                lost[st.name.split()[1]].append({kv.key: kv.value for kv in st.values}.get("lost"))
-    probe.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, qos.COMMAND)
-    back = lambda leg: "True" in lost[leg] and lost[leg][-1] == "False"   # noqa: E731 - lost, then taken over
-    pause = probe.create_client(SetBool, interface.SIMULATOR_PAUSE)
-
-    def set_paused(on: bool):
-        done = pause.call_async(SetBool.Request(data=on))
-        graph.spin_until(done.done, 60, "the simulator " + ("paused" if on else "running"))
+    lost = {}
+    probe.create_subscription(DiagnosticArray, "/diagnostics", lambda m: lost.update(
+        {st.name.split()[1]: {kv.key: kv.value for kv in st.values}.get("lost") for st in m.status
+         if st.name.endswith(" command")}), qos.COMMAND)
     now = lambda: trunk[-1][0] if trunk else 0.0     # noqa: E731
     graph.spin_until(lambda: now() >= 2.0, 120, "2 s of walking")
     for k, leg in enumerate(("FL", "HR", "FR", "HL"), start=1):
-        lost[leg].clear()
-        topic = interface.command_topic(leg)
-        old = {bytes(p.endpoint_gid) for p in probe.get_publishers_info_by_topic(topic)}
-        set_paused(True)          # the world waits while the new process starts and is discovered (a machine's
-        legs[leg].kill()          # start-up time is not the walk's: uncapped lock-step stepped on without the leg
-        legs[leg].wait(10)        # for 1-4 s of sim time, and fell there, in up to two runs of three)
+        legs[leg].kill()
+        legs[leg].wait(10)
         t_kill = now()
+        graph.spin_until(lambda: lost.get(leg) == "True", 60, f"{leg} declared lost")
         legs[leg] = start(leg, k)
-        graph.spin_until(lambda: any(bytes(p.endpoint_gid) not in old for p in probe.get_publishers_info_by_topic(
-            topic)), 120, f"{leg}'s new controller in the graph")
-        set_paused(False)
-        graph.spin_until(lambda: back(leg), 120, f"{leg} declared lost and its new controller taking over")
+        graph.spin_until(lambda: lost.get(leg) == "False", 120, f"{leg}'s new controller taking over")
         t_back = now()
         graph.spin_until(lambda: now() >= t_back + 3.0, 300, f"3 s after {leg}'s new controller took over")
-        t, z, roll, pitch = zip(*[row for row in trunk if row[0] >= t_kill])
-        down, i = fell(z, roll, pitch)
-        assert not down, (leg, k, f"killed at {t_kill:.3f} s, taken over at {t_back:.3f} s, fell at {t[i]:.3f} s",
-                          min(z), max(map(abs, roll)), max(map(abs, pitch)))
+        _, z, roll, pitch = zip(*[row for row in trunk if row[0] >= t_kill])
+        assert not fell(z, roll, pitch)[0], (leg, k, min(z), max(map(abs, roll)), max(map(abs, pitch)))

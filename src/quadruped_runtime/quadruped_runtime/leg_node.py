@@ -107,7 +107,6 @@ class LegNode(LifecycleNode):
     @_reported
     def on_configure(self, state) -> TransitionCallbackReturn:
         self.controller = self.CORE(self.parameters())
-        self._joining = True          # a fresh core: App. D's start at t = 0, or joining a walk under way (_answer)
         self.answerer = Answerer(CONTROL_PERIOD_NS, self.get_parameter("wait_for_modulation").value)
         self._theta, self._js_ns, self._f_n = None, None, 0.0
         self.omega_mod = self.chi_mod = 0.0
@@ -137,7 +136,6 @@ class LegNode(LifecycleNode):
                                       phi_aep=ph.get("phi_aep", math.nan))
             self.get_logger().info(f"taking over {self.leg} in {'stance' if ph['stance'] > 0.5 else 'swing'} "
                                    f"at phi = {ph['phi']:.3f}")
-            self._joining = False
         self.answerer.take_over(self._js_ns, self._seen_cmd is not None and self._seen_cmd[0] == self._js_ns)
         result = super().on_activate(state)     # enables the lifecycle publishers
         self._track(False)
@@ -249,17 +247,6 @@ class LegNode(LifecycleNode):
         if d.reset:
             self.get_logger().info("sim time went back (reset): restarting from the App. D state")
             self.controller = self.CORE(self.controller.params)
-            self._joining = False
-        elif self._joining:
-            self._joining = False
-            if ns > 0 and self._theta is not None:
-                # the walk is under way and no controller's phase was seen (this one was started after its
-                # leg's controller died): the simulator has been holding the leg in App. D's posture, loaded,
-                # so it joins at the onset of stance from where the foot is, and lifts off by the load rule.
-                # App. D's start would swing a right leg at once (phi = 0, a first swing at 2 omega^).
-                self.controller.take_over(True, math.pi, self._theta, (0.0, 0.0, 0.0), phi_aep=math.pi)
-                self.get_logger().info(f"joining the walk at t = {seconds(ns):.3f} s: {self.leg} in stance "
-                                       "from its measured pose")
         o = self.controller.step(d.dt, self._theta, self._f_n, self.omega_mod, self.chi_mod)
         cmd = self._cmd_codec.encode(ns, interface.pack_command(o.q_hat, o.qd_hat, o.kp, o.kd))
         phase = self._phase_codec.encode(ns, interface.pack_phase_state(o))
