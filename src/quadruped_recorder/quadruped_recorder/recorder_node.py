@@ -19,7 +19,6 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from quadruped_description.model import CONTROL_PERIOD_NS
 from quadruped_description.timebase import nanoseconds
 from quadruped_description import model
 from quadruped_description import interface
@@ -116,7 +115,7 @@ class Recorder(Node):
         self.bag = BagWriter(v["out"], v["compression"], int(v["chunk_size_kib"] * 1024),
                              chunk_period_ns=nanoseconds(v["chunk_period"]))
         # log time = stamp + its timeline's offset: a bag spanning a simulator reset never goes back in time
-        self.timelines = Timelines(SIM_TIMELINE_TOPICS, CONTROL_PERIOD_NS, self.bag.window)
+        self.timelines = Timelines(SIM_TIMELINE_TOPICS, model.CONTROL_PERIOD_NS, self.bag.window)
         self._subs = {}
         self._types = {}              # topic -> the type it is recorded as
         steady = Clock(clock_type=ClockType.STEADY_TIME)

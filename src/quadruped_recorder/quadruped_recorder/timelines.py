@@ -6,7 +6,7 @@ and every reader, which orders by log time, interleaves them. So log time = stam
 stamp's timeline: each new timeline starts one control period after the newest stamp of the one before,
 and a bag's log time never goes back. The stamps inside the messages stay the simulator's.
 
-Who says a new timeline began: a topic only the simulator publishes, once per stamp (``AUTHORITIES``),
+Who says a new timeline began: a topic only the simulator publishes, once per stamp (``authorities``),
 whose stamp goes back. Each such topic moves to its next timeline on its own (DDS keeps one writer's
 order), so the first of them to go back opens it and the others join it. Any other message (a leg
 controller's, /diagnostics) belongs to the newest timeline whose stamps it fits, within ``slack`` of
