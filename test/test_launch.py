@@ -94,7 +94,7 @@ def test_the_launch_file_starts_the_trials_graph(monkeypatch, tmp_path):
         params = node.kwargs["parameters"][-1]
         expected = dict(t.params)
         if t.leg:
-            expected.update(leg=t.leg, configure_at_start=True)
+            expected.update(leg=t.leg, configure_at_start=True, wait_for_subscribers=["/recorder"])
         if t.name == "simulator":
             expected.update(start_paused=False, wait_for_subscribers=["/recorder"])
         assert params == expected, t.name

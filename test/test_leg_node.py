@@ -50,6 +50,25 @@ def test_one_leg_answers_every_state(graph):
     assert leg.answerer.last_ns in (sim.world.time_ns, sim.world.time_ns - 2_000_000)
 
 
+def test_the_first_answer_waits_for_the_named_subscribers(graph):
+    """wait_for_subscribers (a launch's recorder): no command until that node subscribes to the command and
+    phase-state topics and the controller's writers have matched it; then lock-step goes on."""
+    from rclpy.node import Node
+    from quadruped_msgs.msg import LegCommand, PhaseState
+    sim = graph.add(Simulator, parameter_overrides=[Parameter("wait_for_legs", value=["HL"])])
+    leg = graph.add(LegControllerNode, leg="HL", parameter_overrides=[
+        Parameter("wait_for_subscribers", value=["/late_recorder"])])
+    graph.spin_until(lambda: leg._js_ns is not None, 60, "the held t = 0 state at the controller")
+    graph.spin_for(0.5)                       # the controller's retry timer fires meanwhile (every 0.1 s)
+    assert leg.last_answer is None and sim.world.time_ns == 0 and leg._wait_for == ["/late_recorder"]
+    got = []
+    late = graph.add(lambda context: Node("late_recorder", context=context))
+    late.create_subscription(LegCommand, "/HL/joint_command", got.append, 10)
+    late.create_subscription(PhaseState, "/HL/phase_state", got.append, 10)
+    graph.spin_until(lambda: sim.world.time >= 0.1, 60, "0.1 s of lock-step once it has subscribed")
+    assert leg._wait_for == [] and got and min(m.header.stamp.nanosec for m in got if isinstance(m, LegCommand)) == 0
+
+
 def test_lifecycle_deactivate_cleanup_and_back(graph):
     """Deactivated it stops commanding (the simulator goes on without it); cleanup releases the
     controller, its publishers and subscriptions; configured again it starts from App. D, and

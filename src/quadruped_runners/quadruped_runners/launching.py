@@ -58,7 +58,8 @@ def launch_nodes(values: dict, bag_dir: Path) -> list[GraphNode]:
     for n in graph_nodes(spec, Path(bag_dir)):
         params = dict(n.params)
         if n.leg is not None:
-            params.update({"leg": n.leg, "configure_at_start": True})
+            # the first answer waits for the recorder too: the bag holds the commands and phase states from t = 0
+            params.update({"leg": n.leg, "configure_at_start": True, "wait_for_subscribers": ["/recorder"]})
         if n.name == "simulator":       # unpaused; the first step waits for the recorder (the bag holds t = 0 on)
             params["start_paused"] = False
             params["wait_for_subscribers"] = ["/recorder"]

@@ -51,6 +51,10 @@ NODE_PARAMETERS = (
           "second period on, answer a state only once the modulation computed from the previous period has "
           "arrived, as the in-process runner does; without it for 0.5 s, go on with zero modulation",
           read_only=True),
+    Param("wait_for_subscribers", [""], "the nodes (full names, e.g. /recorder) that must subscribe to this "
+          "controller's command and phase-state topics, and be matched by its writers, before its first answer (a "
+          "launch's recorder: the bag then holds the whole trial; lock-step waits meanwhile); [''] = none",
+          read_only=True),
 )
 
 

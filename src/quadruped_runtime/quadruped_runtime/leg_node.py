@@ -32,7 +32,7 @@ from quadruped_description.timebase import seconds
 from quadruped_description import interface
 from quadruped_description.model import CONTROL_PERIOD_NS
 
-from . import qos
+from . import matching, qos
 from .codec import Record
 from .lockstep import Action, Answerer
 from .node_main import default_sim_time, run
@@ -86,6 +86,7 @@ class LegNode(LifecycleNode):
         self._phase_codec = Record(PhaseState, self.leg)
         self._mod_codec = Record(Modulation, self.leg)
         self.last_answer = None      # (stamp, command bytes, phase-state bytes) last sent
+        self._wait_for = [n for n in start["wait_for_subscribers"] if n]    # until they have matched (_answer)
         if start["configure_at_start"]:
             self.trigger_configure()
             if start["autostart"]:
@@ -223,6 +224,8 @@ class LegNode(LifecycleNode):
         self._answer()
 
     def _check_modulation(self):
+        if self._wait_for:
+            self._answer()         # the first answer waits for wait_for_subscribers: try again
         if self.answerer.modulation_overdue(seconds(self._steady.now().nanoseconds), MODULATION_TIMEOUT):
             self.get_logger().warning("no modulation for the last period: coordination stopped; inputs back to zero")
             self.omega_mod = self.chi_mod = 0.0
@@ -234,6 +237,12 @@ class LegNode(LifecycleNode):
         ns = self._js_ns
         if ns is None:
             return
+        if self._wait_for and self.active:
+            self._wait_for = matching.absent(self, self._wait_for, (self.pub_cmd, self.pub_phase))
+            if self._wait_for:
+                self.get_logger().info(f"waiting for {', '.join(self._wait_for)} to subscribe to the command and "
+                                       "phase-state topics (wait_for_subscribers)", throttle_duration_sec=5.0)
+                return
         d = self.answerer.decide(ns, self.active, seconds(self._steady.now().nanoseconds))
         if d.action is Action.RESEND:
             # the simulator re-published a state it is still waiting on: our answer may have been

@@ -21,7 +21,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from quadruped_description.timebase import NS, nanoseconds, seconds
 from quadruped_description import frames, interface, model
-from quadruped_runtime import qos
+from quadruped_runtime import matching, qos
 from quadruped_runtime.stamps import to_msg as stamp, to_ns as stamp_ns
 from quadruped_runtime.node_main import default_sim_time, run
 from quadruped_description.orientation import roll_pitch_yaw, rotate_inverse, specific_force
@@ -360,7 +360,7 @@ class Simulator(Node):
             # missed the four t = 0 leg states), and step once the answers to them are in
             self._publish_state(rest=False)
             return False
-        absent = [n for n in self.values["wait_for_subscribers"] if n and not self._subscribed(n)]
+        absent = matching.absent(self, self.values["wait_for_subscribers"], (*self.pub_legs, *self._rest_pubs))
         if absent:
             self.get_logger().info(f"waiting for {', '.join(absent)} to subscribe to the state topics "
                                    "(wait_for_subscribers)", throttle_duration_sec=5.0)
@@ -375,15 +375,6 @@ class Simulator(Node):
                                       f"{', '.join(unmatched)} (incompatible QoS?): they miss the first state")
         self._rest_waiting_since = None
         self._publish_state(legs=False)
-        return True
-
-    def _subscribed(self, node: str) -> bool:
-        """``node`` subscribes to every state topic and this node's writers have matched every subscription there."""
-        for pub in (*self.pub_legs, *self._rest_pubs):
-            subs = self.get_subscriptions_info_by_topic(pub.topic_name)
-            if not any(f"{i.node_namespace.rstrip('/')}/{i.node_name}" == node for i in subs) \
-                    or pub.get_subscription_count() < len(subs):
-                return False
         return True
 
     def _publish_rest(self, s):
