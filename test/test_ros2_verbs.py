@@ -96,14 +96,15 @@ def test_interface_show_prints_the_definition():
 
 
 def test_pub_once_pushes_the_trunk(walking):
-    """Last (the push may end the walk): 50 N toward the left until 3 s of sim time from now (the command takes
-    wall seconds to arrive: at R = 0.25 a slow machine's are many sim periods); the bag shows the trunk thrown left
-    (the trial stops on a fall, or here, and finalises the bag)."""
+    """Last (the push may end the walk): 50 N toward the left until 12 s of sim time from now, longer than the
+    trial runs after it (the command takes wall seconds to arrive: at R = 0.25 a slow machine's are many sim periods;
+    with 3 s, a late one pushed for a moment only, and the trunk moved 19.9 mm in one CI run); the bag shows the
+    trunk thrown left (the trial stops on a fall, or here, and finalises the bag)."""
     from quadruped_recorder.bag import decoded
     p, bag = walking
     clock = yaml.safe_load(ros2("topic", "echo", "--once", "/clock").stdout.split("---")[0])["clock"]
     now = clock["sec"] + clock["nanosec"] * 1e-9
-    end = now + 3.0
+    end = now + 12.0
     wrench = (f"{{header: {{stamp: {{sec: {int(end)}, nanosec: {round((end % 1) * 1e9)}}}}}, "
               "wrench: {force: {y: 50.0}}}")
     ros2("topic", "pub", "--once", "/trunk_wrench", "geometry_msgs/msg/WrenchStamped", wrench)
