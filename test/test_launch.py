@@ -115,8 +115,8 @@ def test_the_launched_graph_walks_and_its_bag_reads_back(monkeypatch, tmp_path):
     """The described nodes started as launch_ros starts them, 2 s of sim time, SIGINT as Ctrl-C: the bag."""
     from quadruped_recorder.bag import read_messages
     # a domain of its own (201-231, beside the session's 1-200): the simulator and the controllers wait for a node
-    # named /recorder, and one of an earlier test in the session's domain can be listed under that name, matched,
-    # until its lease ends
+    # named /recorder, and a /recorder of an earlier test still in the session's domain (CI found one: destroyed
+    # but not yet released, rclpy_compat.release) satisfied that wait before this graph's recorder had subscribed
     monkeypatch.setenv("ROS_DOMAIN_ID", str(201 + os.getpid() % 31))
     bag = tmp_path / "bag"
     procs = []

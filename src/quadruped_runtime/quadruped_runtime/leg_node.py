@@ -36,6 +36,7 @@ from . import matching, qos
 from .codec import Record
 from .lockstep import Action, Answerer
 from .node_main import default_sim_time, run
+from .rclpy_compat import release
 from .ros_parameters import declare
 from .stamps import to_ns as _ns
 
@@ -95,6 +96,10 @@ class LegNode(LifecycleNode):
                  else "unconfigured: waiting to be configured")
         self.get_logger().info(f"{self.leg} {self.NAME.replace('_', ' ')} ready ("
                                + "".join(f"{k.replace('_', ' ')}: {start[k]}, " for k in self.SHOWN) + f"{state})")
+
+    def destroy_node(self):
+        super().destroy_node()
+        release(self)          # the lifecycle state machine: the node leaves the graph now (rclpy_compat.release)
 
     @property
     def active(self) -> bool:

@@ -20,6 +20,12 @@ what                           why (rclpy 7.1.6)                                
 ``own_guards(ex)``,            executor's own guard conditions; a future handed to a
 ``bind(future, ex)``,          callback needs its executor (``Future._set_executor``)
 ``futures_of(waitable)``
+``release(node)``              ``Node.destroy_node`` leaves a LifecycleNode's state    none in rclpy 7.1.6: a
+                               machine (``LifecycleNode._state_machine``) and a        LifecycleNode has no
+                               Waitable's own rcl entities; each holds a share of the  destroy_node of its own, and
+                               node handle, so the destroyed node stays in the graph   Node's does not destroy its
+                               (matched by every writer) until the garbage collector   waitables
+                               frees them, or the process exits
 ``Rcl``                        the publisher GID of a received message: MessageInfo    ``publisher_gid`` in MessageInfo
                                has none (ros2/rclpy#1466, Kilted's 9.x); rcl's         (rclpy >= 9)
                                ``rcl_take_serialized_message`` through ctypes on the
@@ -82,6 +88,23 @@ def parameter_overrides(node) -> dict:
 def declared(node) -> set:
     """The names of the parameters declared on ``node``."""
     return set(node._parameters)
+
+
+def release(node) -> None:
+    """After ``Node.destroy_node``: destroy what still holds ``node``'s handle, so that it leaves the graph now.
+
+    Measured on rclpy 7.1.6: a LifecycleNode, or a node with a SenderSubscription, destroyed and its context shut
+    down, was still listed by `ros2 node list`, and its subscriptions still matched by the graph's writers, until
+    the garbage collector broke the reference cycles (in a test session, for as long as a test file; a simulator
+    waiting for a /recorder then took a destroyed one for the new one). Each Waitable with a ``destroy()`` is
+    destroyed (quadruped_runtime.senders), then the state machine, once nothing uses it."""
+    for waitable in list(getattr(node, "waitables", ())):
+        destroy = getattr(waitable, "destroy", None)
+        if destroy is not None:
+            destroy()
+    machine = getattr(node, "_state_machine", None)
+    if machine is not None:
+        machine.destroy_when_not_in_use()
 
 
 def message_only(sub) -> bool:
