@@ -49,6 +49,7 @@ DEFAULT_KINDS = tuple(FAULTS)   # the topple too, since a bag's log time goes on
 MAY_FALL_WITHIN = 10.0      # wall s after a fault that may make it fall
 SAMPLE_EVERY = 5.0          # wall s between measurements
 LINGER = 3.0                # wall s the attacker stays in the graph after its last command (_attacker)
+ATTACK_START = 60.0         # wall s the attacker waits at most for the simulator to match it and send a state
 FIRST_MINUTE = 60.0         # wall s of a process's start-up, left out of its memory growth
 
 
@@ -416,24 +417,30 @@ def _attacker(seconds: float) -> None:
     from std_msgs.msg import Header
 
     from quadruped_description.interface import COMMAND_INTERFACES
-    from quadruped_runtime import qos
+    from quadruped_runtime import matching, qos
     rclpy.init()
     node = rclpy.create_node("soak_attacker")
     pubs = {leg: node.create_publisher(LegCommand, interface.command_topic(leg), qos.COMMAND) for leg in ("FL", "HR")}
 
-    attacking = [True]
+    attacking, sent = [True], [0]
 
     def on_state(msg):
+        if not attacking[0] or matching.absent(node, [f"/{interface.SIMULATOR}"], pubs.values()):
+            return           # not matched by the simulator yet: a reliable writer would send it these to no one
         for leg, value in (("FL", float("nan")), ("HR", 0.0)):
             joints = [JointCommand(**{k: value for k in COMMAND_INTERFACES}) for _ in range(3)]
-            if attacking[0]:
-                pubs[leg].publish(LegCommand(header=Header(stamp=msg.header.stamp), leg=leg, joints=joints))
+            pubs[leg].publish(LegCommand(header=Header(stamp=msg.header.stamp), leg=leg, joints=joints))
+        sent[0] += 1
     node.create_subscription(LegState, interface.leg_state_topic("FL"), on_state, qos.STATE)
-    spin_for(lambda t: rclpy.spin_once(node, timeout_sec=t), seconds)
+    spin = lambda t: rclpy.spin_once(node, timeout_sec=t)  # noqa: E731
+    # ``seconds`` of attack from its first command: on a loaded machine discovery alone took the 3 s once, and the
+    # simulator counted nothing refused (the soak's CI check failed)
+    spin_until(spin, lambda: sent[0] > 0, ATTACK_START)
+    spin_for(spin, seconds)
     # then stay in the graph, silent, a while: the simulator names a refused publisher from the graph (its 1-s
     # /diagnostics), and one that has left before discovery named it is counted as "an unknown node"
     attacking[0] = False
-    spin_for(lambda t: rclpy.spin_once(node, timeout_sec=t), LINGER)
+    spin_for(spin, LINGER)
     node.destroy_node()
     rclpy.try_shutdown()
 
