@@ -71,28 +71,17 @@ def test_an_events_executor_is_made_without_faulthandler_trouble(graph):
     ex.shutdown()
 
 
-def test_a_destroyed_lifecycle_or_sender_node_leaves_the_graph_only_once_released(graph):
-    """rclpy 7.1.6: destroy_node leaves a LifecycleNode's state machine and a Waitable's own rcl subscription, each
-    holding the node handle, so the node stays listed (and matched) until the garbage collector frees them;
-    ``release`` destroys them at once. Fails once destroy_node alone is enough (then release can go)."""
+def test_a_destroyed_lifecycle_node_leaves_the_graph_only_once_released(graph):
+    """rclpy 7.1.6: destroy_node leaves a LifecycleNode's state machine, which holds the node handle, so the node
+    stays listed (and matched) until the garbage collector frees it; ``release`` destroys it at once. Fails once
+    destroy_node alone is enough (then release can go)."""
     from rclpy.lifecycle import LifecycleNode
-    from quadruped_runtime.senders import SenderSubscription
-    from quadruped_runtime.qos import COMMAND
     observer = graph.add(Node, "compat_observer")
     listed = lambda name: any(n == name for n, _ in observer.get_node_names_and_namespaces())  # noqa: E731
-
-    def made(name, lifecycle):
-        node = (LifecycleNode if lifecycle else Node)(name, context=graph.context)
-        if not lifecycle:
-            node.sub = SenderSubscription(node, String, "/compat_senders", COMMAND, lambda data, gid: None)
-        graph.spin_until(lambda: listed(name), 60, f"{name} in the graph")
-        return node
-    kept = [made("compat_kept_lifecycle", True), made("compat_kept_senders", False)]   # referenced: no GC frees them
-    for node in kept:
-        node.destroy_node()
+    kept = LifecycleNode("compat_kept_lifecycle", context=graph.context)     # referenced: no collector frees it
+    graph.spin_until(lambda: listed("compat_kept_lifecycle"), 60, "the lifecycle node in the graph")
+    kept.destroy_node()
     graph.spin_for(2.0)
-    assert listed("compat_kept_lifecycle") and listed("compat_kept_senders"), "destroy_node is enough now"
-    for node in kept:
-        compat.release(node)
-    graph.spin_until(lambda: not listed("compat_kept_lifecycle") and not listed("compat_kept_senders"), 60,
-                     "the released nodes out of the graph")
+    assert listed("compat_kept_lifecycle"), "destroy_node is enough now: rclpy_compat.release can go"
+    compat.release(kept)
+    graph.spin_until(lambda: not listed("compat_kept_lifecycle"), 60, "the released node out of the graph")

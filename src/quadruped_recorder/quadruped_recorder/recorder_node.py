@@ -24,7 +24,6 @@ from quadruped_description import model
 from quadruped_description import interface
 from quadruped_runtime.parameters import Param
 from quadruped_runtime.qos import LEAN_SUB
-from quadruped_runtime.rclpy_compat import release
 from quadruped_runtime.node_main import UNINTERRUPTED, default_sim_time, run
 from quadruped_runtime.ros_parameters import declare
 from quadruped_runtime.senders import SenderSubscription, sender_node
@@ -253,10 +252,6 @@ class Recorder(Node):
 
     def close(self):
         self.bag.close()
-
-    def destroy_node(self):
-        super().destroy_node()
-        release(self)          # its SenderSubscriptions: it leaves the graph now (rclpy_compat.release)
 
 
 def _finalise(node):

@@ -21,11 +21,10 @@ what                           why (rclpy 7.1.6)                                
 ``bind(future, ex)``,          callback needs its executor (``Future._set_executor``)
 ``futures_of(waitable)``
 ``release(node)``              ``Node.destroy_node`` leaves a LifecycleNode's state    none in rclpy 7.1.6: a
-                               machine (``LifecycleNode._state_machine``) and a        LifecycleNode has no
-                               Waitable's own rcl entities; each holds a share of the  destroy_node of its own, and
-                               node handle, so the destroyed node stays in the graph   Node's does not destroy its
-                               (matched by every writer) until the garbage collector   waitables
-                               frees them, or the process exits
+                               machine (``LifecycleNode._state_machine``), which       LifecycleNode has no
+                               holds a share of the node handle, so the destroyed      destroy_node of its own
+                               node stays in the graph (matched by every writer) until
+                               the garbage collector frees it, or the process exits
 ``Rcl``                        the publisher GID of a received message: MessageInfo    ``publisher_gid`` in MessageInfo
                                has none (ros2/rclpy#1466, Kilted's 9.x); rcl's         (rclpy >= 9)
                                ``rcl_take_serialized_message`` through ctypes on the
@@ -91,17 +90,14 @@ def declared(node) -> set:
 
 
 def release(node) -> None:
-    """After ``Node.destroy_node``: destroy what still holds ``node``'s handle, so that it leaves the graph now.
+    """After a LifecycleNode's ``destroy_node``: destroy its state machine once nothing uses it, so that the node
+    leaves the graph now.
 
-    Measured on rclpy 7.1.6: a LifecycleNode, or a node with a SenderSubscription, destroyed and its context shut
-    down, was still listed by `ros2 node list`, and its subscriptions still matched by the graph's writers, until
-    the garbage collector broke the reference cycles (in a test session, for as long as a test file; a simulator
-    waiting for a /recorder then took a destroyed one for the new one). Each Waitable with a ``destroy()`` is
-    destroyed (quadruped_runtime.senders), then the state machine, once nothing uses it."""
-    for waitable in list(getattr(node, "waitables", ())):
-        destroy = getattr(waitable, "destroy", None)
-        if destroy is not None:
-            destroy()
+    Measured on rclpy 7.1.6: a LifecycleNode destroyed and its context shut down was still listed by `ros2 node
+    list`, its subscriptions still matched by the graph's writers, until the garbage collector broke the reference
+    cycles (in a test session, for as long as a test file). A SenderSubscription's own rcl subscription holds its
+    node the same way (the simulator, a recorder with ``publishers``), but destroying that handle early can abort
+    the process (quadruped_runtime.senders), so it is left to the collector: those nodes stay listed until then."""
     machine = getattr(node, "_state_machine", None)
     if machine is not None:
         machine.destroy_when_not_in_use()

@@ -97,15 +97,15 @@ class SenderSubscription(Waitable):
             self.callback(data, gid)
 
     def destroy(self):
-        """Remove it from its node and destroy its rcl subscription once nothing uses it (its node's destroy_node
-        calls this, through rclpy_compat.release, after the executor has let go of the node: destroying the
-        handle while rclpy 7.1.6's EventsExecutor still held the waitable crashed it). The take buffer goes with
-        this object."""
+        """Remove it from its node. The rcl subscription and the take buffer go with this object, once no
+        executor holds it (destroying the handle at once, as rclpy's own subscriptions do, crashed rclpy 7.1.6's
+        EventsExecutor when the node was destroyed before the executor had let go of the waitable; destroyed in
+        the node's destroy_node, after the executor's shutdown, it aborted a simulator process at exit, "Destroying
+        callback manager with callbacks remaining", in 1 of 2 CI runs). Until then the node stays in the graph."""
         if self._destroyed:
             return
         self._destroyed = True
         self._node.remove_waitable(self)
-        self.handle.destroy_when_not_in_use()
 
     def __del__(self):
         lib = getattr(self, "_lib", None)

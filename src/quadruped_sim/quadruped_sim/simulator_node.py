@@ -25,7 +25,6 @@ from quadruped_runtime import matching, qos
 from quadruped_runtime.stamps import to_msg as stamp, to_ns as stamp_ns
 from quadruped_runtime.node_main import default_sim_time, run
 from quadruped_description.orientation import roll_pitch_yaw, rotate_inverse, specific_force
-from quadruped_runtime.rclpy_compat import release
 from quadruped_runtime.ros_parameters import declare
 
 from quadruped_runtime.cdr import Template
@@ -458,8 +457,7 @@ class Simulator(Node):
                                f"{t['answer_latency_p50_ms']:.3f} ms, p99 {t['answer_latency_p99_ms']:.3f} ms, "
                                f"late {t['late_pct']:.2f} %, missing {t['missing_pct']:.2f} %")
         self.world.close()
-        super().destroy_node()
-        release(self)          # its SenderSubscriptions (the command intake): it leaves the graph now
+        return super().destroy_node()
 
 
 def main(args=None):
