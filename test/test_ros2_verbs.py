@@ -54,12 +54,25 @@ def stop(p, after: float = 0.0):
             p.wait(10)
 
 
+def until_listed(args, wanted, timeout=2 * TIMEOUT):
+    """The lines of `ros2 ARGS`, asked again until they hold ``wanted`` or ``timeout`` s passed: without ros2cli's
+    daemon each command discovers the graph afresh, and under a 0.5-CPU quota one `node list` saw only
+    /trial_monitor (the graph quiet for its 3.5 s before the others' announcements were handled)."""
+    end = time.monotonic() + timeout
+    while True:
+        lines = ros2(*args).stdout.splitlines()
+        if set(wanted) <= set(lines) or time.monotonic() > end:
+            return lines
+
+
 def test_node_and_topic_lists_show_the_whole_graph(walking):
-    nodes = ros2("node", "list").stdout.split()
-    assert {"/simulator", "/recorder", "/leg_controller_HL", "/leg_controller_FL", "/leg_controller_HR",
-            "/leg_controller_FR"} <= set(nodes), nodes
-    topics = ros2("topic", "list", "-t").stdout.splitlines()
-    assert "/FL/leg_state [quadruped_msgs/msg/LegState]" in topics and "/odom [nav_msgs/msg/Odometry]" in topics
+    wanted = ["/simulator", "/recorder", "/leg_controller_HL", "/leg_controller_FL", "/leg_controller_HR",
+              "/leg_controller_FR"]
+    nodes = until_listed(("node", "list"), wanted)
+    assert set(wanted) <= set(nodes), nodes
+    wanted = ["/FL/leg_state [quadruped_msgs/msg/LegState]", "/odom [nav_msgs/msg/Odometry]"]
+    topics = until_listed(("topic", "list", "-t"), wanted)
+    assert set(wanted) <= set(topics), topics
 
 
 def test_echo_prints_a_message_by_its_fields(walking):
