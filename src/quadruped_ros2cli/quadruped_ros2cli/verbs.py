@@ -142,8 +142,13 @@ class Graph:
         while not cli.service_is_ready() and time.monotonic() < ready_by:
             self.spin(0.05)
         node = name.rsplit("/", 1)[0].rsplit("/", 1)[-1]
-        if not cli.service_is_ready() and not any(n == node for n, _ in self.node.get_node_names_and_namespaces()):
-            raise LookupError(f"{name}: no such service (is the node running?)")
+        listed = lambda: any(n == node for n, _ in self.node.get_node_names_and_namespaces())  # noqa: E731
+        if not cli.service_is_ready() and not listed():
+            # not seen yet: a fresh participant on a loaded machine can take longer than 3 s to discover the node
+            # (under a 0.5-CPU quota beside a suite, `ros2 lifecycle get` once said "no such service" of a live one)
+            self.settle(until=lambda: cli.service_is_ready() or listed())
+            if not cli.service_is_ready() and not listed():
+                raise LookupError(f"{name}: no such service (is the node running?)")
         while True:
             fut = cli.call_async(request)
             again = time.monotonic() + RESEND
