@@ -205,10 +205,11 @@ def test_a_controller_restarted_after_a_kill_takes_over_without_a_fall_every_tim
     from quadruped_runtime import qos
 
     ref = str(Path(CONFIG) / "ref.yaml")
-    # lock-step capped at a quarter of real time: uncapped, the world steps on without a lost leg as soon as the
+    # lock-step capped at a tenth of real time: uncapped, the world steps on without a lost leg as soon as the
     # three others answer, and a newly started process must win that race before it can take over (seconds of
-    # sim time on three legs and a standing one, where the robot fell in about one run of three)
-    processes.start("quadruped_sim", "simulator", "-p", "lockstep_timeout:=0.5", "-p", "realtime_factor:=0.25",
+    # sim time on three legs and a standing one, where the robot fell in about one run of three); at a quarter,
+    # a machine loaded by a second suite started the new process late enough for a fall once (CI run 10)
+    processes.start("quadruped_sim", "simulator", "-p", "lockstep_timeout:=0.5", "-p", "realtime_factor:=0.1",
                     name="simulator")
     start = lambda leg, k: processes.start("leg_controller", "leg_controller", "-p", f"leg:={leg}",  # noqa: E731
                                            "--params-file", ref, name=f"leg_{leg}_{k}")
