@@ -332,8 +332,8 @@ class Simulator(Node):
         waits) and the rest (/odom, the overview topics, /clock), which go out once per stamp: a tf2 listener
         never sees a stamp twice. At start-up and after a reset the rest of t = 0 waits for the first step."""
         s = self.world.state()
-        if legs:
-            self._leg_readers = [p.get_subscription_count() for p in self.pub_legs]   # who these go to (_rest_due)
+        if legs and not rest:      # a held state (start-up, reset, re-send): who it goes to (_rest_due); not per step
+            self._leg_readers = [p.get_subscription_count() for p in self.pub_legs]
         # what the leg controllers wait for goes out first: they compute while the rest is published
         for i, (pub, codec) in enumerate(zip(self.pub_legs, self._state_codecs) if legs else ()):
             j = slice(3 * i, 3 * i + 3)
