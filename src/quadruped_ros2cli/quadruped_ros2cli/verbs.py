@@ -257,16 +257,27 @@ def topic_info(a, g: Graph):
 def topic_pub(a, g: Graph):
     cls = message_class(a.type)
     msg = fill(cls(), yaml.safe_load(a.values) if a.values else {})
+    from rclpy.duration import Duration
     from rclpy.qos import QoSProfile
     pub = g.node.create_publisher(cls, a.topic, QoSProfile(depth=10))
-    # wait for the subscribers to match (ros2topic waits likewise before a --once publish), then a little more:
-    # discovery runs at each end on its own, and a reader drops a sample from a writer it does not know yet
-    g.settle(a.spin_time, until=lambda: pub.get_subscription_count() > 0)
-    g.spin(MATCH_GRACE)
+    wanted = a.wait_matching_subscriptions
+    if wanted is None:
+        wanted = 1 if a.once else 0         # ros2topic's default
+    # wait for the subscribers to match (as ros2topic), then a little more: discovery runs at each end on its own,
+    # and a reader drops a sample from a writer it does not know yet
+    if wanted:
+        g.settle(a.spin_time, until=lambda: pub.get_subscription_count() >= wanted)
+        g.spin(MATCH_GRACE)
     print(f"publisher: beginning loop\npublishing #1: {msg}\n", flush=True)
     pub.publish(msg)
     if a.once:
-        g.spin(MATCH_GRACE)       # let reliable delivery complete before the process leaves
+        # before leaving, every matched reader has the sample: one whose end had not matched this writer yet
+        # dropped it and gets it again once it has (a writer that left first loses it: under load, a `pub --once`
+        # that left 1 s after publishing never pushed the trunk, CI of stop 38)
+        if not pub.wait_for_all_acked(Duration(seconds=a.spin_time)):
+            print(f"warning: not every subscriber of {a.topic} acknowledged the message within {a.spin_time:g} s",
+                  file=sys.stderr, flush=True)
+        g.spin(a.keep_alive)
         return
     k = 1
     while True:
@@ -403,8 +414,14 @@ def parser() -> argparse.ArgumentParser:
         (("--count",), {"type": int, "default": None, "help": "leave after this many reports (not in ros2cli)"}))
     add(topic, "pub", topic_pub, "publish a message given as YAML", (("topic",), {}), (("type",), {}),
         (("values",), {"nargs": "?", "default": "{}"}),
-        (("-1", "--once"), {"action": "store_true", "help": "publish one message and leave"}),
-        (("-r", "--rate"), {"type": float, "default": 1.0, "help": "Hz"}))
+        (("-1", "--once"), {"action": "store_true", "help": "publish one message and leave once every matched "
+                                                             "subscriber acknowledged it"}),
+        (("-r", "--rate"), {"type": float, "default": 1.0, "help": "Hz"}),
+        (("-w", "--wait-matching-subscriptions"), {"type": int, "default": None, "metavar": "N",
+                                                    "help": "wait for N matching subscriptions first (default 1 "
+                                                            "with --once, else 0)"}),
+        (("--keep-alive",), {"type": float, "default": MATCH_GRACE, "metavar": "S",
+                             "help": f"stay this long after the last message (s, default {MATCH_GRACE:g})"}))
     service = verbs.add_parser("service", help="services").add_subparsers(dest="verb", required=True)
     add(service, "list", service_list, "the services of the graph",
         (("-t", "--show-types"), {"action": "store_true", "help": "with their types"}))
