@@ -112,7 +112,8 @@ def test_pub_once_pushes_the_trunk(walking):
     """Last (the push may end the walk): 50 N toward the left until 12 s of sim time from now, longer than the
     trial runs after it (the command takes wall seconds to arrive: at R = 0.25 a slow machine's are many sim periods;
     with 3 s, a late one pushed for a moment only, and the trunk moved 19.9 mm in one CI run); the bag shows the
-    trunk thrown left (the trial stops on a fall, or here, and finalises the bag)."""
+    trunk thrown left (the trial stops on a fall, or here, and finalises the bag). The command waits for both
+    subscribers and leaves once they acknowledged the message."""
     from quadruped_recorder.bag import decoded
     p, bag = walking
     clock = yaml.safe_load(ros2("topic", "echo", "--once", "/clock").stdout.split("---")[0])["clock"]
@@ -120,10 +121,13 @@ def test_pub_once_pushes_the_trunk(walking):
     end = now + 12.0
     wrench = (f"{{header: {{stamp: {{sec: {int(end)}, nanosec: {round((end % 1) * 1e9)}}}}}, "
               "wrench: {force: {y: 50.0}}}")
-    ros2("topic", "pub", "--once", "/trunk_wrench", "geometry_msgs/msg/WrenchStamped", wrench)
+    # -w 2: the simulator and the recorder subscribe (ros2cli's default, 1, may publish once the recorder matched)
+    ros2("topic", "pub", "--once", "-w", "2", "/trunk_wrench", "geometry_msgs/msg/WrenchStamped", wrench)
     stop(p, after=30)
     ys = [(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9, msg.pose.pose.position.y)
           for _, _, msg in decoded(bag, {"/odom"})]
     before = [y for t, y in ys if t <= now]
     after = [y for t, y in ys if t > now]
-    assert before and after and max(after) > before[-1] + 0.02, (before[-1:], max(after, default=None))
+    # 5 cm: the walk's own sway spans about 3 cm (CI of stop 38: after a push that never came, y rose 9.7 mm);
+    # the push threw the trunk 14 cm here
+    assert before and after and max(after) > before[-1] + 0.05, (before[-1:], max(after, default=None))

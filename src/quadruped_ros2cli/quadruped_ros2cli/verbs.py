@@ -263,10 +263,14 @@ def topic_pub(a, g: Graph):
     wanted = a.wait_matching_subscriptions
     if wanted is None:
         wanted = 1 if a.once else 0         # ros2topic's default
-    # wait for the subscribers to match (as ros2topic), then a little more: discovery runs at each end on its own,
-    # and a reader drops a sample from a writer it does not know yet
+    # wait for the subscribers to match (as ros2topic), and for every one the graph shows, not the first to
+    # match only (the recorder's subscription to /trunk_wrench matched, the simulator's not yet: a push that
+    # never came, CI of stop 38); then a little more: discovery runs at each end on its own, and a reader drops a
+    # sample from a writer it does not know yet
     if wanted:
-        g.settle(a.spin_time, until=lambda: pub.get_subscription_count() >= wanted)
+        g.settle(a.spin_time)
+        g.settle(a.spin_time, until=lambda: pub.get_subscription_count() >= max(
+            wanted, g.node.count_subscribers(a.topic)))
         g.spin(MATCH_GRACE)
     print(f"publisher: beginning loop\npublishing #1: {msg}\n", flush=True)
     pub.publish(msg)
@@ -418,8 +422,9 @@ def parser() -> argparse.ArgumentParser:
                                                              "subscriber acknowledged it"}),
         (("-r", "--rate"), {"type": float, "default": 1.0, "help": "Hz"}),
         (("-w", "--wait-matching-subscriptions"), {"type": int, "default": None, "metavar": "N",
-                                                    "help": "wait for N matching subscriptions first (default 1 "
-                                                            "with --once, else 0)"}),
+                                                    "help": "wait for N matching subscriptions first, and "
+                                                            "for every one discovered (default 1 with --once, "
+                                                            "else 0)"}),
         (("--keep-alive",), {"type": float, "default": MATCH_GRACE, "metavar": "S",
                              "help": f"stay this long after the last message (s, default {MATCH_GRACE:g})"}))
     service = verbs.add_parser("service", help="services").add_subparsers(dest="verb", required=True)
