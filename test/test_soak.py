@@ -34,6 +34,20 @@ def test_the_verdict_names_what_must_not_happen(tmp_path):
     assert "recorder (2)" not in report["memory"]          # no minute of its own yet: no growth measured
 
 
+def test_memory_that_fills_to_a_bound_is_told_from_a_leak_by_its_second_half(tmp_path):
+    s = Soak(tmp_path, 3600, 30)
+    ts = range(0, 3601, 60)
+    # "filled": +12 MB between minutes 2 and 10, then flat; "leak": +12 MB/h throughout
+    s.samples = [(t, {"filled (1)": 120.0 + min(12.0, max(0.0, (t - 120) / 40)), "leak (2)": 80.0 + t / 300},
+                  99.0, 1.0) for t in ts]
+    s.refused = {}
+    report = summarize(s, {}, interrupted=False)
+    filled, leak = report["memory"]["filled (1)"], report["memory"]["leak (2)"]
+    assert filled["MB_per_hour"] == pytest.approx(12.2, abs=0.1) and filled["second_half_MB_per_hour"] == 0.0
+    assert leak["MB_per_hour"] == leak["second_half_MB_per_hour"] == 12.0
+    assert report["memory_samples"]["leak (2)"][:2] == [[0, 80.0], [60, 80.2]]
+
+
 def test_the_verdict_wants_one_fall_after_a_topple_and_the_walk_going_on_after_the_reset(tmp_path):
     s = Soak(tmp_path, 100, 20)
     s.faults = [(20.0, "topple", "200 N"), (40.0, "push", "2 N"), (60.0, "topple", "200 N")]

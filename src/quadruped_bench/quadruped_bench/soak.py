@@ -336,7 +336,7 @@ def summarize(soak: Soak, cpu: dict, interrupted: bool) -> dict:
         pts = [p for p in pts if p[0] >= pts[0][0] + FIRST_MINUTE]
         if len(pts) >= 2 and pts[-1][0] > pts[0][0]:
             growth[name] = {"first_MB": round(pts[0][1], 1), "last_MB": round(pts[-1][1], 1),
-                            "MB_per_hour": round((pts[-1][1] - pts[0][1]) / (pts[-1][0] - pts[0][0]) * 3600, 1)}
+                            "MB_per_hour": _per_hour(pts), "second_half_MB_per_hour": _per_hour(_second_half(pts))}
     on_time = [s[2] for s in soak.samples if s[2] is not None]
     periods = max(1.0, sum(s[3] or 0 for s in soak.samples) * SAMPLE_EVERY / CONTROL_PERIOD)
     bags = read_bags(soak.bags)
@@ -344,10 +344,35 @@ def summarize(soak: Soak, cpu: dict, interrupted: bool) -> dict:
     restarts = [(a["last_odom_s"], b["first_odom_s"]) for a, b in zip(bags, bags[1:])]
     return {"recorder_restarts": restarts, "refused": dict(soak.refused), "wall_s": round(soak.samples[-1][0], 1) if soak.samples else 0.0, "interrupted": interrupted,
             "seed": soak.seed, "faults": soak.faults, "falls": falls, "deaths": soak.deaths,
-            "memory": growth, "on_time_pct": {"min": min(on_time, default=None), "last": on_time[-1] if on_time else None},
+            "memory": growth, "memory_samples": _memory_samples(soak), "on_time_pct": {"min": min(on_time, default=None), "last": on_time[-1] if on_time else None},
             "cpu_ms_per_period": {k: round(1e3 * v / periods, 3) for k, v in cpu.items()}, "bags": bags,
             "realtime_factor": _quartiles([s[3] for s in soak.samples if s[3] is not None]),
             "pace": [(round(t, 1), s, r) for t, _, s, r in soak.samples]}      # (wall s, on time %, achieved R)
+
+
+def _memory_samples(soak: Soak) -> dict:
+    """Every process's resident memory over the soak: {name: [[wall s, MB], ...]} (what soak.png plots)."""
+    out = collections.defaultdict(list)
+    for t, rss, _, _ in soak.samples:
+        for name, mb in rss.items():
+            if mb is not None:
+                out[name].append([round(t, 1), round(mb, 2)])
+    return dict(out)
+
+
+def _per_hour(pts) -> float | None:
+    """Growth from the first (wall s, MB) point to the last, per hour (None for fewer than two points)."""
+    if len(pts) < 2 or pts[-1][0] <= pts[0][0]:
+        return None
+    return round((pts[-1][1] - pts[0][1]) / (pts[-1][0] - pts[0][0]) * 3600, 1)
+
+
+def _second_half(pts) -> list:
+    """The points of the second half of the time they span. Memory that fills up to a bound (the writers' history
+    pools after a recorder restart: docs/benchmark.md, thirteenth round) grows in the first half and holds; a leak
+    grows in both."""
+    mid = (pts[0][0] + pts[-1][0]) / 2
+    return [p for p in pts if p[0] >= mid]
 
 
 def _quartiles(xs) -> dict:

@@ -305,7 +305,9 @@ def cmd_soak(a):
           f"{len(report['falls'])} falls ({sum(not f['allowed'] for f in report['falls'])} not after a fault that "
           f"may make it fall), {len(report['deaths'])} unplanned process exits")
     for name, g in sorted(report["memory"].items()):
-        print(f"  {name:28s} {g['first_MB']:7.1f} -> {g['last_MB']:7.1f} MB  ({g['MB_per_hour']:+.1f} MB/h)")
+        late = g.get("second_half_MB_per_hour")
+        print(f"  {name:28s} {g['first_MB']:7.1f} -> {g['last_MB']:7.1f} MB  ({g['MB_per_hour']:+.1f} MB/h"
+              + (f", {late:+.1f} MB/h in the second half)" if late is not None else ")"))
     print(f"  commands on time: min {report['on_time_pct']['min']}%, last {report['on_time_pct']['last']}%")
     rf = report["realtime_factor"]
     print(f"  real-time factor achieved: min {rf['min']}, median {rf['median']}, max {rf['max']}, last {rf['last']}")
