@@ -6,6 +6,9 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 # a moment (the recorder on a busy machine) loses nothing (docs/benchmark.md has the measurement). Keep-last, not
 # keep-all: a slow reader must never block the simulator's publish. A controller started late gets the state it must answer
 # because the simulator re-publishes the current state while it waits (docs/interfaces.md).
+# The depth's price: a reader that dies without leaving (SIGKILL) holds up to 1000 unacknowledged samples in each of
+# its writers until its lease ends, memory the writer keeps for reuse: one fill, about 9 MB in the simulator, not a
+# rate (docs/benchmark.md, thirteenth round).
 STATE = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                    durability=DurabilityPolicy.VOLATILE)
 COMMAND = STATE
