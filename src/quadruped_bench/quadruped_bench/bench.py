@@ -253,6 +253,25 @@ def bench_graph(seconds: float, out: Path, composed: bool = False, layout: str =
 
 
 PACE_FIXED = (1.0, 0.75, 0.5, 0.25)
+SPEED_CHANGE = 1.25       # the machine's speed may change this much during a pace bench before its ratios mislead
+
+
+def machine_speed(n: int = 10_000_000) -> float:
+    """Wall seconds for ``n`` Python additions: how fast this machine is right now (shared machines of one kind
+    differ 3-5x from day to day, and within a bench too)."""
+    t0 = time.perf_counter()
+    total = 0
+    for i in range(n):
+        total += i
+    return time.perf_counter() - t0
+
+
+def speed_changed(speeds) -> str | None:
+    """A sentence when the machine's speed changed during the bench by more than SPEED_CHANGE, else None."""
+    if len(speeds) < 2 or max(speeds) <= SPEED_CHANGE * min(speeds):
+        return None
+    return (f"the machine's speed changed {max(speeds) / min(speeds):.2f}x during the bench (10 M additions in "
+            f"{', '.join(f'{x:.2f}' for x in speeds)} s): the ratios compare runs on different machines")
 
 
 def bench_pace(seconds: float, out: Path, layout: str = "composed", fixed=PACE_FIXED, rounds: int = 2) -> dict:
@@ -260,8 +279,10 @@ def bench_pace(seconds: float, out: Path, layout: str = "composed", fixed=PACE_F
     R_1, adaptive, fixed R_2, ...; ``rounds`` times over): each run's achieved real-time factor and share of
     commands on time; the highest fixed R with >= 99 % on time, and what the default achieved against it (issue's
     target: >= 0.9 of it)."""
-    runs = []
+    runs, speeds = [], [machine_speed()]
     for k in range(rounds):
+        if k:
+            speeds.append(machine_speed())
         for r_fixed in fixed:
             for pace, rate in (("adaptive", 1.0), ("fixed", r_fixed)):
                 name = f"{len(runs):02d}_{pace}_{rate:g}"
@@ -273,6 +294,7 @@ def bench_pace(seconds: float, out: Path, layout: str = "composed", fixed=PACE_F
                              "rtf_steady": t.get("realtime_factor_steady"),
                              "on_time_pct": t.get("on_time_pct"), "pace_end": t.get("realtime_factor_pace"),
                              "fell": g["gait"]["fell"]})
+    speeds.append(machine_speed())
     kept = [r for r in runs if r["pace"] == "fixed" and (r["on_time_pct"] or 0) >= 99.0 and not r["fell"]]
     best = max((r["R"] for r in kept), default=None)
     adaptive = [r["rtf"] for r in runs if r["pace"] == "adaptive" and r["rtf"] is not None]
@@ -282,7 +304,8 @@ def bench_pace(seconds: float, out: Path, layout: str = "composed", fixed=PACE_F
     steady = [r["rtf_steady"] for r in runs if r["pace"] == "adaptive" and r.get("rtf_steady") == r.get("rtf_steady")
               and r.get("rtf_steady") is not None]
     best_steady = None if best is None else float(np.median([r["rtf_steady"] for r in kept if r["R"] == best]))
-    return {"layout": layout, "seconds": seconds, "runs": runs, "best_fixed_R_on_time": best,
+    return {"layout": layout, "seconds": seconds, "runs": runs, "machine_speed_s": speeds,
+            "speed_changed": speed_changed(speeds), "best_fixed_R_on_time": best,
             "best_fixed_rtf_median": best_rtf, "adaptive_rtf_median": float(np.median(adaptive)) if adaptive else None,
             "ratio": ratio, "ratio_achieved": None if ratio is None else float(np.median(adaptive)) / best_rtf,
             "adaptive_rtf_steady_median": float(np.median(steady)) if steady else None,
@@ -306,6 +329,10 @@ def print_pace(p: dict):
         print(f"  after the start-up (the slow start left out): the default achieved {p['adaptive_rtf_steady_median']:.3f} "
               f"(median), {p['ratio_steady']:.2f} of that fixed R (target >= 0.9), {p['ratio_steady_achieved']:.2f} of "
               "what it achieved after its own first period")
+    print(f"  the machine: 10 M additions in {', '.join(f'{x:.2f}' for x in p['machine_speed_s'])} s "
+          "(before, between the rounds, after)")
+    if p["speed_changed"]:
+        print(f"  warning: {p['speed_changed']}")
 
 
 def pace_main(out_file: str | None = None, seconds: float = 10.0, layout: str = "composed"):
