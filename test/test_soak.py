@@ -34,6 +34,14 @@ def test_the_verdict_names_what_must_not_happen(tmp_path):
     assert "recorder (2)" not in report["memory"]          # no minute of its own yet: no growth measured
 
 
+def test_a_fault_that_could_not_be_made_is_named_by_the_verdict(tmp_path):
+    s = Soak(tmp_path, 100, 20)
+    s.faults = [(20.0, "push", "2 N"), (40.1, "swap", soak.FAILED + "RuntimeError: tegotae_controller_FL: the call timed out")]
+    s.samples, s.refused = [(0.0, {}, 99.0, 1.0)], {}
+    failures = verdict(summarize(s, {}, interrupted=False), max_growth_mb=50.0)
+    assert failures == ["the swap at 40.1 s was not made: RuntimeError: tegotae_controller_FL: the call timed out"]
+
+
 def test_memory_that_fills_to_a_bound_is_told_from_a_leak_by_its_second_half(tmp_path):
     s = Soak(tmp_path, 3600, 30)
     ts = range(0, 3601, 60)

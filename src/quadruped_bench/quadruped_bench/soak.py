@@ -50,6 +50,7 @@ MAY_FALL_WITHIN = 10.0      # wall s after a fault that may make it fall
 SAMPLE_EVERY = 5.0          # wall s between measurements
 LINGER = 3.0                # wall s the attacker stays in the graph after its last command (_attacker)
 ATTACK_START = 60.0         # wall s the attacker waits at most for the simulator to match it and send a state
+FAILED = "not made: "        # a fault's detail when it could not be made (its exception follows)
 FIRST_MINUTE = 60.0         # wall s of a process's start-up, left out of its memory growth
 
 
@@ -200,7 +201,10 @@ class _Run:
                         self.sample()
                         next_sample = self.now() + SAMPLE_EVERY
                 if k < len(plan):
-                    detail = getattr(self, plan[k])(rng.choice(LEGS))
+                    try:
+                        detail = getattr(self, plan[k])(rng.choice(LEGS))
+                    except Exception as e:       # noqa: BLE001 - a fault that could not be made is reported, the soak goes on
+                        detail = f"{FAILED}{type(e).__name__}: {e}"
                     soak.faults.append((round(self.now(), 1), plan[k], detail))
                     self.progress(f"soak: {self.now():6.0f} s  {plan[k]}: {detail}")
             cpu = {n: v - cpu0.get(n, 0.0) for n, v in graph.cpu_seconds().items()}
@@ -393,6 +397,7 @@ def verdict(report: dict, max_growth_mb: float) -> list:
             for fault, n in collections.Counter(after).items() if n > 1]
     bad += [f"the topple at {f[0]} s did not make it fall: the reset was not exercised" for f in report["faults"]
             if f[1] == "topple" and tuple(f) not in after]
+    bad += [f"the {f[1]} at {f[0]} s was {f[2]}" for f in report["faults"] if str(f[2]).startswith(FAILED)]
     bad += [f"{b['bag']}: {b.get('error')}" for b in report["bags"] if not b["readable"]]
     bad += [f"{n}: resident memory grew {g['last_MB'] - g['first_MB']:.1f} MB (bound {max_growth_mb} MB)"
             for n, g in report["memory"].items() if g["last_MB"] - g["first_MB"] > max_growth_mb]

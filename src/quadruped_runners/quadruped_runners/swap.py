@@ -21,6 +21,8 @@ from quadruped_runtime.waiting import spin_until
 
 
 READY_WAIT = 1.0       # s: how long a call waits for the service to look ready before it is sent anyway
+RESEND = 5.0           # s: a read (GetState, GetParameters) with no answer by then is sent again
+READS = (GetState, GetParameters)
 
 
 class Switcher:
@@ -45,12 +47,18 @@ class Switcher:
         # graph (rmw_fastrtps): a same-named node of an earlier graph still listed makes them differ for a while.
         # After READY_WAIT the request is sent anyway: a server that is there answers it.
         spin_until(self.spin, cli.service_is_ready, min(READY_WAIT, timeout / 2), step=0.02)
-        fut = cli.call_async(request)
-        if not spin_until(self.spin, fut.done, end - time.monotonic(), step=0.005):
+        # a request sent before the server's reader matched the client's writer is lost (volatile), and so is an
+        # answer sent before the client's reader matched: on a loaded machine a soak's swap waited 30 s for one
+        # (CI run 16). Reads are sent again every RESEND s; a transition or a hand-over is sent once.
+        while True:
+            fut = cli.call_async(request)
+            wait = end - time.monotonic()
+            if spin_until(self.spin, fut.done, min(wait, RESEND) if srv in READS else wait, step=0.005):
+                return fut.result()
             cli.remove_pending_request(fut)
-            raise RuntimeError(f"{name}: no answer (is the node running?)" if not cli.service_is_ready()
-                               else f"{name}: the call timed out")
-        return fut.result()
+            if srv not in READS or time.monotonic() >= end:
+                raise RuntimeError(f"{name}: no answer (is the node running?)" if not cli.service_is_ready()
+                                   else f"{name}: the call timed out")
 
     def state(self, name, timeout=5.0) -> str:
         return self._call(name, GetState, GetState.Request(), timeout).current_state.label
