@@ -34,6 +34,16 @@ def test_the_verdict_names_what_must_not_happen(tmp_path):
     assert "recorder (2)" not in report["memory"]          # no minute of its own yet: no growth measured
 
 
+def test_a_fall_soon_after_its_fault_in_sim_time_is_allowed_however_slow_the_machine(tmp_path):
+    s = Soak(tmp_path, 100, 20)
+    s.faults = [(20.0, "swap", "switched"), (60.0, "push", "2 N")]
+    s.falls = [(41.4, 9.0, s.faults[0], 1.8),       # 21.4 wall s but 1.8 sim s after the swap (R 0.085): allowed
+               (90.0, 14.0, s.faults[1], 4.0)]      # 30 wall s and 4 sim s after the push: not
+    s.samples, s.refused = [(0.0, {}, 99.0, 1.0)], {}
+    report = summarize(s, {}, interrupted=False)
+    assert [(f["allowed"], f["sim_s_after_it"]) for f in report["falls"]] == [(True, 1.8), (False, 4.0)]
+
+
 def test_a_fault_that_could_not_be_made_is_named_by_the_verdict(tmp_path):
     s = Soak(tmp_path, 100, 20)
     s.faults = [(20.0, "push", "2 N"), (40.1, "swap", soak.FAILED + "RuntimeError: tegotae_controller_FL: the call timed out")]

@@ -47,6 +47,9 @@ FAULTS = {
 TOPPLE_N = 200.0            # far beyond any push survived (24 N at most, results/league.md)
 DEFAULT_KINDS = tuple(FAULTS)   # the topple too, since a bag's log time goes on across the reset (docs/benchmark.md, tenth round)
 MAY_FALL_WITHIN = 10.0      # wall s after a fault that may make it fall
+# ... or sim s: a fall develops in sim time, and at R 0.085 (an hour's soak beside another and a quota suite) 20 wall
+# s were 1.7 s of sim time, shorter than a swap's fall took (21.4 s); at CI's R 0.12-0.35 they are 2.4-7 s
+MAY_FALL_WITHIN_SIM = 3.0
 SAMPLE_EVERY = 5.0          # wall s between measurements
 LINGER = 3.0                # wall s the attacker stays in the graph after its last command (_attacker)
 ATTACK_START = 60.0         # wall s the attacker waits at most for the simulator to match it and send a state
@@ -64,7 +67,7 @@ class Soak:
     controller: str = "thesis"   # whose controllers walk (a registered controller with executables: layout nodes)
     coordination: bool = False
     faults: list = field(default_factory=list)     # (wall s, kind, detail)
-    falls: list = field(default_factory=list)      # (wall s, sim s, the fault before it or None)
+    falls: list = field(default_factory=list)      # (wall s, sim s, the fault before it or None, sim s since it)
     samples: list = field(default_factory=list)    # (wall s, {process: RSS MB}, on-time %, realtime factor)
     deaths: list = field(default_factory=list)     # (wall s, process, return code): not killed on purpose
     bags: list = field(default_factory=list)       # bag directories, in order
@@ -157,6 +160,7 @@ class _Run:
         self.killed = set()          # processes ended on purpose (their exit is no failure)
         self.helpers = []            # attacker and load processes
         self.t_start = time.monotonic()
+        self.fault_sim = None        # sim s at which the last fault ended (None: none since the last reset)
 
     def now(self) -> float:
         return time.monotonic() - self.t_start
@@ -174,7 +178,9 @@ class _Run:
                     self.killed.add(name)        # reported once
             if monitor.fallen:
                 before = soak.faults[-1] if soak.faults else None
-                soak.falls.append((self.now(), monitor.sim_time, before))
+                since = None if self.fault_sim is None else monitor.sim_time - self.fault_sim
+                soak.falls.append((self.now(), monitor.sim_time, before, since))
+                self.fault_sim = None               # sim time starts again at the reset
                 self.progress(f"soak: fell at {self.now():.0f} s (sim {monitor.sim_time:.1f} s) after {before}")
                 fut = self.reset.call_async(Trigger.Request())
                 spin_until(monitor.spin, fut.done, 10.0, step=0.02)
@@ -206,6 +212,7 @@ class _Run:
                     except Exception as e:       # noqa: BLE001 - a fault that could not be made is reported, the soak goes on
                         detail = f"{FAILED}{type(e).__name__}: {e}"
                     soak.faults.append((round(self.now(), 1), plan[k], detail))
+                    self.fault_sim = self.monitor.sim_time
                     self.progress(f"soak: {self.now():6.0f} s  {plan[k]}: {detail}")
             cpu = {n: v - cpu0.get(n, 0.0) for n, v in graph.cpu_seconds().items()}
             soak.refused = dict(self.diag.refused)
@@ -329,9 +336,13 @@ def read_bags(bags) -> list:
 def summarize(soak: Soak, cpu: dict, interrupted: bool) -> dict:
     """The soak's figures and its verdict (what must hold on any machine)."""
     falls = []
-    for t, sim_t, before in soak.falls:
-        allowed = before is not None and FAULTS[before[1]][1] and t - before[0] <= MAY_FALL_WITHIN + 10.0
-        falls.append({"wall_s": round(t, 1), "sim_s": round(sim_t, 2), "after": before, "allowed": bool(allowed)})
+    for t, sim_t, before, *since in soak.falls:
+        since = since[0] if since else None
+        soon = t - before[0] <= MAY_FALL_WITHIN + 10.0 or (since is not None and since <= MAY_FALL_WITHIN_SIM) \
+            if before is not None else False
+        allowed = before is not None and FAULTS[before[1]][1] and soon
+        falls.append({"wall_s": round(t, 1), "sim_s": round(sim_t, 2), "after": before,
+                      "sim_s_after_it": None if since is None else round(since, 2), "allowed": bool(allowed)})
     growth = {}
     for name in {n for _, rss, _, _ in soak.samples for n in rss}:
         pts = [(t, rss[name]) for t, rss, _, _ in soak.samples if rss.get(name) is not None]
