@@ -338,9 +338,9 @@ def summarize(soak: Soak, cpu: dict, interrupted: bool) -> dict:
     falls = []
     for t, sim_t, before, *since in soak.falls:
         since = since[0] if since else None
-        soon = t - before[0] <= MAY_FALL_WITHIN + 10.0 or (since is not None and since <= MAY_FALL_WITHIN_SIM) \
-            if before is not None else False
-        allowed = before is not None and FAULTS[before[1]][1] and soon
+        soon = before is not None and (t - before[0] <= MAY_FALL_WITHIN + 10.0
+                                       or (since is not None and since <= MAY_FALL_WITHIN_SIM))
+        allowed = soon and FAULTS[before[1]][1]
         falls.append({"wall_s": round(t, 1), "sim_s": round(sim_t, 2), "after": before,
                       "sim_s_after_it": None if since is None else round(since, 2), "allowed": bool(allowed)})
     growth = {}
