@@ -209,7 +209,7 @@ class _Run:
                 if k < len(plan):
                     try:
                         detail = getattr(self, plan[k])(rng.choice(LEGS))
-                    except Exception as e:       # noqa: BLE001 - a fault that could not be made is reported, the soak goes on
+                    except Exception as e:       # noqa: BLE001 - a fault not made is reported; the soak goes on
                         detail = f"{FAILED}{type(e).__name__}: {e}"
                     soak.faults.append((round(self.now(), 1), plan[k], detail))
                     self.fault_sim = self.monitor.sim_time
@@ -359,7 +359,8 @@ def summarize(soak: Soak, cpu: dict, interrupted: bool) -> dict:
     restarts = [(a["last_odom_s"], b["first_odom_s"]) for a, b in zip(bags, bags[1:])]
     return {"recorder_restarts": restarts, "refused": dict(soak.refused), "wall_s": round(soak.samples[-1][0], 1) if soak.samples else 0.0, "interrupted": interrupted,
             "seed": soak.seed, "faults": soak.faults, "falls": falls, "deaths": soak.deaths,
-            "memory": growth, "memory_samples": _memory_samples(soak), "on_time_pct": {"min": min(on_time, default=None), "last": on_time[-1] if on_time else None},
+            "memory": growth, "memory_samples": _memory_samples(soak),
+            "on_time_pct": {"min": min(on_time, default=None), "last": on_time[-1] if on_time else None},
             "cpu_ms_per_period": {k: round(1e3 * v / periods, 3) for k, v in cpu.items()}, "bags": bags,
             "realtime_factor": _quartiles([s[3] for s in soak.samples if s[3] is not None]),
             "pace": [(round(t, 1), s, r) for t, _, s, r in soak.samples]}      # (wall s, on time %, achieved R)
