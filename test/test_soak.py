@@ -83,3 +83,12 @@ def test_every_fault_kind_has_its_fault_and_an_unknown_kind_is_refused(tmp_path)
     assert all(callable(getattr(soak._Run, kind, None)) for kind in soak.FAULTS)
     with pytest.raises(ValueError, match="'sleep'.*choose from kill_leg"):
         soak.Soak(tmp_path, 60, 30, kinds=("push", "sleep"))
+
+
+def test_the_figure_draws_falls_with_the_sim_time_since_their_fault(tmp_path):
+    s = Soak(tmp_path, 100, 20)
+    s.faults = [(20.0, "swap", "switched")]
+    s.falls = [(25.0, 3.0, s.faults[0], 1.0)]
+    s.samples = [(float(t), {"simulator (1)": 120.0 + t / 100}, 99.0, 0.5) for t in range(0, 100, 5)]
+    soak.plot(s, tmp_path / "soak.png")
+    assert (tmp_path / "soak.png").stat().st_size > 0

@@ -445,7 +445,7 @@ def plot(soak: Soak, path: Path) -> None:
         for ax in (ax1, ax2, ax3):
             ax.axvline(t / 60, color="0.8", lw=0.5)
         ax3.annotate(kind, (t / 60, ax3.get_ylim()[0]), rotation=90, fontsize=5, va="bottom")
-    for t, _, _ in soak.falls:
+    for t, *_ in soak.falls:
         for ax in (ax1, ax2, ax3):
             ax.axvline(t / 60, color="r", lw=1)
     fig.suptitle("quadruped soak: faults (grey), falls (red)")
