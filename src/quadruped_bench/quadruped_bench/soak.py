@@ -349,9 +349,9 @@ def summarize(soak: Soak, cpu: dict, interrupted: bool) -> dict:
         # after the instance's own first minute: its start-up allocations are no leak (a recorder started again at
         # 220 s grew 42.8 -> 88.3 MB in its first 80 s under a 0.5-CPU quota, and then held)
         pts = [p for p in pts if p[0] >= pts[0][0] + FIRST_MINUTE]
-        if len(pts) >= 2 and pts[-1][0] > pts[0][0]:
+        if (per_hour := _per_hour(pts)) is not None:
             growth[name] = {"first_MB": round(pts[0][1], 1), "last_MB": round(pts[-1][1], 1),
-                            "MB_per_hour": _per_hour(pts), "second_half_MB_per_hour": _per_hour(_second_half(pts))}
+                            "MB_per_hour": per_hour, "second_half_MB_per_hour": _per_hour(_second_half(pts))}
     on_time = [s[2] for s in soak.samples if s[2] is not None]
     periods = max(1.0, sum(s[3] or 0 for s in soak.samples) * SAMPLE_EVERY / CONTROL_PERIOD)
     bags = read_bags(soak.bags)
