@@ -1,6 +1,7 @@
 """One owner per leg: the simulator obeys one publisher on each /<LEG>/joint_command (quadruped_sim.ownership);
 a spoofer, a second controller started by mistake and a stray publisher are refused, counted, named on
 /diagnostics and logged once, and the lock-step trajectory stays bit-identical."""
+import bisect
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +12,7 @@ from rclpy.parameter import Parameter
 
 from leg_controller.leg_controller_node import LegControllerNode
 from quadruped_description import interface, model
-from quadruped_msgs.msg import LegCommand, LegState
+from quadruped_msgs.msg import LegCommand, LegState, PhaseState
 from quadruped_runtime import qos
 from quadruped_runtime.stamps import to_ns
 from quadruped_sim.ownership import Claim, Ownership
@@ -227,7 +228,19 @@ def test_a_controller_restarted_after_a_kill_takes_over_without_a_fall_every_tim
     probe.create_subscription(DiagnosticArray, "/diagnostics", lambda m: lost.update(
         {st.name.split()[1]: {kv.key: kv.value for kv in st.values}.get("lost") for st in m.status
          if st.name.endswith(" command")}), qos.COMMAND)
+    phases = {leg: [] for leg in model.LEGS}         # (sim s, stance) of every phase state: what a failure shows
+    for leg in model.LEGS:
+        probe.create_subscription(PhaseState, interface.phase_state_topic(leg), lambda m, leg=leg: phases[leg].append(
+            (m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, m.stance)), qos.COMMAND)
     now = lambda: trunk[-1][0] if trunk else 0.0     # noqa: E731
+
+    def before(t_fall):
+        """Each leg in stance (S) or swing (.) every 0.05 s of sim time over the 1.5 s before the fall."""
+        def at(p, t):
+            i = bisect.bisect_right([tt for tt, _ in p], t)
+            return "S" if i and p[i - 1][1] else "."
+        return {leg: "".join(at(p, t) for t in np.arange(t_fall - 1.5, t_fall, 0.05)) for leg, p in phases.items()}
+
     graph.spin_until(lambda: now() >= 2.0, 120, "2 s of walking")
     for k, leg in enumerate(("FL", "HR", "FR", "HL"), start=1):
         legs[leg].kill()
@@ -238,5 +251,7 @@ def test_a_controller_restarted_after_a_kill_takes_over_without_a_fall_every_tim
         graph.spin_until(lambda: lost.get(leg) == "False", 120, f"{leg}'s new controller taking over")
         t_back = now()
         graph.spin_until(lambda: now() >= t_back + 3.0, 300, f"3 s after {leg}'s new controller took over")
-        _, z, roll, pitch = zip(*[row for row in trunk if row[0] >= t_kill])
-        assert not fell(z, roll, pitch)[0], (leg, k, min(z), max(map(abs, roll)), max(map(abs, pitch)))
+        t, z, roll, pitch = zip(*[row for row in trunk if row[0] >= t_kill])
+        down, i = fell(z, roll, pitch)
+        assert not down, dict(leg=leg, k=k, killed=t_kill, taken_over=t_back, fell=t[i], z=min(z),
+                              roll=max(map(abs, roll)), pitch=max(map(abs, pitch)), stance_before=before(t[i]))
