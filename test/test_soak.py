@@ -18,7 +18,7 @@ def test_the_schedule_gives_every_kind_once_first_and_is_seeded():
 def test_the_verdict_names_what_must_not_happen(tmp_path):
     s = Soak(tmp_path, 100, 20)
     s.faults = [(20.0, "push", "2 N"), (40.0, "bad_commands", "3 s")]
-    s.falls = [(25.0, 3.0, s.faults[0]), (45.0, 9.0, s.faults[1])]          # after a push: allowed; after bad commands: not
+    s.falls = [(25.0, 3.0, s.faults[0], None), (45.0, 9.0, s.faults[1], None)]          # after a push: allowed; after bad commands: not
     s.deaths = [(50.0, "recorder", -9)]
     s.samples = [(t, {"simulator (1)": 120.0 + (60.0 if t >= 90 else 0.0)}, 99.0, 1.0) for t in (0, 60, 90)]
     s.samples += [(t, {"recorder (2)": 40.0 + t - 70}, 99.0, 1.0) for t in (70, 90)]   # started late: start-up only
@@ -69,8 +69,8 @@ def test_memory_that_fills_to_a_bound_is_told_from_a_leak_by_its_second_half(tmp
 def test_the_verdict_wants_one_fall_after_a_topple_and_the_walk_going_on_after_the_reset(tmp_path):
     s = Soak(tmp_path, 100, 20)
     s.faults = [(20.0, "topple", "200 N"), (40.0, "push", "2 N"), (60.0, "topple", "200 N")]
-    s.falls = [(21.0, 4.0, s.faults[0]),                                   # the topple's own fall: wanted
-               (41.0, 8.0, s.faults[1]), (52.0, 0.2, s.faults[1])]         # fell again after the reset
+    s.falls = [(21.0, 4.0, s.faults[0], None),                             # the topple's own fall: wanted
+               (41.0, 8.0, s.faults[1], None), (52.0, 0.2, s.faults[1], None)]   # fell again after the reset
     s.samples, s.refused = [(0.0, {}, 99.0, 1.0)], {}
     failures = verdict(summarize(s, {}, interrupted=False), max_growth_mb=50.0)
     assert [f for f in failures if "walk did not go on" in f] == [

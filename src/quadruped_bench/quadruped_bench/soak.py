@@ -67,7 +67,7 @@ class Soak:
     controller: str = "thesis"   # whose controllers walk (a registered controller with executables: layout nodes)
     coordination: bool = False
     faults: list = field(default_factory=list)     # (wall s, kind, detail)
-    falls: list = field(default_factory=list)      # (wall s, sim s, the fault before it or None, sim s since it)
+    falls: list = field(default_factory=list)      # (wall s, sim s, the fault before it or None, sim s since it or None)
     samples: list = field(default_factory=list)    # (wall s, {process: RSS MB}, on-time %, realtime factor)
     deaths: list = field(default_factory=list)     # (wall s, process, return code): not killed on purpose
     bags: list = field(default_factory=list)       # bag directories, in order
@@ -336,8 +336,7 @@ def read_bags(bags) -> list:
 def summarize(soak: Soak, cpu: dict, interrupted: bool) -> dict:
     """The soak's figures and its verdict (what must hold on any machine)."""
     falls = []
-    for t, sim_t, before, *since in soak.falls:
-        since = since[0] if since else None
+    for t, sim_t, before, since in soak.falls:
         soon = before is not None and (t - before[0] <= MAY_FALL_WITHIN + 10.0
                                        or (since is not None and since <= MAY_FALL_WITHIN_SIM))
         allowed = soon and FAULTS[before[1]][1]
