@@ -18,6 +18,7 @@ import numpy as np
 
 from quadruped_description.kinematics import forward
 from quadruped_description.model import LEGS
+from quadruped_description.timebase import nanoseconds
 from quadruped_runners import inprocess
 from quadruped_runners.spec import build
 from quadruped_runtime.controllers import make_core
@@ -43,7 +44,7 @@ def run(first: float, lost: float, gap: float, start: str = "app_d", order=ORDER
     try:
         h = world.config.control_period
         cores = [make_core(spec.legs[leg]) for leg in LEGS]
-        answerers = [Answerer(round(h * 1e9)) for _ in LEGS]
+        answerers = [Answerer(nanoseconds(h)) for _ in LEGS]
         sent = [collections.deque(maxlen=1) for _ in LEGS]
         kills = {leg: (round((first + gap * j) / h), round((first + gap * j + lost) / h)) for j, leg in enumerate(order)}
         series, state, outs = Series(), world.state(), None
@@ -57,7 +58,7 @@ def run(first: float, lost: float, gap: float, start: str = "app_d", order=ORDER
                     new.append(outs[i])
                     continue
                 if k == k1:                            # the new process's controller
-                    cores[i], answerers[i] = make_core(spec.legs[leg]), Answerer(round(h * 1e9))
+                    cores[i], answerers[i] = make_core(spec.legs[leg]), Answerer(nanoseconds(h))
                     if start == "measured":
                         theta = state.position[3 * i:3 * i + 3]
                         stance, phi = measured_phase(theta, float(state.foot_force[i]), spec.legs[leg]["L_str"])
