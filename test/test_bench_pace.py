@@ -10,7 +10,6 @@ def test_a_machine_that_held_its_speed_gives_no_warning_and_one_that_halved_it_d
     assert speed_changed([1.0, SPEED_CHANGE]) is None and speed_changed([1.0, SPEED_CHANGE + 0.01]) is not None
 
 
-
 def test_the_pace_bench_compares_the_default_with_the_highest_fixed_r_held_and_times_the_machine(monkeypatch, tmp_path):
     from quadruped_bench import bench
 
