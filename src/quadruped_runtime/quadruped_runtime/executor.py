@@ -234,9 +234,18 @@ def spin_forever(executor) -> None:
     timeout (its event queue waits with no deadline and the timers' due times are not consulted:
     measured, 0 of 40 ticks of a 50 ms steady timer in 10 s), while ``spin_once(timeout_sec)`` fires
     them on time. That is what stopped a process-per-node graph on it: the simulator's re-publish
-    timer never ran, so a controller started after the first state never got one to answer."""
+    timer never ran, so a controller started after the first state never got one to answer.
+
+    A Ctrl-C (``node_main.remember_sigint``'s KeyboardInterrupt) comes out at the end of a ``spin_once``, never
+    inside one. The EventsExecutor registers a new entity's event callback and only then records the entity;
+    a KeyboardInterrupt between the two (a node's first wait, right after "ready") leaves a callback no
+    shutdown removes, and rclpy 7.1.6 aborts the process at exit ("Destroying callback manager with callbacks
+    remaining"; the recorder, CI run 25). rclpy's own signal handler still stops the wait at once."""
+    from .node_main import UNINTERRUPTED
+
     while executor.context.ok():
         try:
-            executor.spin_once(timeout_sec=1.0)
+            with UNINTERRUPTED:
+                executor.spin_once(timeout_sec=1.0)
         except ExternalShutdownException:
             return           # the context was shut down (rclpy.shutdown, a signal): as spin() ends

@@ -134,20 +134,33 @@ def run(factory, name: str, args=None, on_exit=None):
         else:
             raise
     finally:
-        if executor is not None:
-            # the executor lets go of every node before they are destroyed: rclpy's EventsExecutor otherwise
-            # still holds their entities' event callbacks, and destroying them then can crash the process
-            try:
-                executor.shutdown(timeout_sec=5.0)
-            except Exception:      # noqa: BLE001 - stopping anyway
-                pass
-        for n in nodes:
-            if on_exit is not None:
-                on_exit(n)
-            n.destroy_node()
-        rclpy.try_shutdown()
+        try:
+            with UNINTERRUPTED:     # a second Ctrl-C waits for the teardown (a bag's finalisation among it)
+                _tear_down(rclpy, executor, nodes, on_exit)
+        except KeyboardInterrupt:
+            pass                  # it came during the teardown: done, the process exits as asked
     if code:
         sys.exit(code)
+
+
+def _tear_down(rclpy, executor, nodes, on_exit):
+    from .rclpy_compat import RCLError
+
+    if executor is not None:
+        # the executor lets go of every node before they are destroyed: rclpy's EventsExecutor otherwise
+        # still holds their entities' event callbacks, and destroying them then can crash the process
+        try:
+            executor.shutdown(timeout_sec=5.0)
+        except Exception:      # noqa: BLE001 - stopping anyway
+            pass
+    for n in nodes:
+        if on_exit is not None:
+            on_exit(n)
+        n.destroy_node()
+    try:
+        rclpy.try_shutdown()
+    except RCLError:      # rclpy's signal thread shut the context down at the same moment ("already called")
+        pass
 
 
 def default_sim_time(node):
