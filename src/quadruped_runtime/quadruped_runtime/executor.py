@@ -236,16 +236,13 @@ def spin_forever(executor) -> None:
     them on time. That is what stopped a process-per-node graph on it: the simulator's re-publish
     timer never ran, so a controller started after the first state never got one to answer.
 
-    A Ctrl-C (``node_main.remember_sigint``'s KeyboardInterrupt) comes out at the end of a ``spin_once``, never
-    inside one. The EventsExecutor registers a new entity's event callback and only then records the entity;
-    a KeyboardInterrupt between the two (a node's first wait, right after "ready") leaves a callback no
-    shutdown removes, and rclpy 7.1.6 aborts the process at exit ("Destroying callback manager with callbacks
-    remaining"; the recorder, CI run 25). rclpy's own signal handler still stops the wait at once."""
+    A Ctrl-C that came while the EventsExecutor read rclpy's own entities (``node_main.in_executor_bookkeeping``)
+    comes out here, after that ``spin_once``."""
     from .node_main import UNINTERRUPTED
 
     while executor.context.ok():
         try:
-            with UNINTERRUPTED:
-                executor.spin_once(timeout_sec=1.0)
+            executor.spin_once(timeout_sec=1.0)
+            UNINTERRUPTED.raise_deferred()
         except ExternalShutdownException:
             return           # the context was shut down (rclpy.shutdown, a signal): as spin() ends

@@ -63,8 +63,41 @@ class Uninterrupted:
                 raise KeyboardInterrupt
         return False
 
+    def raise_deferred(self):
+        """Raise the KeyboardInterrupt of a signal deferred outside any block (in_executor_bookkeeping)."""
+        if self.pending and self.depth == 0:
+            self.pending = False
+            raise KeyboardInterrupt
+
 
 UNINTERRUPTED = Uninterrupted()
+_SPIN_CODE = []        # spin_forever's code object, once executor.py is imported
+_BOOKKEEPING = ("node.py", "subscription.py", "timer.py", "client.py", "service.py", "waitable.py", "context.py",
+                "guard_condition.py", "event_handler.py")
+
+
+def in_executor_bookkeeping(frame) -> bool:
+    """Whether Python code at ``frame`` is rclpy's own entity code called straight from the executor's C++ loop.
+
+    rclpy 7.1.6's EventsExecutor registers a new entity's event callback (reading rclpy properties such as
+    ``Subscription.handle`` and ``Node.subscriptions``) and records the entity only after. A KeyboardInterrupt
+    between the two (a node's first wait, right after "ready") leaves a callback no shutdown removes, and the
+    process aborts at exit ("Destroying callback manager with callbacks remaining": the recorder, CI run 25).
+    Anywhere else, a user callback among them, Ctrl-C interrupts at once, as rclpy's does: a callback that went on
+    would run against the context rclpy's signal thread is shutting down, and the EventsExecutor crashes (SIGSEGV)
+    naming the node of a callback that fails then."""
+    if not _SPIN_CODE:
+        executor = sys.modules.get(f"{__package__}.executor")
+        if executor is None:
+            return False
+        _SPIN_CODE.append(executor.spin_forever.__code__)
+    rclpy = os.path.dirname(sys.modules["rclpy"].__file__) + os.sep
+    f = frame
+    while f is not None and f.f_code.co_filename.startswith(rclpy):
+        if os.path.basename(f.f_code.co_filename) not in _BOOKKEEPING:
+            return False
+        f = f.f_back
+    return f is not frame and f is not None and f.f_code is _SPIN_CODE[0]
 
 
 def remember_sigint() -> tuple[list, object]:
@@ -74,12 +107,13 @@ def remember_sigint() -> tuple[list, object]:
     SIGINT raises KeyboardInterrupt wherever the main thread is. Inside rclpy's C++ message
     conversion pybind11 turns it into another exception (a RuntimeError: "Unable to convert call
     argument"), possibly before the context is shut down; with the record, whatever is raised after
-    the signal is known to be a clean stop. Returns (the record, the previous handler)."""
+    the signal is known to be a clean stop. One that comes inside rclpy's executor bookkeeping is raised after it
+    (in_executor_bookkeeping). Returns (the record, the previous handler)."""
     interrupted = []
 
     def on_sigint(signum, frame):
         interrupted.append(signum)
-        if UNINTERRUPTED.depth:
+        if UNINTERRUPTED.depth or in_executor_bookkeeping(frame):
             UNINTERRUPTED.pending = True
             return
         raise KeyboardInterrupt
