@@ -158,3 +158,19 @@ def test_an_inactive_lifecycle_publisher_delivers_nothing_in_process(graph):
         assert got[0].position[0] == 2.0 and group.delivered == 1
     finally:
         group.close()
+
+
+def test_deliver_now_delivers_from_the_callers_callback_what_waits_for_its_task(graph):
+    """What the simulator's free-running tick does before it steps a composed graph (simulator_node)."""
+    pub, got, group = _pair(graph)
+    try:
+        assert intra_process.deliver_now() == 0
+        for k in range(3):
+            pub.publish(JointState(position=[float(k)]))
+        assert got == []                                   # queued for a task not yet run
+        assert intra_process.deliver_now() == 3 and [m.position[0] for m in got] == [0.0, 1.0, 2.0]
+        for _ in range(5):
+            graph.executor.spin_once(timeout_sec=0.01)    # the task then finds nothing left
+        assert len(got) == 3 and intra_process.deliver_now() == 0
+    finally:
+        group.close()

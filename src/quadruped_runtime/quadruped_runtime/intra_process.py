@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import collections
 import os
+import weakref
 
 from rclpy.node import Node
 from rclpy.publisher import Publisher
@@ -105,6 +106,20 @@ def enabled() -> bool:
     return v == "1"
 
 
+_GROUPS = weakref.WeakSet()    # every IntraProcess of this process
+
+
+def deliver_now() -> int:
+    """Deliver now, from the caller's callback, what waits for a delivery task in this process (the task finds
+    nothing left). Returns how many messages waited (0 without a group: nothing to do)."""
+    waiting = 0
+    for g in list(_GROUPS):
+        if g._fifo and g._scheduled:
+            waiting += len(g._fifo)
+            g._drain()
+    return waiting
+
+
 def for_nodes(executor, nodes):
     """An IntraProcess holding ``nodes`` (when enabled() and there is more than one), else None."""
     if len(nodes) < 2 or not enabled():
@@ -133,6 +148,7 @@ class IntraProcess:
         self._alive = (-1, set())                  # (_VERSION, the subscriptions of the nodes then)
         self._routes: dict[Publisher, _Route] = {}
         self.delivered = 0                         # messages handed over in-process
+        _GROUPS.add(self)
 
     def add(self, node: Node):
         self.nodes.append(node)

@@ -21,7 +21,7 @@ from std_srvs.srv import SetBool, Trigger
 
 from quadruped_description.timebase import NS, nanoseconds, seconds
 from quadruped_description import frames, interface, model
-from quadruped_runtime import matching, qos
+from quadruped_runtime import intra_process, matching, qos
 from quadruped_runtime.stamps import to_msg as stamp, to_ns as stamp_ns
 from quadruped_runtime.node_main import default_sim_time, run
 from quadruped_description.orientation import roll_pitch_yaw, rotate_inverse, specific_force
@@ -251,6 +251,12 @@ class Simulator(Node):
         now = self._wall()
         if self.pacer.wait(now) > 0:
             return                        # ahead of its period (a timer re-armed before a change of R)
+        # A composed graph: what this process published waits for its delivery task (the last period's states
+        # among it, and commands answering them). rclpy 7.1.6's EventsExecutor ran this timer before that task when
+        # the machine was busy, so two periods stepped before a leg controller saw the first state, whose answer
+        # then never came (keep-last 1): its command counted late. Delivered first (docs/benchmark.md, fifteenth
+        # round); nothing to do in a process of its own.
+        intra_process.deliver_now()
         on_time = self._free_period()
         registered = self.stepper.registered
         changed = self.pacer.counted(len(registered), len(on_time & registered), registered - on_time)
