@@ -164,7 +164,7 @@ def test_deliver_now_delivers_from_the_callers_callback_what_waits_for_its_task(
     """What the simulator's free-running tick does before it steps a composed graph (simulator_node)."""
     pub, got, group = _pair(graph)
     try:
-        assert intra_process.deliver_now() == 0
+        intra_process.deliver_now()                        # what earlier tests' groups may have left waiting
         for k in range(3):
             pub.publish(JointState(position=[float(k)]))
         assert got == []                                   # queued for a task not yet run

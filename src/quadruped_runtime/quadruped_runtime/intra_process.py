@@ -185,8 +185,12 @@ class IntraProcess:
         self._changed()
 
     def close(self):
+        """Give every node back; what still waits is dropped (no node of the group is left to get it)."""
         for node in list(self.nodes):
             self.remove(node)
+        self._fifo.clear()
+        self._inbox.clear()
+        _GROUPS.discard(self)
 
     def _route(self, pub: Publisher) -> Publisher:
         """Route ``pub`` through this group: its publish, on the instance, delivers here while it can (a lifecycle
