@@ -71,7 +71,6 @@ class Uninterrupted:
 
 
 UNINTERRUPTED = Uninterrupted()
-_SPIN_CODE = []        # spin_forever's code object, once executor.py is imported
 _BOOKKEEPING = ("node.py", "subscription.py", "timer.py", "client.py", "service.py", "waitable.py", "context.py",
                 "guard_condition.py", "event_handler.py")
 
@@ -86,18 +85,16 @@ def in_executor_bookkeeping(frame) -> bool:
     Anywhere else, a user callback among them, Ctrl-C interrupts at once, as rclpy's does: a callback that went on
     would run against the context rclpy's signal thread is shutting down, and the EventsExecutor crashes (SIGSEGV)
     naming the node of a callback that fails then."""
-    if not _SPIN_CODE:
-        executor = sys.modules.get(f"{__package__}.executor")
-        if executor is None:
-            return False
-        _SPIN_CODE.append(executor.spin_forever.__code__)
+    executor = sys.modules.get(f"{__package__}.executor")     # not imported: nothing spins yet
+    if executor is None:
+        return False
     rclpy = os.path.dirname(sys.modules["rclpy"].__file__) + os.sep
     f = frame
     while f is not None and f.f_code.co_filename.startswith(rclpy):
         if os.path.basename(f.f_code.co_filename) not in _BOOKKEEPING:
             return False
         f = f.f_back
-    return f is not frame and f is not None and f.f_code is _SPIN_CODE[0]
+    return f is not frame and f is not None and f.f_code is executor.spin_forever.__code__
 
 
 def remember_sigint() -> tuple[list, object]:
