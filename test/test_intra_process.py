@@ -44,6 +44,7 @@ def test_a_message_goes_in_process_as_the_bytes_dds_would_carry(graph, monkeypat
             pub.publish(msg)
         graph.spin_until(lambda: len(got) == 3, 10, "three messages")
         assert got == expected and "/intra_probe" not in sent and group.delivered == 3
+        assert intra_process.delivered_here(pub)
     finally:
         group.close()
 
@@ -111,6 +112,7 @@ def test_a_subscriber_elsewhere_makes_it_go_through_dds_for_everyone(graph, monk
         assert [m.position[0] for m in got] == [0.0, 1.0, 2.0]     # once each: DDS only, not also in-process
         assert [m.position[0] for m in far] == [0.0, 1.0, 2.0]
         assert [t for t in sent if t == "/intra_probe"] == ["/intra_probe"] * 3 and group.delivered == 0
+        assert not intra_process.delivered_here(pub)
     finally:
         group.close()
         outside.destroy_node()
@@ -133,9 +135,11 @@ def test_nothing_of_rclpy_is_patched_and_a_closed_group_leaves_its_nodes_as_they
         assert "publish" in vars(pub) and "publish" in vars(late) and "publish" not in vars(other)
         pub.publish(JointState(position=[1.0]))
         graph.spin_until(lambda: len(got) == 1, 10, "a message")
+        assert intra_process.delivered_here(pub) and not intra_process.delivered_here(other)
     finally:
         group.close()
     assert "publish" not in vars(pub) and "publish" not in vars(late) and "create_publisher" not in vars(a)
+    assert not intra_process.delivered_here(pub)
 
 
 def test_an_inactive_lifecycle_publisher_delivers_nothing_in_process(graph):

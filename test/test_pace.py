@@ -19,6 +19,23 @@ def test_a_late_tick_is_not_followed_by_early_ones():
     assert p.due == pytest.approx(0.012)
 
 
+def test_a_tick_that_squeezes_no_one_makes_up_its_lateness_half_a_period_apart():
+    """catch_up (this process answers the states itself): up to 5 periods of lateness keep the schedule's phase,
+    the next ticks at least half a period apart until it is met; more is dropped, as without it."""
+    p = Pacer(H, 1.0, adaptive=False)
+    p.start(0.0)
+    p.ticked(0.0, catch_up=True)
+    p.ticked(0.010, catch_up=True)       # 4 periods late (due at 0.002)
+    ticks = [0.010]
+    while p.due - ticks[-1] < H - 1e-9:  # half a period apart while behind the schedule
+        ticks.append(p.due)
+        p.ticked(p.due, catch_up=True)
+    assert ticks == pytest.approx([0.010 + k * H / 2 for k in range(9)])
+    assert p.due == pytest.approx(0.020)  # period 10's due time, as if no tick had been late
+    p.ticked(0.020 + 5.5 * H, catch_up=True)   # 5.5 periods late: lost, as without catch_up
+    assert p.due == pytest.approx(0.020 + 6.5 * H)
+
+
 def test_a_fixed_pace_never_changes():
     p = Pacer(H, 0.5, adaptive=False)
     for _ in range(1000):

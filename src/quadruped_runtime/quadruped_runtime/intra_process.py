@@ -120,6 +120,11 @@ def deliver_now() -> int:
     return waiting
 
 
+def delivered_here(pub: Publisher) -> bool:
+    """Whether ``pub``'s latest message went to subscriptions in this process only (no DDS)."""
+    return pub.__dict__.get("delivered_here", False)
+
+
 def for_nodes(executor, nodes):
     """An IntraProcess holding ``nodes`` (when enabled() and there is more than one), else None."""
     if len(nodes) < 2 or not enabled():
@@ -181,6 +186,7 @@ class IntraProcess:
                 node.__dict__.pop(name, None)
             for pub in node.publishers:
                 pub.__dict__.pop("publish", None)
+                pub.__dict__.pop("delivered_here", None)
                 self._routes.pop(pub, None)
         self._changed()
 
@@ -201,7 +207,9 @@ class IntraProcess:
                 if route is None:
                     route = self._routes[pub] = _Route(self, pub)
                 if route.deliver(msg):
+                    pub.delivered_here = True
                     return
+            pub.delivered_here = False
             _plain_publish(pub, msg)
         pub.publish = publish
         return pub

@@ -11,6 +11,14 @@ robot fell. Two rules keep that from happening silently:
   early to catch up: the next period starts h / R after the late one. Catching up would squeeze the
   controllers' time exactly when they are behind. A tick within half a period of its due time keeps
   the schedule's phase.
+  **Except where it squeezes no one**: when this process answers the states itself (a composed graph,
+  the states delivered in-process: the tick hands the last period's states to the controllers and
+  their commands to the world, quadruped_runtime.intra_process.deliver_now), a tick up to
+  ``catch_up`` periods late keeps the phase too, the next ones coming at least half a period apart
+  until the schedule is met. Measured (docs/benchmark.md, sixteenth round), composed, interleaved with
+  the rule before it: fixed R 1 achieved 0.91-0.96 against 0.74-0.85, the default 0.89-0.96 after its
+  start-up against 0.71-0.83, every command on time in all 16 runs. With the controllers in another
+  process, catching up cost the default a fifth of its R (0.30-0.35 against 0.43-0.45): not done there.
 * **Adaptive R** (the default), judged over windows of ``window`` control periods: R starts at an
   eighth of its ceiling (``realtime_factor``) and doubles after each window whose commands were all
   on time, until the ceiling or the first window with fewer than ``target`` on time, which takes it
@@ -49,8 +57,9 @@ class Pacer:
     def __init__(self, control_period: float, realtime_factor: float, adaptive: bool, window: int = 50,
                  target: float = 0.99, grow: float = 1.25, shrink: float = 0.85, hold: int = 5, probe: float = 1.05,
                  judge: int = 5, forget: float = 20.0, window_wall: float = 0.5,
-                 r_min: float = 0.01, start: float | None = None):
+                 r_min: float = 0.01, start: float | None = None, catch_up: float = 5.0):
         self.h = control_period
+        self.catch_up = catch_up     # periods of lateness a tick that squeezes no one makes up (ticked)
         self.r_max = realtime_factor
         self.adaptive = adaptive
         self.r = realtime_factor if not adaptive else (start if start is not None else realtime_factor / 8)
@@ -64,6 +73,7 @@ class Pacer:
         self.hold_base = self.hold = hold
         self.r_min = min(r_min, realtime_factor)
         self.due = None              # wall s at which the next period starts
+        self._schedule = None        # wall s at which the next period is due on the schedule (due, or before it)
         self._window_wall = None     # wall s at which the current window's first period started
         self._periods = 0            # periods in the current window
         self._now = 0.0              # wall s of the latest period
@@ -83,21 +93,24 @@ class Pacer:
 
     # ------------------------------------------------------------------ time
     def start(self, now: float) -> None:
-        self.due = now
+        self.due = self._schedule = now
 
     def wait(self, now: float) -> float:
         """Wall seconds until the next period is due (<= 0: it is due now)."""
         return (self.due if self.due is not None else now) - now
 
-    def ticked(self, now: float) -> None:
-        """A period started at ``now``: schedule the next one, without catching up after a late tick."""
+    def ticked(self, now: float, catch_up: bool = False) -> None:
+        """A period started at ``now``: schedule the next one, without catching up after a late tick (unless
+        ``catch_up``: this process answers the states itself, and a tick up to ``self.catch_up`` periods late
+        keeps the schedule's phase, the next ones at least half a period apart)."""
         if self._window_wall is None:
             self._window_wall = now
         self._periods += 1
         self._now = now
         period = self.h / self.r
-        due = self.due if self.due is not None else now
-        self.due = due + period if now - due < 0.5 * period else now + period
+        on = self._schedule if self._schedule is not None else now
+        self._schedule = on + period if now - on < (self.catch_up if catch_up else 0.5) * period else now + period
+        self.due = max(self._schedule, now + 0.5 * period)
 
     # ------------------------------------------------------------------ adaptation
     def counted(self, due: int, on_time: int, late=()) -> str | None:

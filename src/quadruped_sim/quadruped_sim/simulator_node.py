@@ -264,7 +264,9 @@ class Simulator(Node):
             self.get_logger().info(changed, throttle_duration_sec=2.0)
         if not self.pacer.starting:
             self.timing.mark_steady(now)
-        self.pacer.ticked(now)
+        # the states went to controllers in this process (deliver_now answers them at the next tick): catching up a
+        # late tick squeezes no one's time (pace.py)
+        self.pacer.ticked(now, catch_up=all(map(intra_process.delivered_here, self.pub_legs)))
         if self._pace_timer is not None:          # the next period's due time: never early, never bunched
             self._pace_timer.timer_period_ns = max(10_000, nanoseconds(self.pacer.wait(self._wall())))
             self._pace_timer.reset()
