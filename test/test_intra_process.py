@@ -178,3 +178,30 @@ def test_deliver_now_delivers_from_the_callers_callback_what_waits_for_its_task(
         assert len(got) == 3 and intra_process.deliver_now() == 0
     finally:
         group.close()
+
+
+def test_a_subscription_of_no_known_node_means_dds_until_discovery_says_whose_it_is(graph, monkeypatch):
+    """rmw lists a subscription whose node discovery has not (or no longer) told as _NODE_NAME_UNKNOWN_ (a context
+    just shut down in this process left such ones for seconds): DDS for now, asked again every half second, and
+    in-process as soon as it is gone, though the matched count has not changed."""
+    from types import SimpleNamespace
+    sent = _counting_dds(monkeypatch)
+    pub, got, group = _pair(graph)
+    a = group.nodes[0]
+    real = a.get_subscriptions_info_by_topic
+    ghost = [SimpleNamespace(node_namespace="_NODE_NAMESPACE_UNKNOWN_", node_name="_NODE_NAME_UNKNOWN_")]
+    monkeypatch.setattr(a, "get_subscriptions_info_by_topic", lambda topic: real(topic) + ghost)
+    monkeypatch.setattr(intra_process, "_UNSURE_RECHECK", 0.0)
+    try:
+        graph.spin_until(lambda: pub.get_subscription_count() >= 1, 20, "the subscription to match")
+        pub.publish(JointState(position=[0.0]))
+        assert sent.count("/intra_probe") == 1 and not intra_process.delivered_here(pub)
+        pub.publish(JointState(position=[1.0]))          # asked again: still there
+        assert sent.count("/intra_probe") == 2
+        ghost.clear()
+        pub.publish(JointState(position=[2.0]))          # gone: in-process from now on
+        assert sent.count("/intra_probe") == 2 and intra_process.delivered_here(pub)
+        graph.spin_until(lambda: len(got) == 3, 10, "three messages")
+        assert sorted(m.position[0] for m in got) == [0.0, 1.0, 2.0]
+    finally:
+        group.close()

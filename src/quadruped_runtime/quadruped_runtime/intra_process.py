@@ -17,7 +17,8 @@ The rules, and where they differ from rclcpp:
   for the outside ones and has its own subscriptions ignore those samples (the rmw option
   ``ignore_local_publications``); rclpy 7.1.6 cannot set that option, and without it a subscription
   here would get the sample twice. Every message therefore takes exactly one path, and an outside
-  reader sees the same bytes as before.
+  reader sees the same bytes as before. A subscription that discovery ties to no node yet (or no
+  longer) counts as elsewhere, and the publisher asks again every half second while there is one.
 * QoS as DDS applies it: a subscription receives only from a publisher whose QoS is compatible
   (``qos_check_compatible``) and of its type; keep-last depth is honoured per subscription (the oldest
   waiting message is dropped); delivery is reliable and in publish order. Transient-local publishers
@@ -34,6 +35,7 @@ from __future__ import annotations
 
 import collections
 import os
+import time
 import weakref
 
 from rclpy.node import Node
@@ -45,6 +47,8 @@ from rclpy.subscription import Subscription
 from .cdr import zero_padding
 from .rclpy_compat import message_only, publisher_gid
 
+_UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"   # rmw's name for an endpoint whose node discovery has not told
+_UNSURE_RECHECK = 0.5                   # s between decisions while one is in the graph
 _VERSION = [0]          # bumped whenever a node of a group creates or destroys a subscription
 _DROPPED = object()
 _MAKERS = ("create_publisher", "create_lifecycle_publisher")       # (LifecycleNode's calls Node.create_publisher)
@@ -60,6 +64,7 @@ class _Route:
         self.locals: list[Subscription] = []
         self.count = -1          # the publisher's matched subscriptions when `external` was last decided
         self.external = True
+        self.unsure = False      # monotonic s at which to decide again (a subscription of no known node), or False
 
     def _resolve(self):
         pub, topic = self.pub, self.pub.topic_name
@@ -82,9 +87,12 @@ class _Route:
         if not self.locals:
             return False
         count = self.pub.get_subscription_count()
-        if count != self.count:
+        if count != self.count or (self.unsure and time.monotonic() >= self.unsure):
             self.count = count
             self.external = self.group.subscribed_elsewhere(self.pub.topic_name)
+            # a subscription discovery has not yet (or no longer) tied to a node: DDS for now, and ask again soon
+            self.unsure = self.external is None and time.monotonic() + _UNSURE_RECHECK
+            self.external = self.external is not False
         if self.external or not self.plain:
             return False
         data = msg if isinstance(msg, bytes) else zero_padding(msg, serialize_message(msg))   # as DDS carries it
@@ -222,13 +230,19 @@ class IntraProcess:
         return [s for n in self.nodes for s in n.subscriptions] + \
                [w for n in self.nodes for w in n.waitables if getattr(w, "with_sender", False)]
 
-    def subscribed_elsewhere(self, topic: str) -> bool:
-        """Whether a node not added here subscribes to ``topic`` (the graph, as discovery has it)."""
+    def subscribed_elsewhere(self, topic: str) -> bool | None:
+        """Whether a node not added here subscribes to ``topic`` (the graph, as discovery has it); None when the
+        only ones not here are subscriptions discovery ties to no node (rmw's _NODE_NAME_UNKNOWN_: seen before their
+        node's discovery information came, or after it went: the nodes of a context just shut down in this
+        process kept the next composed run on DDS for all of it, docs/benchmark.md, sixteenth round)."""
         if not self.nodes:
             return True
         here = {(n.get_namespace(), n.get_name()) for n in self.nodes}
-        return any((i.node_namespace, i.node_name) not in here
-                   for i in self.nodes[0].get_subscriptions_info_by_topic(topic))
+        others = {i.node_name for i in self.nodes[0].get_subscriptions_info_by_topic(topic)
+                  if (i.node_namespace, i.node_name) not in here}
+        if others - {_UNKNOWN_NODE}:
+            return True
+        return None if others else False
 
     # ------------------------------------------------------------------ the queue
     def put(self, sub: Subscription, data: bytes, sender: bytes | None = None):
