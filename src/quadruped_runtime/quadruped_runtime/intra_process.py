@@ -89,10 +89,10 @@ class _Route:
         count = self.pub.get_subscription_count()
         if count != self.count or (self.unsure and time.monotonic() >= self.unsure):
             self.count = count
-            self.external = self.group.subscribed_elsewhere(self.pub.topic_name)
-            # a subscription discovery has not yet (or no longer) tied to a node: DDS for now, and ask again soon
-            self.unsure = self.external is None and time.monotonic() + _UNSURE_RECHECK
-            self.external = self.external is not False
+            elsewhere = self.group.subscribed_elsewhere(self.pub.topic_name)
+            # None, a subscription discovery has not yet (or no longer) tied to a node: DDS for now, ask again soon
+            self.external = elsewhere is not False
+            self.unsure = time.monotonic() + _UNSURE_RECHECK if elsewhere is None else False
         if self.external or not self.plain:
             return False
         data = msg if isinstance(msg, bytes) else zero_padding(msg, serialize_message(msg))   # as DDS carries it
