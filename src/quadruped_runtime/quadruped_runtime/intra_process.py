@@ -64,7 +64,7 @@ class _Route:
         self.locals: list[Subscription] = []
         self.count = -1          # the publisher's matched subscriptions when `external` was last decided
         self.external = True
-        self.unsure = False      # monotonic s at which to decide again (a subscription of no known node), or False
+        self.ask_again_at = None  # monotonic s at which to decide again (a subscription of no known node)
 
     def _resolve(self):
         pub, topic = self.pub, self.pub.topic_name
@@ -87,12 +87,12 @@ class _Route:
         if not self.locals:
             return False
         count = self.pub.get_subscription_count()
-        if count != self.count or (self.unsure and time.monotonic() >= self.unsure):
+        if count != self.count or (self.ask_again_at is not None and time.monotonic() >= self.ask_again_at):
             self.count = count
             elsewhere = self.group.subscribed_elsewhere(self.pub.topic_name)
             # None, a subscription discovery has not yet (or no longer) tied to a node: DDS for now, ask again soon
             self.external = elsewhere is not False
-            self.unsure = time.monotonic() + _UNSURE_RECHECK if elsewhere is None else False
+            self.ask_again_at = time.monotonic() + _UNSURE_RECHECK if elsewhere is None else None
         if self.external or not self.plain:
             return False
         data = msg if isinstance(msg, bytes) else zero_padding(msg, serialize_message(msg))   # as DDS carries it

@@ -14,7 +14,7 @@ robot fell. Two rules keep that from happening silently:
   **Except where it squeezes no one**: when this process answers the states itself (a composed graph,
   the states delivered in-process: the tick hands the last period's states to the controllers and
   their commands to the world, quadruped_runtime.intra_process.deliver_now), a tick up to
-  ``catch_up`` periods late keeps the phase too, the next ones coming at least half a period apart
+  ``catch_up_periods`` late keeps the phase too, the next ones coming at least half a period apart
   until the schedule is met. Measured (docs/benchmark.md, sixteenth round), composed, interleaved with
   the rule before it: fixed R 1 achieved 0.91-0.96 against 0.74-0.85, the default 0.89-0.96 after its
   start-up against 0.71-0.83, every command on time in all 16 runs. With the controllers in another
@@ -57,9 +57,9 @@ class Pacer:
     def __init__(self, control_period: float, realtime_factor: float, adaptive: bool, window: int = 50,
                  target: float = 0.99, grow: float = 1.25, shrink: float = 0.85, hold: int = 5, probe: float = 1.05,
                  judge: int = 5, forget: float = 20.0, window_wall: float = 0.5,
-                 r_min: float = 0.01, start: float | None = None, catch_up: float = 5.0):
+                 r_min: float = 0.01, start: float | None = None, catch_up_periods: float = 5.0):
         self.h = control_period
-        self.catch_up = catch_up     # periods of lateness a tick that squeezes no one makes up (ticked)
+        self.catch_up_periods = catch_up_periods   # lateness a tick that squeezes no one makes up (ticked)
         self.r_max = realtime_factor
         self.adaptive = adaptive
         self.r = realtime_factor if not adaptive else (start if start is not None else realtime_factor / 8)
@@ -101,7 +101,7 @@ class Pacer:
 
     def ticked(self, now: float, catch_up: bool = False) -> None:
         """A period started at ``now``: schedule the next one, without catching up after a late tick (unless
-        ``catch_up``: this process answers the states itself, and a tick up to ``self.catch_up`` periods late
+        ``catch_up``: this process answers the states itself, and a tick up to ``catch_up_periods`` late
         keeps the schedule's phase, the next ones at least half a period apart)."""
         if self._window_wall is None:
             self._window_wall = now
@@ -109,7 +109,8 @@ class Pacer:
         self._now = now
         period = self.h / self.r
         on = self._schedule if self._schedule is not None else now
-        self._schedule = on + period if now - on < (self.catch_up if catch_up else 0.5) * period else now + period
+        kept = (self.catch_up_periods if catch_up else 0.5) * period      # lateness that keeps the schedule's phase
+        self._schedule = on + period if now - on < kept else now + period
         self.due = max(self._schedule, now + 0.5 * period)
 
     # ------------------------------------------------------------------ adaptation
